@@ -1,0 +1,390 @@
+r"""Planar rigid parts: polygon, center of gravity, radius of gyration, hull edges.
+
+Conventions (binding for the whole project)
+-------------------------------------------
+* Vertices are given counterclockwise, in the part's *input frame*.
+* Only the convex hull touches a palm. The hull keeps the input order of its vertices;
+  **edge i joins hull vertex i to hull vertex i+1 (mod m)**.
+* An edge resting on a palm, part above it, has its first vertex on the left::
+
+        part above the palm
+      ___________________
+     |                   |
+     |        CG         |
+     |___________________|
+     a = first vertex     b = second vertex      (edge a -> b, counterclockwise)
+    ======================================= palm
+
+* An edge is *stable* when the foot of the CG on the edge's line lies strictly inside the edge.
+
+Example
+-------
+>>> part = builtin_part("rectangle-3x2")
+>>> [e.stable for e in part.edges]
+[True, True, True, True]
+>>> part.cg.tolist(), round(part.radius_of_gyration**2, 6)   # (3^2 + 2^2) / 12
+([1.5, 1.0], 1.083333)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = [
+    "Edge",
+    "Part",
+    "BUILTIN_PARTS",
+    "builtin_part",
+    "load_part",
+    "part_from_dict",
+    "GEOMETRY_TOL",
+]
+
+#: Relative tolerance for geometric predicates (zero area, duplicate vertices, collinear hull
+#: vertices, the CG's foot at an edge's end). Coordinates are O(1)-O(100) doubles built from a few
+#: arithmetic operations, so anything within 1e-9 of the part's size is round-off, not geometry.
+GEOMETRY_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Edge:
+    """One edge of a part's convex hull.
+
+    Attributes
+    ----------
+    index:
+        Edge number i (joins hull vertex i to hull vertex i+1 mod m).
+    vertices:
+        Indices ``(a, b)`` of its two endpoints in the part's *input* vertex list.
+    start, end:
+        The endpoints' coordinates in the input frame (first and second vertex).
+    stable:
+        Whether the CG's foot on the edge's line lies strictly inside the edge.
+    foot:
+        Arc-length position of the CG's foot along the edge, measured from ``start``.
+    height:
+        Distance from the edge's line to the CG (> 0 for a CG inside the hull).
+    """
+
+    index: int
+    vertices: tuple[int, int]
+    start: np.ndarray
+    end: np.ndarray
+    stable: bool
+    foot: float
+    height: float
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.end - self.start))
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Unit vector from the first to the second vertex."""
+        d = self.end - self.start
+        return d / np.linalg.norm(d)
+
+    @property
+    def inward_normal(self) -> np.ndarray:
+        """Unit normal pointing into the part (left of the counterclockwise edge)."""
+        d = self.direction
+        return np.array([-d[1], d[0]])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "edge": self.index,
+            "vertices": list(self.vertices),
+            "stable": self.stable,
+            "length": self.length,
+            "foot": self.foot,
+            "height": self.height,
+        }
+
+
+@dataclass(frozen=True)
+class Part:
+    """A planar polygonal part.
+
+    Parameters
+    ----------
+    vertices:
+        ``(n, 2)`` array, counterclockwise, input frame.
+    cg:
+        Center of gravity; default: the area centroid.
+    radius_of_gyration:
+        rho, with polar moment of inertia ``I = m rho^2`` about the CG; default: a uniform lamina.
+    name:
+        A label used in reports.
+
+    Build with :func:`Part.create` (validating) rather than the raw constructor.
+    """
+
+    name: str
+    vertices: np.ndarray
+    cg: np.ndarray
+    radius_of_gyration: float
+    hull_indices: tuple[int, ...]
+    edges: tuple[Edge, ...] = field(repr=False)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def create(
+        cls,
+        vertices: Any,
+        cg: Any = None,
+        radius_of_gyration: float | None = None,
+        name: str = "part",
+    ) -> Part:
+        """Validate the input and build a part (see the class docstring for the arguments)."""
+        v = _as_vertices(vertices)
+        scale = float(np.max(np.ptp(v, axis=0)))
+        if scale <= 0.0:
+            raise InputError("part.vertices", v.tolist(), "a polygon of non-zero area")
+        _check_duplicates(v, scale)
+        area, centroid, polar = _area_moments(v)
+        if abs(area) <= GEOMETRY_TOL * scale * scale:
+            raise InputError("part.vertices", v.tolist(), "a polygon of non-zero area")
+        if area < 0:
+            raise InputError(
+                "part.vertices", v.tolist(), "vertices in counterclockwise order (signed area > 0)"
+            )
+        hull = _hull_in_input_order(v, scale)
+        if cg is None:
+            g = centroid
+        else:
+            g = np.asarray(cg, dtype=float)
+            if g.shape != (2,) or not np.all(np.isfinite(g)):
+                raise InputError("part.cg", cg, "a finite point [x, y]")
+        if radius_of_gyration is None:
+            # Uniform lamina: polar moment about the CG by the parallel-axis theorem.
+            rho2 = polar / area - float(np.dot(centroid, centroid))
+            rho2 += float(np.dot(g - centroid, g - centroid))
+            rho = math.sqrt(rho2)
+        else:
+            rho = float(radius_of_gyration)
+            if not math.isfinite(rho) or rho <= 0:
+                raise InputError("part.radius_of_gyration", radius_of_gyration, "a number > 0")
+        hv = v[list(hull)]
+        if not _strictly_inside_convex(hv, g, scale):
+            raise InputError("part.cg", g.tolist(), "a point strictly inside the part's convex hull")
+        edges = []
+        m = len(hull)
+        for i in range(m):
+            a, b = hull[i], hull[(i + 1) % m]
+            pa, pb = v[a], v[b]
+            d = pb - pa
+            length = float(np.linalg.norm(d))
+            u = d / length
+            s = float(np.dot(g - pa, u))
+            h = float(u[0] * (g - pa)[1] - u[1] * (g - pa)[0])
+            tol = GEOMETRY_TOL * scale
+            stable = tol < s < length - tol
+            edges.append(Edge(i, (a, b), pa.copy(), pb.copy(), stable, s, h))
+        v.setflags(write=False)
+        g = g.copy()
+        g.setflags(write=False)
+        return cls(str(name), v, g, rho, tuple(hull), tuple(edges))
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def hull_vertices(self) -> np.ndarray:
+        """``(m, 2)`` hull vertices in input order (hull vertex i starts edge i)."""
+        return self.vertices[list(self.hull_indices)]
+
+    @property
+    def stable_edges(self) -> tuple[int, ...]:
+        return tuple(e.index for e in self.edges if e.stable)
+
+    @property
+    def size(self) -> float:
+        """A length scale: the larger side of the bounding box."""
+        return float(np.max(np.ptp(self.vertices, axis=0)))
+
+    def edge(self, i: Any) -> Edge:
+        """Edge ``i``, with a precise error for an index out of range."""
+        m = len(self.edges)
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= int(i) < m:
+            raise InputError("edge", i, f"an integer edge index in [0, {m - 1}]")
+        return self.edges[int(i)]
+
+    def transformed(self, angle: float = 0.0, offset: Any = (0.0, 0.0), scale: float = 1.0) -> Part:
+        """The same part rotated by ``angle`` (rad, ccw), scaled, then translated.
+
+        The CG moves with the part and rho scales with it, so every frame-free quantity
+        (mu_crit, stability, the transition graph) is unchanged.
+        """
+        c, s = math.cos(angle), math.sin(angle)
+        rot = np.array([[c, -s], [s, c]]) * float(scale)
+        off = np.asarray(offset, dtype=float)
+        return Part.create(
+            self.vertices @ rot.T + off,
+            cg=rot @ self.cg + off,
+            radius_of_gyration=self.radius_of_gyration * abs(float(scale)),
+            name=self.name,
+        )
+
+    def mirrored(self) -> Part:
+        """The mirror image in the y axis, vertices re-ordered to stay counterclockwise.
+
+        Input vertex k of the mirror is input vertex (n-1-k) of the original reflected, so the
+        mirror's edge sequence is the original's reversed: a left-palm problem becomes a
+        right-palm one.
+        """
+        flip = np.array([-1.0, 1.0])
+        v = (self.vertices * flip)[::-1]
+        return Part.create(
+            v, cg=self.cg * flip, radius_of_gyration=self.radius_of_gyration, name=self.name
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "vertices": self.vertices.tolist(),
+            "cg": self.cg.tolist(),
+            "radius_of_gyration": self.radius_of_gyration,
+            "hull": list(self.hull_indices),
+            "edges": [e.to_dict() for e in self.edges],
+        }
+
+
+# ---------------------------------------------------------------------- built-in parts
+def _regular(n: int, start_deg: float) -> list[list[float]]:
+    return [
+        [math.cos(math.radians(start_deg + 360.0 * k / n)), math.sin(math.radians(start_deg + 360.0 * k / n))]
+        for k in range(n)
+    ]
+
+
+BUILTIN_PARTS: dict[str, dict[str, Any]] = {
+    # width 3 (edges 0 and 2, "side a"), height 2 (edges 1 and 3, "side b"), as in Table 4.3
+    "rectangle-3x2": {"vertices": [[0, 0], [3, 0], [3, 2], [0, 2]]},
+    "square": {"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+    # equilateral, side 1, edge 0 along the x axis
+    "triangle": {"vertices": [[0, 0], [1, 0], [0.5, math.sqrt(3) / 2]]},
+    # regular, circumradius 1, edge 0 horizontal at the bottom
+    "hexagon": {"vertices": _regular(6, -120.0)},
+}
+
+
+def builtin_part(name: str) -> Part:
+    """A built-in part by name: one of :data:`BUILTIN_PARTS`."""
+    if name not in BUILTIN_PARTS:
+        raise InputError("part", name, "a built-in part name (" + ", ".join(BUILTIN_PARTS) + ")")
+    return part_from_dict({"name": name, **BUILTIN_PARTS[name]})
+
+
+def part_from_dict(doc: Any, source: str = "part") -> Part:
+    """Build a part from the JSON document ``{"name", "vertices", "cg"?, "radius_of_gyration"?}``."""
+    if not isinstance(doc, dict):
+        raise InputError(source, type(doc).__name__, 'a JSON object {"name": ..., "vertices": ...}')
+    if "vertices" not in doc:
+        raise InputError(f"{source}.vertices", None, "a list of [x, y] pairs")
+    unknown = set(doc) - {"name", "vertices", "cg", "radius_of_gyration"}
+    if unknown:
+        raise InputError(
+            source, sorted(unknown), 'only the keys "name", "vertices", "cg", "radius_of_gyration"'
+        )
+    rho = doc.get("radius_of_gyration")
+    if rho is not None and (isinstance(rho, bool) or not isinstance(rho, (int, float))):
+        raise InputError("part.radius_of_gyration", rho, "a number > 0")
+    return Part.create(doc["vertices"], doc.get("cg"), rho, str(doc.get("name", "part")))
+
+
+def load_part(spec: str) -> Part:
+    """A built-in part by name, or a part read from a JSON file path."""
+    if spec in BUILTIN_PARTS:
+        return builtin_part(spec)
+    if not os.path.isfile(spec):
+        raise InputError(
+            "part", spec, "a built-in part name (" + ", ".join(BUILTIN_PARTS) + ") or a JSON file path"
+        )
+    try:
+        with open(spec, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except json.JSONDecodeError as err:
+        raise InputError("part file " + spec, f"invalid JSON ({err.msg} at line {err.lineno})",
+                         "a JSON object") from err
+    except OSError as err:
+        raise InputError("part file", spec, f"a readable file ({err.strerror})") from err
+    return part_from_dict(doc)
+
+
+# ---------------------------------------------------------------------- geometry helpers
+def _as_vertices(vertices: Any) -> np.ndarray:
+    try:
+        v = np.array(vertices, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError("part.vertices", vertices, "a list of [x, y] number pairs") from err
+    if v.ndim != 2 or v.shape[1] != 2:
+        raise InputError("part.vertices", vertices, "a list of [x, y] number pairs")
+    if v.shape[0] < 3:
+        raise InputError("part.vertices", f"{v.shape[0]} vertices", "at least 3 vertices")
+    if not np.all(np.isfinite(v)):
+        raise InputError("part.vertices", vertices, "finite coordinates")
+    return v
+
+
+def _check_duplicates(v: np.ndarray, scale: float) -> None:
+    n = len(v)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if np.linalg.norm(v[i] - v[j]) <= GEOMETRY_TOL * scale:
+                raise InputError(
+                    "part.vertices", f"vertex {j} {v[j].tolist()} repeats vertex {i}", "distinct vertices"
+                )
+
+
+def _area_moments(v: np.ndarray) -> tuple[float, np.ndarray, float]:
+    """Signed area, area centroid and polar second moment about the origin (shoelace formulas)."""
+    x, y = v[:, 0], v[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = 0.5 * float(np.sum(cross))
+    if area == 0.0:
+        return 0.0, np.zeros(2), 0.0
+    cx = float(np.sum((x + xn) * cross)) / (6.0 * area)
+    cy = float(np.sum((y + yn) * cross)) / (6.0 * area)
+    ixx = float(np.sum((y * y + y * yn + yn * yn) * cross)) / 12.0
+    iyy = float(np.sum((x * x + x * xn + xn * xn) * cross)) / 12.0
+    return area, np.array([cx, cy]), ixx + iyy
+
+
+def _hull_in_input_order(v: np.ndarray, scale: float) -> list[int]:
+    """Indices of the strictly convex hull vertices, in input order (Andrew's monotone chain)."""
+    order = sorted(range(len(v)), key=lambda k: (v[k, 0], v[k, 1]))
+    tol = GEOMETRY_TOL * scale * scale
+
+    def turn(o: int, a: int, b: int) -> float:
+        return float((v[a, 0] - v[o, 0]) * (v[b, 1] - v[o, 1]) - (v[a, 1] - v[o, 1]) * (v[b, 0] - v[o, 0]))
+
+    lower: list[int] = []
+    for k in order:
+        while len(lower) >= 2 and turn(lower[-2], lower[-1], k) <= tol:
+            lower.pop()
+        lower.append(k)
+    upper: list[int] = []
+    for k in reversed(order):
+        while len(upper) >= 2 and turn(upper[-2], upper[-1], k) <= tol:
+            upper.pop()
+        upper.append(k)
+    on_hull = set(lower[:-1] + upper[:-1])
+    return [k for k in range(len(v)) if k in on_hull]
+
+
+def _strictly_inside_convex(hv: np.ndarray, p: np.ndarray, scale: float) -> bool:
+    m = len(hv)
+    for i in range(m):
+        a, b = hv[i], hv[(i + 1) % m]
+        d = b - a
+        cross = d[0] * (p - a)[1] - d[1] * (p - a)[0]
+        if cross <= GEOMETRY_TOL * scale * np.linalg.norm(d):
+            return False
+    return True
