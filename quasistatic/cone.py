@@ -214,7 +214,9 @@ def _fallback(M: np.ndarray, x: np.ndarray, first_status: str | None) -> Contain
     if M.shape[0] <= 3:
         cone = Cone(M)
         ok = bool(cone.contains(x))
-        return ContainmentResult(ok, "feasible" if ok else "infeasible", "facets", None, None, first_status)
+        return ContainmentResult(
+            ok, "feasible" if ok else "infeasible", "facets", None, None, first_status
+        )
     return _containment_highs(M, x, first_status)
 
 
@@ -323,14 +325,24 @@ class PersistentLP:
         b_eq = np.zeros(0) if b_eq is None else np.asarray(b_eq, dtype=float).reshape(-1)
         b_ub = np.zeros(0) if b_ub is None else np.asarray(b_ub, dtype=float).reshape(-1)
         if A_eq.shape != (self.m_eq, self.n) or b_eq.shape != (self.m_eq,):
-            raise InputError("A_eq/b_eq", (A_eq.shape, b_eq.shape), f"shapes ({self.m_eq}, {self.n}) and ({self.m_eq},)")
+            raise InputError(
+                "A_eq/b_eq",
+                (A_eq.shape, b_eq.shape),
+                f"shapes ({self.m_eq}, {self.n}) and ({self.m_eq},)",
+            )
         if A_ub.shape != (self.m_ub, self.n) or b_ub.shape != (self.m_ub,):
-            raise InputError("A_ub/b_ub", (A_ub.shape, b_ub.shape), f"shapes ({self.m_ub}, {self.n}) and ({self.m_ub},)")
+            raise InputError(
+                "A_ub/b_ub",
+                (A_ub.shape, b_ub.shape),
+                f"shapes ({self.m_ub}, {self.n}) and ({self.m_ub},)",
+            )
         data = self._a_data(A_eq, A_ub)
         b = np.concatenate([b_eq, b_ub, np.zeros(self.n if self.nonneg else 0)])
         if self._solver is None:
             A = sp.csc_matrix((data, self._indices, self._indptr), shape=(self._nrows, self.n))
-            self._solver = self._clarabel.DefaultSolver(self._P, q, A, b, self._cones, self._settings)
+            self._solver = self._clarabel.DefaultSolver(
+                self._P, q, A, b, self._cones, self._settings
+            )
         else:
             self._solver.update(q=q, A=data, b=b)
         sol = self._solver.solve()
@@ -374,7 +386,9 @@ def solve_lp(
     nonneg: bool = True,
     method: str = "clarabel",
 ) -> LPResult:
-    r"""Solve :math:`\min q^\top x` s.t. :math:`A_{eq}x=b_{eq}`, :math:`A_{ub}x\le b_{ub}`, :math:`x\ge0`.
+    r"""Solve :math:`\min q^\top x`
+
+    s.t. :math:`A_{eq}x=b_{eq}`, :math:`A_{ub}x\le b_{ub}`, :math:`x\ge0`.
 
     ``method="cvxpy"`` builds a cvxpy Problem (solver Clarabel); ``"clarabel"`` calls Clarabel's
     own API. Non-definitive interior-point statuses fall back to HiGHS.
@@ -387,11 +401,33 @@ def solve_lp(
     """
     q = np.asarray(q, dtype=float).reshape(-1)
     n = q.shape[0]
-    A_eq_a = np.zeros((0, n)) if A_eq is None else _matrix(A_eq, "A_eq").reshape(-1, n) if np.size(A_eq) else np.zeros((0, n))
-    A_ub_a = np.zeros((0, n)) if A_ub is None else _matrix(A_ub, "A_ub").reshape(-1, n) if np.size(A_ub) else np.zeros((0, n))
-    if A_eq is not None and np.size(A_eq) and np.asarray(A_eq, dtype=float).ndim == 2 and np.asarray(A_eq).shape[1] != n:
+    A_eq_a = (
+        np.zeros((0, n))
+        if A_eq is None
+        else _matrix(A_eq, "A_eq").reshape(-1, n)
+        if np.size(A_eq)
+        else np.zeros((0, n))
+    )
+    A_ub_a = (
+        np.zeros((0, n))
+        if A_ub is None
+        else _matrix(A_ub, "A_ub").reshape(-1, n)
+        if np.size(A_ub)
+        else np.zeros((0, n))
+    )
+    if (
+        A_eq is not None
+        and np.size(A_eq)
+        and np.asarray(A_eq, dtype=float).ndim == 2
+        and np.asarray(A_eq).shape[1] != n
+    ):
         raise InputError("A_eq", np.asarray(A_eq).shape, f"{n} columns (the length of q)")
-    if A_ub is not None and np.size(A_ub) and np.asarray(A_ub, dtype=float).ndim == 2 and np.asarray(A_ub).shape[1] != n:
+    if (
+        A_ub is not None
+        and np.size(A_ub)
+        and np.asarray(A_ub, dtype=float).ndim == 2
+        and np.asarray(A_ub).shape[1] != n
+    ):
         raise InputError("A_ub", np.asarray(A_ub).shape, f"{n} columns (the length of q)")
     b_eq_a = _vector(b_eq if b_eq is not None else [], A_eq_a.shape[0], "b_eq")
     b_ub_a = _vector(b_ub if b_ub is not None else [], A_ub_a.shape[0], "b_ub")
@@ -430,7 +466,8 @@ class ConeLP:
     r"""The LP of Sec. 2.4 on a persistent Clarabel solver, for many ``(M, x)`` of one shape.
 
     >>> lp = ConeLP(2, 2)
-    >>> lp.contains([[1, 0], [0, 1]], [1, 1]).contained, lp.contains([[1, 0], [0, 1]], [-1, 1]).contained
+    >>> quadrant = [[1, 0], [0, 1]]
+    >>> lp.contains(quadrant, [1, 1]).contained, lp.contains(quadrant, [-1, 1]).contained
     (True, False)
     """
 
@@ -452,7 +489,9 @@ class ConeLP:
             coef = np.maximum(r.x, 0.0)
             residual = _certificate(M, x, coef)
             if residual is not None and _residual_ok(residual, x, M):
-                return ContainmentResult(True, "feasible", "clarabel", coef, residual, r.solver_status)
+                return ContainmentResult(
+                    True, "feasible", "clarabel", coef, residual, r.solver_status
+                )
             return _fallback(M, x, r.solver_status)
         return ContainmentResult(False, "infeasible", "clarabel", None, None, r.solver_status)
 
@@ -575,7 +614,7 @@ class Cone:
 
 
 def contains(M: Any, x: Any, method: str = "facets") -> ContainmentResult:
-    """Decide ``x in cone(M)`` by ``method`` = ``"facets"`` (d <= 3), ``"clarabel"`` or ``"cvxpy"``."""
+    """Decide ``x in cone(M)`` by ``method``: ``"facets"`` (d <= 3), ``"clarabel"``, ``"cvxpy"``."""
     if method == "cvxpy":
         return contains_lp(M, x)
     Mm = _matrix(M)

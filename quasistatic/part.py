@@ -174,7 +174,9 @@ class Part:
                 raise InputError("part.radius_of_gyration", radius_of_gyration, "a number > 0")
         hv = v[list(hull)]
         if not _strictly_inside_convex(hv, g, scale):
-            raise InputError("part.cg", g.tolist(), "a point strictly inside the part's convex hull")
+            raise InputError(
+                "part.cg", g.tolist(), "a point strictly inside the part's convex hull"
+            )
         edges = []
         m = len(hull)
         for i in range(m):
@@ -258,7 +260,10 @@ class Part:
 # ---------------------------------------------------------------------- built-in parts
 def _regular(n: int, start_deg: float) -> list[list[float]]:
     return [
-        [math.cos(math.radians(start_deg + 360.0 * k / n)), math.sin(math.radians(start_deg + 360.0 * k / n))]
+        [
+            math.cos(math.radians(start_deg + 360.0 * k / n)),
+            math.sin(math.radians(start_deg + 360.0 * k / n)),
+        ]
         for k in range(n)
     ]
 
@@ -282,7 +287,7 @@ def builtin_part(name: str) -> Part:
 
 
 def part_from_dict(doc: Any, source: str = "part") -> Part:
-    """Build a part from the JSON document ``{"name", "vertices", "cg"?, "radius_of_gyration"?}``."""
+    """Build a part from ``{"name", "vertices", "cg"?, "radius_of_gyration"?}`` (a JSON doc)."""
     if not isinstance(doc, dict):
         raise InputError(source, type(doc).__name__, 'a JSON object {"name": ..., "vertices": ...}')
     if "vertices" not in doc:
@@ -304,14 +309,17 @@ def load_part(spec: str) -> Part:
         return builtin_part(spec)
     if not os.path.isfile(spec):
         raise InputError(
-            "part", spec, "a built-in part name (" + ", ".join(BUILTIN_PARTS) + ") or a JSON file path"
+            "part",
+            spec,
+            "a built-in part name (" + ", ".join(BUILTIN_PARTS) + ") or a JSON file path",
         )
     try:
         with open(spec, encoding="utf-8") as fh:
             doc = json.load(fh)
     except json.JSONDecodeError as err:
-        raise InputError("part file " + spec, f"invalid JSON ({err.msg} at line {err.lineno})",
-                         "a JSON object") from err
+        raise InputError(
+            "part file " + spec, f"invalid JSON ({err.msg} at line {err.lineno})", "a JSON object"
+        ) from err
     except OSError as err:
         raise InputError("part file", spec, f"a readable file ({err.strerror})") from err
     return part_from_dict(doc)
@@ -338,7 +346,9 @@ def _check_duplicates(v: np.ndarray, scale: float) -> None:
         for j in range(i + 1, n):
             if np.linalg.norm(v[i] - v[j]) <= GEOMETRY_TOL * scale:
                 raise InputError(
-                    "part.vertices", f"vertex {j} {v[j].tolist()} repeats vertex {i}", "distinct vertices"
+                    "part.vertices",
+                    f"vertex {j} {v[j].tolist()} repeats vertex {i}",
+                    "distinct vertices",
                 )
 
 
@@ -363,7 +373,9 @@ def _hull_in_input_order(v: np.ndarray, scale: float) -> list[int]:
     tol = GEOMETRY_TOL * scale * scale
 
     def turn(o: int, a: int, b: int) -> float:
-        return float((v[a, 0] - v[o, 0]) * (v[b, 1] - v[o, 1]) - (v[a, 1] - v[o, 1]) * (v[b, 0] - v[o, 0]))
+        return float(
+            (v[a, 0] - v[o, 0]) * (v[b, 1] - v[o, 1]) - (v[a, 1] - v[o, 1]) * (v[b, 0] - v[o, 0])
+        )
 
     lower: list[int] = []
     for k in order:

@@ -54,7 +54,7 @@ def test_batch_matches_single():
     Ms = rng.normal(size=(400, 3, 5))
     X = rng.normal(size=(400, 3))
     batch = contains_batch(Ms, X)
-    single = np.array([Cone(M).contains(x) for M, x in zip(Ms, X)])
+    single = np.array([Cone(M).contains(x) for M, x in zip(Ms, X, strict=True)])
     np.testing.assert_array_equal(batch, single)
     assert 0 < batch.sum() < len(batch)  # both verdicts occur
 

@@ -89,8 +89,13 @@ def _load_commands(package: str, modules: Sequence[str]) -> list[Any]:
     return found
 
 
-def run_cli(prog: str, description: str, package: str, modules: Sequence[str],
-            argv: Sequence[str] | None = None) -> int:
+def run_cli(
+    prog: str,
+    description: str,
+    package: str,
+    modules: Sequence[str],
+    argv: Sequence[str] | None = None,
+) -> int:
     """Build the parser from the command modules and run one command; return the exit status."""
     parser = OneLineParser(prog=prog, description=description)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
