@@ -57,6 +57,7 @@ with the same HiGHS fallback, returning an :class:`LPResult` whose status is ``"
 from __future__ import annotations
 
 import itertools
+import math
 import warnings
 from dataclasses import dataclass
 from typing import Any
@@ -80,6 +81,9 @@ __all__ = [
     "contains_batch",
     "solve_lp",
     "PersistentLP",
+    "BATCH_LP_TOL",
+    "BatchLPResult",
+    "solve_lp_batch",
 ]
 
 #: Angular tolerance (radians) at a cone's boundary. Interior-point solvers stop at relative
@@ -676,3 +680,147 @@ def contains_batch(Ms: Any, X: Any) -> np.ndarray:
     for k in np.flatnonzero(degenerate):
         out[k] = bool(Cone(G[k]).contains(V[k]))
     return out
+
+
+# ============================================================================ batched small LPs
+# Added for issue 5 (fscells force-flow diagrams): many tiny standard-form LPs at once.
+
+#: Relative tolerance of the batched basis-enumeration route: a basic solution is primal feasible
+#: when x_B >= -BATCH_LP_TOL * max(1, |x_B|_inf) and dual feasible when the reduced costs are
+#: >= -BATCH_LP_TOL * max(1, |q|_inf). 1e-9 is ~1e7 ulp, far above the round-off of an m x m
+#: solve with m <= 4 and well-conditioned bases, and far below any physical force scale.
+BATCH_LP_TOL = 1e-9
+
+#: A basis is singular when |det A_B| <= BATCH_SINGULAR_TOL * prod(column norms) (Hadamard's
+#: bound makes the ratio a scale-free measure of how far the columns are from dependent).
+BATCH_SINGULAR_TOL = 1e-12
+
+#: Largest number of bases enumerated per problem before the batch falls back to PersistentLP.
+BATCH_MAX_BASES = 20000
+
+
+@dataclass(frozen=True)
+class BatchLPResult:
+    """Result of :func:`solve_lp_batch` for ``K`` problems with ``p`` objectives each.
+
+    Attributes
+    ----------
+    status:
+        ``(K, p)`` array of ``"optimal"``, ``"infeasible"`` or ``"unbounded"``.
+    objective:
+        ``(K, p)`` optimal values; ``-inf`` when unbounded, ``nan`` when infeasible.
+    method:
+        ``(K,)`` which route decided each problem: ``"bases"`` or the fallback's method.
+    """
+
+    status: np.ndarray
+    objective: np.ndarray
+    method: np.ndarray
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "status": self.status.tolist(),
+            "objective": self.objective.tolist(),
+            "method": self.method.tolist(),
+        }
+
+
+def solve_lp_batch(q: Any, A_eq: Any, b_eq: Any) -> BatchLPResult:
+    r"""Solve ``K`` small LPs :math:`\min q_{kj}^\top x` s.t. :math:`A_k x = b_k`, :math:`x \ge 0`.
+
+    An exact vectorized route (no interior point): every choice of ``m`` columns is a candidate
+    basis :math:`B`; :math:`x_B = A_B^{-1} b` is primal feasible if :math:`x_B \ge 0`,
+    :math:`y = A_B^{-\top} q_B` is dual feasible if :math:`q - A^\top y \ge 0`. When
+    :math:`\operatorname{rank} A = m`, the LP is optimal iff some basis is both (its value
+    :math:`q_B^\top x_B`), unbounded iff some basis is primal feasible but none is both, and
+    infeasible iff no basis is primal feasible. Cost :math:`\binom{n}{m}` bases per problem,
+    so it is meant for ``m <= 3`` and ``n`` up to a few dozen; rank-deficient problems (and
+    problems with more than :data:`BATCH_MAX_BASES` bases) go through :class:`PersistentLP`.
+
+    Parameters
+    ----------
+    q:
+        ``(K, n)`` or ``(K, p, n)`` objectives (``p`` objectives sharing one feasible set).
+    A_eq:
+        ``(K, m, n)`` constraint matrices.
+    b_eq:
+        ``(K, m)`` right-hand sides.
+
+    >>> r = solve_lp_batch([[[1.0, 1.0], [-1.0, 0.0]]], [[[1.0, 2.0]]], [[2.0]])
+    >>> r.status.tolist(), r.objective[0].round(6).tolist()
+    ([['optimal', 'optimal']], [1.0, -2.0])
+    """
+    A = np.asarray(A_eq, dtype=float)
+    if A.ndim != 3 or A.shape[2] < 1:
+        raise InputError("A_eq", A.shape, "shape (K, m, n) with n >= 1")
+    K, m, n = A.shape
+    Q = np.asarray(q, dtype=float)
+    if Q.ndim == 2:
+        Q = Q[:, None, :]
+    if Q.ndim != 3 or Q.shape[0] != K or Q.shape[2] != n:
+        raise InputError("q", Q.shape, f"shape ({K}, n) or ({K}, p, n) with n = {n}")
+    b = np.asarray(b_eq, dtype=float).reshape(K, m) if m else np.zeros((K, 0))
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(Q)) and np.all(np.isfinite(b))):
+        raise InputError("q/A_eq/b_eq", "non-finite entries", "finite numbers")
+    p = Q.shape[1]
+    status = np.full((K, p), "optimal", dtype=object)
+    objective = np.zeros((K, p))
+    method = np.full(K, "bases", dtype=object)
+    if m == 0:  # min q.x over x >= 0: 0 if q >= 0, else unbounded
+        neg = Q.min(axis=2) < -BATCH_LP_TOL * np.maximum(1.0, np.abs(Q).max(axis=2))
+        status[neg] = "unbounded"
+        objective[neg] = -np.inf
+        return BatchLPResult(status.astype(str), objective, method.astype(str))
+    n_bases = math.comb(n, m)
+    fallback = np.zeros(K, dtype=bool)
+    if n_bases > BATCH_MAX_BASES or n < m:
+        fallback[:] = True
+    else:
+        combos = np.array(list(itertools.combinations(range(n), m)), dtype=np.int64)  # C x m
+        C = len(combos)
+        chunk = max(1, int(4e6 // max(1, p * C * n)))
+        eye = np.eye(m)
+        for s in range(0, K, chunk):
+            e = min(K, s + chunk)
+            Ak, bk, Qk = A[s:e], b[s:e], Q[s:e]
+            AB = np.transpose(Ak[:, :, combos], (0, 2, 1, 3))  # k x C x m(rows) x m(cols)
+            det = np.linalg.det(AB)
+            colnorm = np.prod(np.linalg.norm(AB, axis=2), axis=2)
+            singular = np.abs(det) <= BATCH_SINGULAR_TOL * np.maximum(colnorm, 1e-300)
+            AB = np.where(singular[..., None, None], eye, AB)
+            xB = np.linalg.solve(AB, np.broadcast_to(bk[:, None, :, None], AB.shape[:3] + (1,)))
+            xB = xB[..., 0]  # k x C x m
+            xscale = np.maximum(1.0, np.abs(xB).max(axis=2))
+            primal = ~singular & np.all(xB >= -BATCH_LP_TOL * xscale[..., None], axis=2)
+            QB = Qk[:, :, combos]  # k x p x C x m
+            ABT = np.swapaxes(AB, 2, 3)[:, None]  # k x 1 x C x m x m
+            y = np.linalg.solve(np.broadcast_to(ABT, QB.shape + (m,)), QB[..., None])[..., 0]
+            red = Qk[:, :, None, :] - np.einsum("kpcm,kmn->kpcn", y, Ak)  # k x p x C x n
+            qscale = np.maximum(1.0, np.abs(Qk).max(axis=2))  # k x p
+            dual = np.all(red >= -BATCH_LP_TOL * qscale[..., None, None], axis=3)
+            both = dual & primal[:, None, :]
+            vals = np.einsum("kpcm,kcm->kpc", QB, xB)
+            vals = np.where(both, vals, np.inf)
+            best = vals.min(axis=2)
+            any_primal = primal.any(axis=1)
+            rank_ok = (~singular).any(axis=1)
+            fallback_status = np.where(any_primal[:, None], "unbounded", "infeasible")
+            st = np.where(np.isfinite(best), "optimal", fallback_status)
+            ob = np.where(
+                np.isfinite(best), best, np.where(any_primal[:, None], -np.inf, np.nan)
+            )
+            status[s:e] = st
+            objective[s:e] = ob
+            # rank(A) < m: no basis exists, so the enumeration cannot decide; use an LP solver
+            fallback[s:e] |= ~rank_ok
+    for k in np.flatnonzero(fallback):
+        lp = PersistentLP(n, m, 0, True)
+        for j in range(p):
+            r = lp.solve(Q[k, j], A[k], b[k])
+            status[k, j] = r.status
+            if r.status == "optimal":
+                objective[k, j] = r.objective
+            else:
+                objective[k, j] = -np.inf if r.status == "unbounded" else np.nan
+        method[k] = "clarabel"
+    return BatchLPResult(status.astype(str), objective, method.astype(str))
