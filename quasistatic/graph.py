@@ -1,0 +1,543 @@
+r"""The transition graph of a part in the two-palm cone manipulator (Sec. 3.3, Ch. 7 of the thesis).
+
+Construction (Sec. 3.3, steps 1-3)
+----------------------------------
+1. Nodes are the equivalence regions of the *stable* edges: one node ``(i, palm)`` per stable edge
+   ``i`` and palm (``"left"`` or ``"right"``); the part rests on edge ``i`` on that palm.
+2. The boundary of a region is cut, by Lemma 9, into intervals of cone openings
+   :math:`\phi`: a pure tilt at any opening of one interval ends in the same region. From the left
+   palm the tilt is clockwise (the left palm rises until the right palm is horizontal), from the
+   right palm counterclockwise. The intervals come from the mechanics module
+   (:func:`quasistatic.tilt.tilt_intervals`, which honours the device limits: no sliding
+   transfer, a minimum opening).
+3. An arc ``(i, P) -> (j, Q)`` carries its tilt direction and the union of the opening intervals
+   that lead there; adjacent intervals with the same target are merged.
+
+::
+
+    cone frame (bisector +y), tilt beta ccw:      a tilt from the left palm at opening phi
+
+        left palm \   phi   / right palm          (phi, +(pi - phi)/2)  left palm horizontal
+                   \   |   /                               |  cw, beta decreasing
+                    \  |  /                                v
+                     \ | /                        (phi, -(pi - phi)/2)  right palm horizontal
+                      \|/  hinge
+
+Each node carries :math:`\mu_{crit}` (Ch. 4, from :func:`quasistatic.mu_crit.mu_crit`) and, given
+a friction coefficient :math:`\mu`, the flag "frictionally unstable" of Def. 4.1.
+
+Orientability (Ch. 7)
+---------------------
+A part is *orientable* when its stable states form one strongly connected component (Sec. 7.3).
+The sufficient conditions of Theorems 12, 14, 15 and Corollary 13 are predicates here
+(:func:`theorem12_premise`, :func:`corollary13_premise`, :func:`theorem14_premise`,
+:func:`theorem15_premise`); where a premise holds the graph must be strongly connected, which the
+test suite checks on seeded random polygons. The theorems assume palms of infinite length, i.e.
+``min_opening = 0``.
+
+Relative angles: :math:`\alpha_{ij} = \alpha_j - \alpha_i \in [0, 2\pi)`, the counterclockwise
+angle from edge i's direction to edge j's (Fig. 7.8).
+
+>>> from quasistatic.part import builtin_part
+>>> tri = builtin_part("triangle")
+>>> theorem12_condition2(tri), theorem12_premise(tri, sliding_transfer=True)
+(False, True)
+>>> round(relative_angle(tri, 0, 1), 6) == round(2 * math.pi / 3, 6)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+from .part import GEOMETRY_TOL, Part
+
+__all__ = [
+    "PALMS",
+    "OPENING_MERGE_TOL",
+    "THEOREM_ANGLE_TOL",
+    "Node",
+    "GraphNode",
+    "GraphArc",
+    "TransitionGraph",
+    "SubPolygon",
+    "transition_graph",
+    "check_opening",
+    "check_mu",
+    "relative_angle",
+    "theorem12_condition2",
+    "theorem12_premise",
+    "subpolygon",
+    "corollary13_premise",
+    "theorem14_premise",
+    "theorem15_premise",
+    "arc_start_vertices",
+]
+
+PALMS = ("left", "right")
+
+#: Two opening intervals of one partition (from ``tilt_intervals``) are "adjacent" when the end of
+#: one and the start of the next differ by at most this much: both are the same critical opening
+#: phi*_k computed twice from O(1) coordinates, so they agree to round-off (~1e-15), and any real
+#: gap between outcomes is a whole interval, far wider than 1e-9 rad.
+OPENING_MERGE_TOL = 1e-9
+
+#: Slack on relative angles compared with pi in Thm. 12 (condition 2): atan2 of edge directions
+#: built from O(1) coordinates is exact to ~1e-15; a rectangle's opposite edges (alpha = pi
+#: exactly) must count as "<= pi", and Lemma 11 stays true slightly beyond pi (the start vertex of
+#: the far edge is then still strictly in the open right half plane), so 1e-9 is safe.
+THEOREM_ANGLE_TOL = 1e-9
+
+
+# ---------------------------------------------------------------------------------- records
+@dataclass(frozen=True, order=True)
+class Node:
+    """A state of the graph: the part resting on ``edge`` on ``palm`` ("left" or "right")."""
+
+    edge: int
+    palm: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"edge": self.edge, "palm": self.palm}
+
+    def __str__(self) -> str:
+        return f"{self.edge}:{self.palm}"
+
+
+@dataclass(frozen=True)
+class GraphNode:
+    """A node with its friction annotation (Ch. 4, Def. 4.1).
+
+    ``mu_crit`` is the critical friction coefficient of the resting edge on that palm for the
+    direction of the next tilt (None where the mu_crit module gives none);
+    ``frictionally_unstable`` is ``mu > mu_crit`` style verdict of the mu_crit module for the
+    graph's ``mu``, None when no ``mu`` was given.
+    """
+
+    node: Node
+    mu_crit: float | None
+    frictionally_unstable: bool | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "edge": self.node.edge,
+            "palm": self.node.palm,
+            "mu_crit": self.mu_crit,
+            "frictionally_unstable": self.frictionally_unstable,
+        }
+
+
+@dataclass(frozen=True)
+class GraphArc:
+    """A directed arc: a pure tilt at any opening in ``openings`` takes ``source`` to ``target``.
+
+    ``openings`` is a sorted tuple of disjoint closed-open intervals ``(lo, hi)`` (radians);
+    ``tilt`` is "cw" from the left palm and "ccw" from the right palm; ``sliding_transfer`` says
+    whether the arc is a sliding transfer (same edge, other palm, Lemma 9 item 3).
+    """
+
+    source: Node
+    target: Node
+    tilt: str
+    openings: tuple[tuple[float, float], ...]
+    sliding_transfer: bool = False
+
+    @property
+    def width(self) -> float:
+        """Total length of the opening intervals."""
+        return float(sum(hi - lo for lo, hi in self.openings))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "from": self.source.to_dict(),
+            "to": self.target.to_dict(),
+            "tilt": self.tilt,
+            "openings": [[lo, hi] for lo, hi in self.openings],
+        }
+
+
+@dataclass(frozen=True)
+class TransitionGraph:
+    """The transition graph G of a part (Sec. 3.3): nodes, labelled arcs, components.
+
+    ``components`` are the strongly connected components (each sorted, largest first, ties by
+    their first node); ``orientable`` is True iff all stable states form one component.
+    ``digraph`` is the same graph as a :class:`networkx.DiGraph` whose arcs carry the
+    :class:`GraphArc` under the key ``"arc"``.
+    """
+
+    part_name: str
+    sliding_transfer: bool
+    min_opening: float
+    mu: float | None
+    nodes: tuple[GraphNode, ...]
+    arcs: tuple[GraphArc, ...]
+    components: tuple[tuple[Node, ...], ...]
+    orientable: bool
+    digraph: Any = field(repr=False, compare=False)
+
+    @property
+    def states(self) -> tuple[Node, ...]:
+        return tuple(n.node for n in self.nodes)
+
+    def has_node(self, node: Node) -> bool:
+        return node in self.digraph
+
+    def arc(self, source: Node, target: Node) -> GraphArc | None:
+        """The arc ``source -> target``, or None."""
+        data = self.digraph.get_edge_data(source, target)
+        return None if data is None else data["arc"]
+
+    def arcs_from(self, source: Node) -> tuple[GraphArc, ...]:
+        return tuple(a for a in self.arcs if a.source == source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "nodes": [n.to_dict() for n in self.nodes],
+            "arcs": [a.to_dict() for a in self.arcs],
+            "components": [[n.to_dict() for n in comp] for comp in self.components],
+            "orientable": self.orientable,
+        }
+
+
+# ---------------------------------------------------------------------------------- checks
+def check_opening(value: Any, field_name: str = "min_opening", *, allow_zero: bool = True) -> float:
+    """A cone opening in (0, pi] (or [0, pi] with ``allow_zero``, for a *minimum* opening)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(field_name, value, "an angle in radians in (0, pi]")
+    phi = float(value)
+    lo_ok = phi >= 0.0 if allow_zero else phi > 0.0
+    if not (math.isfinite(phi) and lo_ok and phi <= math.pi):
+        raise InputError(field_name, value, ("[0, pi]" if allow_zero else "(0, pi]")
+                         + " (a cone opening in radians)")
+    return phi
+
+
+def check_mu(value: Any) -> float | None:
+    """A friction coefficient: None or a finite number >= 0."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError("mu", value, "a friction coefficient >= 0")
+    mu = float(value)
+    if not (math.isfinite(mu) and mu >= 0.0):
+        raise InputError("mu", value, "a finite friction coefficient >= 0")
+    return mu
+
+
+# ---------------------------------------------------------------------------------- mechanics
+def _tilt_intervals(part: Part, edge: int, palm: str, sliding_transfer: bool,
+                    min_opening: float) -> Sequence[Any]:
+    """Lemma 9's opening partition from the mechanics module (imported on first use)."""
+    from .tilt import tilt_intervals
+
+    return tilt_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
+                          min_opening=min_opening)
+
+
+def _mu_annotation(part: Part, edge: int, palm: str, mu: float | None
+                   ) -> tuple[float | None, bool | None]:
+    from .mu_crit import frictionally_unstable, mu_crit
+
+    crit = mu_crit(part, edge, palm)
+    crit_f = None if crit is None else float(crit)
+    flag = None if mu is None else frictionally_unstable(part, edge, palm, mu)
+    return crit_f, (None if flag is None else bool(flag))
+
+
+def merge_intervals(intervals: Iterable[tuple[float, float]],
+                    tol: float = OPENING_MERGE_TOL) -> tuple[tuple[float, float], ...]:
+    """Sorted union of intervals, merging those that touch within ``tol``.
+
+    >>> merge_intervals([(1.0, 2.0), (0.5, 1.0), (2.5, 3.0)])
+    ((0.5, 2.0), (2.5, 3.0))
+    """
+    out: list[list[float]] = []
+    for lo, hi in sorted((float(a), float(b)) for a, b in intervals):
+        if hi <= lo:
+            continue
+        if out and lo <= out[-1][1] + tol:
+            out[-1][1] = max(out[-1][1], hi)
+        else:
+            out.append([lo, hi])
+    return tuple((a, b) for a, b in out)
+
+
+# ---------------------------------------------------------------------------------- graph
+def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0,
+                     mu: float | None = None) -> TransitionGraph:
+    r"""Build the transition graph G of ``part`` (Sec. 3.3, steps 1-3).
+
+    .. math::
+
+        V = \{(i, P) : e_i \text{ stable},\ P \in \{\text{left}, \text{right}\}\}, \qquad
+        (i, P) \xrightarrow{\ \text{tilt},\ \bigcup_k [\phi_k^{lo}, \phi_k^{hi})\ } (j, Q)
+
+    Parameters
+    ----------
+    part:
+        The part (CG and edges as in :mod:`quasistatic.part`).
+    sliding_transfer:
+        Whether the device allows a sliding transfer over the hinge (Lemma 9, item 3).
+    min_opening:
+        The smallest cone opening :math:`\phi_{min} \in [0, \pi]` the device reaches (radians).
+    mu:
+        If given (>= 0), each node is flagged frictionally unstable or not (Def. 4.1).
+
+    Returns a frozen :class:`TransitionGraph`. Arc targets that are not stable states (a tilt
+    outcome on an unstable edge, which the mechanics module should never report) are dropped.
+
+    >>> from quasistatic.part import builtin_part
+    >>> g = transition_graph(builtin_part("triangle"), sliding_transfer=False)  # doctest: +SKIP
+    >>> len(g.components), g.orientable                                        # doctest: +SKIP
+    (3, False)
+    """
+    import networkx as nx
+
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    mu_f = check_mu(mu)
+    sliding = bool(sliding_transfer)
+
+    states = [Node(i, p) for i in part.stable_edges for p in PALMS]
+    state_set = set(states)
+    dg = nx.DiGraph()
+    nodes = []
+    for s in states:
+        crit, flag = _mu_annotation(part, s.edge, s.palm, mu_f)
+        nodes.append(GraphNode(s, crit, flag))
+        dg.add_node(s)
+
+    arcs: list[GraphArc] = []
+    for s in states:
+        by_target: dict[Node, list[tuple[float, float]]] = {}
+        slide_of: dict[Node, bool] = {}
+        for iv in _tilt_intervals(part, s.edge, s.palm, sliding, phi_min):
+            if iv.to_edge is None:
+                continue
+            target = Node(int(iv.to_edge), str(iv.to_palm))
+            if target not in state_set or target == s:
+                continue
+            if bool(iv.sliding_transfer) and not sliding:
+                continue  # defensive: the partition should not contain it
+            by_target.setdefault(target, []).append((float(iv.lo), float(iv.hi)))
+            slide_of[target] = slide_of.get(target, False) or bool(iv.sliding_transfer)
+        for target in sorted(by_target):
+            openings = merge_intervals(by_target[target])
+            if not openings:
+                continue
+            arc = GraphArc(s, target, "cw" if s.palm == "left" else "ccw", openings,
+                           slide_of[target])
+            arcs.append(arc)
+            dg.add_edge(s, target, arc=arc)
+
+    comps = [tuple(sorted(c)) for c in nx.strongly_connected_components(dg)]
+    comps.sort(key=lambda c: (-len(c), c[0]))
+    orientable = len(states) > 0 and len(comps) == 1
+    return TransitionGraph(part.name, sliding, phi_min, mu_f, tuple(nodes), tuple(arcs),
+                           tuple(comps), orientable, dg)
+
+
+# ---------------------------------------------------------------------------------- theorems
+def _edge_angle(part: Part, i: int) -> float:
+    d = part.edges[i].direction
+    return math.atan2(float(d[1]), float(d[0]))
+
+
+def relative_angle(part: Part, i: int, j: int) -> float:
+    r"""The relative angle :math:`\alpha_{ij} = \alpha_j - \alpha_i \in [0, 2\pi)` (Fig. 7.8)."""
+    part.edge(i)
+    part.edge(j)
+    return (_edge_angle(part, j) - _edge_angle(part, i)) % (2.0 * math.pi)
+
+
+def _condition2(part: Part, edges: Sequence[int]) -> bool:
+    """Every edge in ``edges`` has at least two others at relative angle <= pi."""
+    if len(edges) < 3:
+        return False
+    for i in edges:
+        near = sum(1 for j in edges
+                   if j != i and relative_angle(part, i, j) <= math.pi + THEOREM_ANGLE_TOL)
+        if near < 2:
+            return False
+    return True
+
+
+def theorem12_condition2(part: Part) -> bool:
+    r"""Condition 2 of Thm. 12: every edge :math:`e_i` has two edges with :math:`\alpha_{ij} \le \pi`.
+
+    (Only the edges ``i+1`` and ``i+2`` can qualify, the relative angles grow going ccw.)
+    """
+    return _condition2(part, range(len(part.edges)))
+
+
+def theorem12_premise(part: Part, *, sliding_transfer: bool) -> bool:
+    """Thm. 12: all edges stable, and sliding transfers possible or condition 2."""
+    if not all(e.stable for e in part.edges):
+        return False
+    return bool(sliding_transfer) or theorem12_condition2(part)
+
+
+def theorem14_premise(part: Part, *, sliding_transfer: bool) -> bool:
+    """Thm. 14: with sliding transfers, any polygon is orientable."""
+    del part
+    return bool(sliding_transfer)
+
+
+@dataclass(frozen=True)
+class SubPolygon:
+    """The subpolygon P' of Sec. 7.3 (Fig. 7.12): the stable edges' lines, unstable ones dropped.
+
+    ``edges`` are the stable edges of P (in ccw order), one per edge of P'; ``vertices`` the
+    vertices of P' (vertex k starts the P' edge of ``edges[k]``), None when P' is unbounded.
+    """
+
+    edges: tuple[int, ...]
+    bounded: bool
+    vertices: np.ndarray | None = field(default=None, compare=False)
+
+
+def _line_intersection(p: np.ndarray, d: np.ndarray, q: np.ndarray, e: np.ndarray
+                       ) -> np.ndarray | None:
+    den = float(d[0] * e[1] - d[1] * e[0])
+    if abs(den) <= GEOMETRY_TOL:
+        return None
+    w = q - p
+    t = float(w[0] * e[1] - w[1] * e[0]) / den
+    return p + t * d
+
+
+def subpolygon(part: Part) -> SubPolygon:
+    """Construct P' (Sec. 7.3, before Cor. 13).
+
+    Every vertex of P between two stable edges is a vertex of P'. For each unstable edge
+    :math:`e_u`, the nearest stable edges clockwise and counterclockwise, :math:`e_{CW}` and
+    :math:`e_{CCW}`, are extended to meet at x; if x lies in the closed outer half plane
+    :math:`H_u` of :math:`e_u` it is a vertex of P', otherwise P' is unbounded there.
+    """
+    m = len(part.edges)
+    stable = [e.index for e in part.edges if e.stable]
+    if len(stable) < 3:
+        return SubPolygon(tuple(stable), False, None)
+    verts: list[np.ndarray] = []
+    for k, s in enumerate(stable):
+        prev = stable[k - 1]
+        if (prev + 1) % m == s:
+            verts.append(np.array(part.edges[s].start, dtype=float))
+            continue
+        ep, es = part.edges[prev], part.edges[s]
+        x = _line_intersection(ep.start, ep.direction, es.start, es.direction)
+        if x is None:
+            return SubPolygon(tuple(stable), False, None)
+        u = (prev + 1) % m
+        scale = part.size
+        while u != s:  # every unstable edge between them must have x on its outer side
+            eu = part.edges[u]
+            outward = -eu.inward_normal
+            if float(np.dot(x - eu.start, outward)) < -GEOMETRY_TOL * scale:
+                return SubPolygon(tuple(stable), False, None)
+            u = (u + 1) % m
+        verts.append(x)
+    return SubPolygon(tuple(stable), True, np.array(verts))
+
+
+def corollary13_premise(part: Part, *, sliding_transfer: bool) -> bool:
+    """Cor. 13: P' bounded and satisfying Thm. 12 (sliding transfers, or condition 2 on P').
+
+    P' has the stable edges' directions, so its relative angles are those of P's stable edges,
+    and its edges are all stable (each contains a stable edge of P, hence the CG's foot).
+    """
+    sub = subpolygon(part)
+    if not sub.bounded:
+        return False
+    return bool(sliding_transfer) or _condition2(part, sub.edges)
+
+
+def _rolls_to(part: Part) -> list[int]:
+    """For each edge, the stable edge the part rolls to from it (itself when stable).
+
+    Resting on an unstable edge with the CG's foot beyond its second vertex, the part tips over
+    that vertex onto the next edge counterclockwise (and over the first vertex onto the previous
+    edge), descending the potential energy until a stable edge.
+    """
+    m = len(part.edges)
+    out = []
+    for i in range(m):
+        j = i
+        for _ in range(m):
+            e = part.edges[j]
+            if e.stable:
+                break
+            j = (j + 1) % m if e.foot >= e.length / 2 else (j - 1) % m
+        out.append(j)
+    return out
+
+
+def arc_start_vertices(part: Part) -> dict[int, np.ndarray]:
+    """The circle diagram C_P of Sec. 7.3: for each stable edge, its arc's first (cw) vertex.
+
+    Edges are coloured by the stable edge they roll to; the arc of stable edge s starts at the
+    first vertex (going ccw) of the run of edges coloured s.
+    """
+    m = len(part.edges)
+    colour = _rolls_to(part)
+    starts: dict[int, np.ndarray] = {}
+    for i in range(m):
+        if colour[i] != colour[(i - 1) % m]:
+            starts[colour[i]] = np.array(part.edges[i].start, dtype=float)
+    if not starts:  # a single colour: one stable edge
+        s = colour[0]
+        starts[s] = np.array(part.edges[s].start, dtype=float)
+    return starts
+
+
+def theorem15_premise(part: Part, *, sliding_transfer: bool) -> bool:
+    r"""Thm. 15 (no sliding transfers): each stable arc reaches the next two going ccw.
+
+    With :math:`n_i` the inward normal of stable edge :math:`e_{\sigma_i}` and :math:`t_i` its
+    direction, arc :math:`\sigma_j` reaches into the open right half plane of :math:`n_i` iff its
+    first vertex :math:`v` has :math:`(v - cg)\cdot t_i > 0` (the arcs after :math:`\sigma_i` start
+    beyond the bottom of the circle). The premise is that this holds for
+    :math:`\sigma_{i+1}, \sigma_{i+2}` for every i (clockwise tilts from the left palm), or -- "the
+    analogous result in the counterclockwise case" -- its mirror image for
+    :math:`\sigma_{i-1}, \sigma_{i-2}` (counterclockwise tilts from the right palm). At least three
+    stable edges are needed for three distinct arcs.
+    """
+    if sliding_transfer:
+        return False
+    stable = list(part.stable_edges)
+    M = len(stable)
+    if M < 3:
+        return False
+    starts = arc_start_vertices(part)
+    ends = {}  # the last (ccw) vertex of each arc = first vertex of the next arc
+    for k, s in enumerate(stable):
+        ends[s] = starts[stable[(k + 1) % M]]
+    cg = part.cg
+
+    def cw_ok() -> bool:
+        for k, s in enumerate(stable):
+            t = part.edges[s].direction
+            for step in (1, 2):
+                v = starts[stable[(k + step) % M]]
+                if float(np.dot(v - cg, t)) <= GEOMETRY_TOL * part.size:
+                    return False
+        return True
+
+    def ccw_ok() -> bool:
+        for k, s in enumerate(stable):
+            t = part.edges[s].direction
+            for step in (1, 2):
+                v = ends[stable[(k - step) % M]]
+                if float(np.dot(v - cg, t)) >= -GEOMETRY_TOL * part.size:
+                    return False
+        return True
+
+    return cw_ok() or ccw_ok()

@@ -1,0 +1,405 @@
+r"""Reorientation plans for the two-palm cone manipulator (Sec. 3.3, Thm. 8, Fig. 3.9).
+
+A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, palm)`` or
+``(edge, any palm)``:
+
+1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.graph`) gives a
+   shortest path of states; ties and alternatives come from
+   :func:`networkx.shortest_simple_paths`, shortest first.
+2. **Instantiation**: each arc is a pure tilt at one opening :math:`\phi_k` chosen inside the
+   arc's opening intervals, at least :data:`OPENING_MARGIN` from their ends (less only for
+   intervals narrower than ``2 * OPENING_MARGIN``, see :func:`candidate_openings`). A tilt from
+   the left palm runs from the left palm horizontal to the right palm horizontal,
+
+   .. math::
+
+       (\phi_k, +\beta_{max}(\phi_k)) \to (\phi_k, -\beta_{max}(\phi_k)), \qquad
+       \beta_{max}(\phi) = \frac{\pi - \phi}{2},
+
+   and conversely from the right palm (the cone frame of Sec. 3.1: bisector +y, the left palm at
+   :math:`\pi/2 + \phi/2 + \beta`, the right palm at :math:`\pi/2 - \phi/2 + \beta`). Between two
+   tilts the part rests on the baseline of its region (its palm horizontal); the motion from one
+   opening to the next is found by Thm. 8 (:func:`quasistatic.regions.decompose`: at most two
+   tilts and one fixed-theta squeeze, here a single fixed-theta squeeze along the baseline,
+   :math:`d\beta/d\phi = \epsilon/2`). The plan starts with the start palm horizontal at the
+   first tilt's opening.
+3. **Validation**: every step is executed in the frictionless quasistatic model
+   (:func:`quasistatic.simulate.execute`: the part descends the potential energy), and the whole
+   plan once more from the start. A step that does not end in the next state of the path makes
+   the planner try the next candidate opening, then the next path; a plan that fails is never
+   returned (``found=False`` with the reason).
+
+>>> from quasistatic.part import builtin_part
+>>> p = plan(builtin_part("square"), "0:left", "1:any")
+>>> p.found, [str(n) for n in p.path], [s.motion for s in p.steps]
+(True, ['0:left', '1:right'], ['tilt'])
+>>> plan(builtin_part("triangle"), "0:left", "0:right",
+...      sliding_transfer=False).reason  # doctest: +ELLIPSIS
+'No path between 0:left and 0:right: ...'
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import InputError
+from .graph import PALMS, GraphArc, Node, TransitionGraph, check_opening, transition_graph
+from .part import Part
+
+__all__ = [
+    "OPENING_MARGIN",
+    "NARROW_MARGIN_FRACTION",
+    "MAX_PATHS",
+    "ANGLE_MATCH_TOL",
+    "PlanStep",
+    "Plan",
+    "plan",
+    "parse_state",
+    "beta_max",
+    "candidate_openings",
+]
+
+#: Distance (rad, ~2.9 deg) kept between a chosen tilt opening and the ends of its interval: the
+#: ends are critical openings phi*_k where the outcome changes (Lemma 9), so a real device's
+#: positioning error must not carry the plan across one (Ch. 8.1.2 asks for "a little slack").
+OPENING_MARGIN = 0.05
+
+#: For an interval narrower than 2 * OPENING_MARGIN the margin is this fraction of its width (the
+#: interval is still usable, just with less slack; the midpoint is then the first candidate).
+NARROW_MARGIN_FRACTION = 0.25
+
+#: How many graph paths (shortest first) are tried before the planner gives up on validation.
+MAX_PATHS = 12
+
+#: Two cone configurations closer than this (rad) are the same control point: a squeeze of zero
+#: length is left out of the plan (openings are chosen to ~1e-15; 1e-12 is far below any margin).
+ANGLE_MATCH_TOL = 1e-12
+
+
+# ---------------------------------------------------------------------------------- records
+@dataclass(frozen=True)
+class PlanStep:
+    """One palm motion from ``start`` to ``end`` (each ``(phi, beta)``, radians).
+
+    ``motion`` is "tilt" (phi fixed) or "squeeze" (a fixed-theta squeeze, the resting palm fixed,
+    :math:`d\\beta/d\\phi = \\epsilon/2`).
+    """
+
+    motion: str
+    start: tuple[float, float]
+    end: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "motion": self.motion,
+            "start": {"opening": self.start[0], "tilt": self.start[1]},
+            "end": {"opening": self.end[0], "tilt": self.end[1]},
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A reorientation plan (or the reason there is none).
+
+    ``path`` is the sequence of states from start to goal (empty when not found), ``steps`` the
+    palm motions, ``openings`` the tilt opening chosen for each arc, ``reason`` None when found.
+    """
+
+    found: bool
+    path: tuple[Node, ...]
+    steps: tuple[PlanStep, ...]
+    reason: str | None
+    start: Node | None = None
+    goal: tuple[int, str | None] | None = None
+    openings: tuple[float, ...] = ()
+    sliding_transfer: bool = True
+    min_opening: float = 0.0
+    paths_tried: int = field(default=0, compare=False)
+
+    @property
+    def controls(self) -> tuple[tuple[float, float], ...]:
+        """The control points ``(phi, beta)`` of the plan, in order (first = start pose)."""
+        pts: list[tuple[float, float]] = []
+        for s in self.steps:
+            if not pts:
+                pts.append(s.start)
+            pts.append(s.end)
+        return tuple(pts)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "found": self.found,
+            "path": [n.to_dict() for n in self.path],
+            "steps": [s.to_dict() for s in self.steps],
+            "reason": self.reason,
+        }
+
+
+# ---------------------------------------------------------------------------------- inputs
+def parse_state(spec: Any, field_name: str, *, allow_any: bool = False) -> tuple[int, str | None]:
+    """Parse ``"I:left"``, ``"I:right"`` (and ``"I:any"`` if ``allow_any``) or ``(I, palm)``.
+
+    Returns ``(edge, palm)`` with palm None for "any". Malformed input raises InputError.
+
+    >>> parse_state("2:left", "start"), parse_state((1, "any"), "goal", allow_any=True)
+    ((2, 'left'), (1, None))
+    """
+    palms = PALMS + (("any",) if allow_any else ())
+    expected = "EDGE:" + "|".join(palms) + " (e.g. 0:left)"
+    if isinstance(spec, Node):
+        return spec.edge, spec.palm
+    if isinstance(spec, str):
+        parts = spec.strip().split(":")
+        if len(parts) != 2:
+            raise InputError(field_name, spec, expected)
+        edge_txt, palm = parts[0].strip(), parts[1].strip().lower()
+        try:
+            edge = int(edge_txt)
+        except ValueError:
+            raise InputError(field_name, spec, expected) from None
+    elif isinstance(spec, (tuple, list)) and len(spec) == 2:
+        edge, palm = spec
+        if palm is None and allow_any:
+            palm = "any"
+        if isinstance(edge, bool) or not isinstance(edge, int) or not isinstance(palm, str):
+            raise InputError(field_name, spec, expected)
+    else:
+        raise InputError(field_name, spec, expected)
+    if palm not in palms:
+        raise InputError(field_name, spec, expected)
+    return int(edge), (None if palm == "any" else palm)
+
+
+def beta_max(phi: float) -> float:
+    r""":math:`\beta_{max}(\phi) = (\pi - \phi)/2`: the tilt putting the left palm horizontal."""
+    return (math.pi - phi) / 2.0
+
+
+def _baseline(phi: float, palm: str) -> tuple[float, float]:
+    """The cone configuration with ``palm`` horizontal at opening ``phi``."""
+    b = beta_max(phi)
+    return (phi, b if palm == "left" else -b)
+
+
+def candidate_openings(arc: GraphArc, previous: float | None = None) -> list[float]:
+    r"""Tilt openings to try for ``arc``, best first, each inside an interval with a margin.
+
+    For an interval :math:`[lo, hi)` of width :math:`w`, the margin is
+    :math:`m = \min(\text{OPENING\_MARGIN}, \text{NARROW\_MARGIN\_FRACTION}\cdot w)` and the
+    candidates are the midpoint, the point of :math:`[lo + m, hi - m]` nearest the previous
+    opening (Ch. 8.1.2: small changes of opening between tilts), and the two ends
+    :math:`lo + m`, :math:`hi - m`; wider intervals first.
+    """
+    out: list[float] = []
+    for lo, hi in sorted(arc.openings, key=lambda iv: -(iv[1] - iv[0])):
+        w = hi - lo
+        m = min(OPENING_MARGIN, NARROW_MARGIN_FRACTION * w)
+        a, b = lo + m, hi - m
+        picks = [0.5 * (lo + hi)]
+        if previous is not None:
+            picks.append(min(max(previous, a), b))
+        picks += [a, b]
+        for x in picks:
+            if all(abs(x - y) > ANGLE_MATCH_TOL for y in out):
+                out.append(x)
+    return out
+
+
+# ---------------------------------------------------------------------------------- mechanics
+def _decompose(part: Part, node: Node, start: tuple[float, float], end: tuple[float, float]
+               ) -> list[PlanStep]:
+    """Thm. 8 motions inside ``node``'s region from ``start`` to ``end`` (mechanics module)."""
+    from .regions import decompose
+
+    steps = []
+    for seg in decompose(part, node.edge, node.palm, start=start, end=end):
+        motion, a, b = _segment_fields(seg)
+        if abs(a[0] - b[0]) <= ANGLE_MATCH_TOL and abs(a[1] - b[1]) <= ANGLE_MATCH_TOL:
+            continue
+        steps.append(PlanStep(motion, a, b))
+    return steps
+
+
+def _segment_fields(seg: Any) -> tuple[str, tuple[float, float], tuple[float, float]]:
+    if isinstance(seg, (tuple, list)) and len(seg) == 3:
+        motion, a, b = seg
+    else:
+        motion, a, b = seg.motion, seg.start, seg.end
+    return str(motion), (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
+
+
+def _execute(part: Part, node: Node, controls: Sequence[tuple[float, float]]
+             ) -> tuple[Node | None, tuple[Node, ...]]:
+    """Run ``controls`` from ``node`` in the frictionless model; (final state, visited states)."""
+    from .simulate import execute
+
+    res = execute(part, node.edge, node.palm, controls=list(controls))
+    final = _as_node(res.final)
+    visited = tuple(n for n in (_as_node(v) for v in res.visited) if n is not None)
+    return final, visited
+
+
+def _as_node(x: Any) -> Node | None:
+    if x is None:
+        return None
+    if isinstance(x, Node):
+        return x
+    if isinstance(x, (tuple, list)):
+        return Node(int(x[0]), str(x[1]))
+    return Node(int(x.edge), str(x.palm))
+
+
+def _dedup(seq: Sequence[Node]) -> tuple[Node, ...]:
+    out: list[Node] = []
+    for n in seq:
+        if not out or out[-1] != n:
+            out.append(n)
+    return tuple(out)
+
+
+# ---------------------------------------------------------------------------------- planner
+def _paths(graph: TransitionGraph, start: Node, targets: Sequence[Node]) -> Iterator[list[Node]]:
+    """Simple paths from ``start`` to any target, shortest first (BFS order for the first)."""
+    import networkx as nx
+
+    gens = []
+    for t in targets:
+        if nx.has_path(graph.digraph, start, t):
+            gens.append(nx.shortest_simple_paths(graph.digraph, start, t))
+    heads: list[list[Node] | None] = [next(g, None) for g in gens]
+    while any(h is not None for h in heads):
+        k = min((i for i, h in enumerate(heads) if h is not None),
+                key=lambda i: (len(heads[i]), heads[i]))  # type: ignore[arg-type]
+        yield heads[k]  # type: ignore[misc]
+        heads[k] = next(gens[k], None)
+
+
+def _instantiate(part: Part, graph: TransitionGraph, path: Sequence[Node]
+                 ) -> tuple[list[PlanStep], list[float]] | str:
+    """Steps and openings for ``path``, each step validated; or a failure description."""
+    steps: list[PlanStep] = []
+    openings: list[float] = []
+    here: tuple[float, float] | None = None  # the current cone configuration
+    for k in range(len(path) - 1):
+        src, dst = path[k], path[k + 1]
+        arc = graph.arc(src, dst)
+        assert arc is not None
+        last_failure = ""
+        for phi in candidate_openings(arc, openings[-1] if openings else None):
+            t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
+            move = [] if here is None else _decompose(part, src, here, t0)
+            tilt = PlanStep("tilt", t0, t1)
+            controls = [here if here is not None else t0] + [s.end for s in move] + [t1]
+            final, visited = _execute(part, src, controls)
+            if final == dst and set(visited) <= {src, dst}:
+                steps += move + [tilt]
+                openings.append(phi)
+                here = t1
+                break
+            last_failure = (f"step {k + 1} ({src} -> {dst}): the tilt at opening {phi:.6g} "
+                            f"ended in {final} in the model")
+        else:
+            return last_failure or f"step {k + 1} ({src} -> {dst}): no opening candidate"
+    return steps, openings
+
+
+def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
+         min_opening: float = 0.0, graph: TransitionGraph | None = None) -> Plan:
+    r"""A validated reorientation plan from ``start`` to ``goal`` (Sec. 3.3, Thm. 8).
+
+    Parameters
+    ----------
+    part:
+        The part.
+    start:
+        ``"I:left"``/``"I:right"`` or ``(I, palm)``: the part rests on stable edge I on that palm,
+        the palm horizontal.
+    goal:
+        ``"J:left"``, ``"J:right"`` or ``"J:any"`` (either palm), or ``(J, palm | None)``.
+    sliding_transfer, min_opening:
+        Device limits as in :func:`quasistatic.graph.transition_graph`
+        (:math:`\phi_{min} \in [0, \pi]`).
+    graph:
+        A transition graph of ``part`` built with the same options, to save rebuilding it.
+
+    Returns a frozen :class:`Plan`; ``found=False`` with a reason when the goal is unreachable or
+    no path survives re-execution. Bad input raises :class:`~quasistatic.errors.InputError`: an
+    out-of-range or unstable start edge, an out-of-range goal edge, a malformed state, a minimum
+    opening outside [0, pi].
+    """
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    s_edge, s_palm = parse_state(start, "start")
+    g_edge, g_palm = parse_state(goal, "goal", allow_any=True)
+    m = len(part.edges)
+    if not 0 <= s_edge < m:
+        raise InputError("start", start, f"an edge index in [0, {m - 1}] and a palm")
+    if not 0 <= g_edge < m:
+        raise InputError("goal", goal, f"an edge index in [0, {m - 1}] and a palm or 'any'")
+    if not part.edges[s_edge].stable:
+        raise InputError("start", start, "a stable edge (stable edges: "
+                         + ", ".join(str(i) for i in part.stable_edges) + ")")
+    phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    sliding = bool(sliding_transfer)
+    assert s_palm is not None
+    src = Node(s_edge, s_palm)
+    goal_key = (g_edge, g_palm)
+    common: dict[str, Any] = dict(start=src, goal=goal_key, sliding_transfer=sliding,
+                                  min_opening=phi_min)
+    goal_txt = f"{g_edge}:{g_palm or 'any'}"
+
+    if not part.edges[g_edge].stable:
+        return Plan(False, (), (), f"goal edge {g_edge} is unstable: the part cannot rest on it "
+                    "(stable edges: " + ", ".join(str(i) for i in part.stable_edges) + ")",
+                    **common)
+    targets = [Node(g_edge, p) for p in PALMS] if g_palm is None else [Node(g_edge, g_palm)]
+    if src in targets:
+        return Plan(True, (src,), (), None, **common)
+
+    if graph is None:
+        graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min)
+    elif graph.sliding_transfer != sliding or abs(graph.min_opening - phi_min) > 0:
+        raise InputError("graph", "options differ", "a graph built with the same "
+                         "sliding_transfer and min_opening")
+
+    tried = 0
+    failure = ""
+    for path in _paths(graph, src, targets):
+        if tried >= MAX_PATHS:
+            break
+        tried += 1
+        res = _instantiate(part, graph, path)
+        if isinstance(res, str):
+            failure = res
+            continue
+        steps, openings = res
+        controls = [steps[0].start] + [s.end for s in steps]
+        final, visited = _execute(part, src, controls)
+        if final == path[-1] and _dedup(visited) == tuple(path):
+            return Plan(True, tuple(path), tuple(steps), None, openings=tuple(openings),
+                        paths_tried=tried, **common)
+        failure = (f"re-executing the whole plan ended in {final} after visiting "
+                   f"{[str(n) for n in _dedup(visited)]}")
+    if tried == 0:
+        return Plan(False, (), (), _no_path_reason(graph, src, targets, goal_txt), **common)
+    return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
+                f"frictionless model ({tried} graph path(s) tried; last failure: {failure})",
+                paths_tried=tried, **common)
+
+
+def _no_path_reason(graph: TransitionGraph, src: Node, targets: Sequence[Node],
+                    goal_txt: str) -> str:
+    import networkx as nx
+
+    reach = sorted(nx.descendants(graph.digraph, src) | {src})
+    limits = []
+    if not graph.sliding_transfer:
+        limits.append("no sliding transfers")
+    if graph.min_opening > 0:
+        limits.append(f"min opening {graph.min_opening:.6g}")
+    lim = f" with {' and '.join(limits)}" if limits else ""
+    return (f"No path between {src} and {goal_txt}: pure tilts{lim} reach only "
+            f"{', '.join(str(n) for n in reach)} from {src}")

@@ -1,0 +1,384 @@
+"""Transition graph (Sec. 3.3) and the orientability theorems (Thm. 12, 14, 15, Cor. 13, Fig. 7.7)."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import namedtuple
+
+import networkx as nx
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+import quasistatic.graph as G
+from quasistatic.errors import InputError
+from quasistatic.graph import (
+    Node,
+    corollary13_premise,
+    merge_intervals,
+    relative_angle,
+    subpolygon,
+    theorem12_condition2,
+    theorem12_premise,
+    theorem14_premise,
+    theorem15_premise,
+    transition_graph,
+)
+from quasistatic.part import Part, builtin_part
+
+TI = namedtuple("TI", "lo hi to_edge to_palm sliding_transfer")
+
+#: The reference below and the mechanics module compute the same critical openings phi*_k from
+#: the same coordinates by different formulas; they agree to round-off, 1e-7 leaves room for a
+#: root-finder in the mechanics module.
+OPENING_AGREEMENT = 1e-7
+
+
+# ---------------------------------------------------------------------------------- helpers
+def random_polygon(rng: np.random.Generator, n: int, cg_jitter: float = 0.0) -> Part:
+    """A convex polygon from n random points on/near a circle, the CG optionally displaced."""
+    ang = np.sort(rng.uniform(0.0, 2 * np.pi, n))
+    r = rng.uniform(0.6, 1.4, n)
+    pts = np.c_[r * np.cos(ang), r * np.sin(ang)]
+    hull = ConvexHull(pts)
+    v = pts[hull.vertices]  # counterclockwise in 2-D
+    if cg_jitter == 0.0:
+        return Part.create(v, name="random")
+    centroid = Part.create(v).cg
+    for _ in range(50):
+        cg = centroid + rng.normal(scale=cg_jitter, size=2)
+        try:
+            return Part.create(v, cg=cg, name="random-cg")
+        except InputError:
+            continue
+    return Part.create(v, name="random")
+
+
+def mirror_map(part: Part, mir: Part) -> dict[int, int]:
+    """Edge i of ``part`` -> the edge of its mirror image along the reflected segment."""
+    out = {}
+    for e in part.edges:
+        a, b = e.start * [-1, 1], e.end * [-1, 1]
+        for f in mir.edges:
+            if np.allclose(f.start, b) and np.allclose(f.end, a):
+                out[e.index] = f.index
+    assert len(out) == len(part.edges)
+    return out
+
+
+def lemma9_reference(part: Part, edge: int, palm: str, sliding_transfer: bool = True,
+                     min_opening: float = 0.0) -> tuple[TI, ...]:
+    """Lemma 9 re-derived independently, for parts whose edges are ALL stable.
+
+    Resting on edge e_0 on the left palm (palm horizontal, e_0 pointing +x), the right palm at
+    opening phi has outward normal (sin phi, cos phi); it is perpendicular to v_k - cg when
+    phi*_k = pi - psi_k, psi_k the ccw angle of v_k - cg from -y. Vertices v_1, v_2, ... in the
+    open right half plane (psi < pi) give decreasing phi*_k; a cw tilt at phi in
+    (phi*_{k+1}, phi*_k) lands on e_k (phi*_0 = pi: the sliding transfer; phi*_{K+1} = 0).
+    The right palm is the mirror image.
+    """
+    if palm == "right":
+        mir = part.mirrored()
+        mp = mirror_map(part, mir)
+        back = {v: k for k, v in mp.items()}
+        return tuple(TI(t.lo, t.hi, back[t.to_edge], "left", t.sliding_transfer)
+                     for t in lemma9_reference(mir, mp[edge], "left", sliding_transfer,
+                                               min_opening))
+    m = len(part.edges)
+    d = part.edges[edge].direction
+    rot = np.array([[d[0], d[1]], [-d[1], d[0]]])
+    crit = []
+    k = (edge + 1) % m
+    while k != edge:
+        w = rot @ (part.edges[k].start - part.cg)
+        if w[0] <= 0:
+            break
+        psi = (math.atan2(w[1], w[0]) + math.pi / 2) % (2 * math.pi)
+        crit.append((math.pi - psi, k))
+        k = (k + 1) % m
+    pieces = []
+    hi, target = math.pi, edge
+    for phi_k, kk in crit:
+        pieces.append((phi_k, hi, target))
+        hi, target = phi_k, kk
+    pieces.append((0.0, hi, target))
+    out = []
+    for lo, hi, t in pieces:
+        if t == edge and not sliding_transfer:
+            continue
+        lo = max(lo, min_opening)
+        if hi > lo:
+            out.append(TI(lo, hi, t, "right", t == edge))
+    return tuple(sorted(out))
+
+
+def arcs_of(g) -> dict[tuple[Node, Node], tuple[tuple[float, float], ...]]:
+    return {(a.source, a.target): a.openings for a in g.arcs}
+
+
+def strongly_connected(g) -> bool:
+    return nx.is_strongly_connected(g.digraph)
+
+
+# ---------------------------------------------------------------------------------- pure logic
+def test_merge_intervals_joins_touching_and_sorts():
+    assert merge_intervals([(1.0, 2.0), (0.5, 1.0 - 1e-12), (2.5, 3.0)]) == ((0.5, 2.0),
+                                                                              (2.5, 3.0))
+    assert merge_intervals([(0.0, 1.0), (0.2, 0.5)]) == ((0.0, 1.0),)
+    assert merge_intervals([(1.0, 1.0)]) == ()  # empty intervals vanish
+
+
+def test_graph_logic_with_fake_intervals(monkeypatch):
+    """Adjacent intervals with one target merge; unstable targets are dropped; SCCs by nx."""
+    square = builtin_part("square")
+
+    def fake(part, edge, palm, sliding, min_opening):
+        other = "right" if palm == "left" else "left"
+        step = 1 if palm == "left" else -1
+        return (TI(0.1, 0.5, (edge + step) % 4, other, False),
+                TI(0.5, 1.0, (edge + step) % 4, other, False),   # adjacent: merged
+                TI(1.0, 1.5, 99, other, False),                  # not a state: dropped
+                TI(2.0, 3.0, (edge + 2) % 4, other, False))
+
+    monkeypatch.setattr(G, "_tilt_intervals", fake)
+    monkeypatch.setattr(G, "_mu_annotation", lambda p, e, pa, mu: (0.25, None if mu is None
+                                                                   else mu < 0.25))
+    g = transition_graph(square, mu=0.1)
+    a = g.arc(Node(0, "left"), Node(1, "right"))
+    assert a is not None and a.openings == ((0.1, 1.0),) and a.tilt == "cw"
+    assert g.arc(Node(1, "right"), Node(0, "left")).tilt == "ccw"
+    assert len(g.arcs) == 16
+    assert all(n.frictionally_unstable is True and n.mu_crit == 0.25 for n in g.nodes)
+    assert g.orientable == nx.is_strongly_connected(g.digraph)
+
+
+# ---------------------------------------------------------------------------------- Fig. 7.7
+def test_fig_7_7_triangle_three_pairs_without_sliding_transfers():
+    """Hand-derived: from (e_i, left) only v_{i+1} is right of the CG (the apex v_{i+2} lies
+    straight above it), so a cw tilt can only reach e_{i+1}; the graph is three 2-cliques."""
+    g = transition_graph(builtin_part("triangle"), sliding_transfer=False)
+    comps = {frozenset(str(n) for n in c) for c in g.components}
+    assert comps == {frozenset({"0:left", "1:right"}), frozenset({"1:left", "2:right"}),
+                     frozenset({"2:left", "0:right"})}
+    assert not g.orientable
+    # each pair is a 2-clique: arcs both ways, opening interval (0, 2 pi / 3)
+    for i in range(3):
+        fwd = g.arc(Node(i, "left"), Node((i + 1) % 3, "right"))
+        back = g.arc(Node((i + 1) % 3, "right"), Node(i, "left"))
+        assert fwd is not None and back is not None
+        assert fwd.openings[0][1] == pytest.approx(2 * math.pi / 3, abs=1e-9)
+
+
+def test_fig_7_7_triangle_strongly_connected_with_sliding_transfers():
+    g = transition_graph(builtin_part("triangle"), sliding_transfer=True)
+    assert g.orientable and len(g.components) == 1 and len(g.components[0]) == 6
+    slide = g.arc(Node(0, "left"), Node(0, "right"))
+    assert slide is not None and slide.sliding_transfer
+    assert slide.openings[-1][0] == pytest.approx(2 * math.pi / 3, abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------- Lemma 9 arcs
+@pytest.mark.parametrize("name", ["square", "rectangle-3x2", "hexagon", "triangle"])
+def test_builtin_arcs_match_lemma9_reference(name):
+    part = builtin_part(name)
+    for sliding in (True, False):
+        g = transition_graph(part, sliding_transfer=sliding)
+        want: dict = {}
+        for s in g.states:
+            for iv in lemma9_reference(part, s.edge, s.palm, sliding):
+                want.setdefault((s, Node(iv.to_edge, iv.to_palm)), []).append((iv.lo, iv.hi))
+        got = arcs_of(g)
+        assert set(got) == set(want)
+        for key, ivs in want.items():
+            ref = merge_intervals(ivs)
+            assert len(got[key]) == len(ref)
+            for (a, b), (c, d) in zip(got[key], ref):
+                assert a == pytest.approx(c, abs=OPENING_AGREEMENT)
+                assert b == pytest.approx(d, abs=OPENING_AGREEMENT)
+
+
+def test_rectangle_hand_derived_openings():
+    """3 x 2 rectangle on its long edge 0, CG (1.5, 1): v_1 - cg = (1.5, -1) lies atan(1.5) ccw
+    of -y, so phi*_1 = pi - atan(1.5) = pi/2 + atan(2/3); v_2 - cg = (1.5, 1) gives
+    phi*_2 = pi/2 - atan(2/3); v_3 - cg = (-1.5, 1) is left of the CG (no phi*_3)."""
+    g = transition_graph(builtin_part("rectangle-3x2"), sliding_transfer=True)
+    p1, p2 = math.pi / 2 + math.atan(2 / 3), math.pi / 2 - math.atan(2 / 3)
+    a01 = g.arc(Node(0, "left"), Node(1, "right")).openings
+    a02 = g.arc(Node(0, "left"), Node(2, "right")).openings
+    a00 = g.arc(Node(0, "left"), Node(0, "right")).openings
+    assert np.allclose(a01, [(p2, p1)], atol=OPENING_AGREEMENT)
+    assert np.allclose(a02, [(0.0, p2)], atol=OPENING_AGREEMENT)
+    assert np.allclose(a00, [(p1, math.pi)], atol=OPENING_AGREEMENT)
+    assert g.arc(Node(0, "left"), Node(3, "right")) is None
+
+
+def test_random_all_stable_polygons_match_lemma9_reference():
+    rng = np.random.default_rng(7)
+    checked = 0
+    while checked < 6:
+        part = random_polygon(rng, int(rng.integers(4, 9)))
+        if not all(e.stable for e in part.edges):
+            continue
+        checked += 1
+        g = transition_graph(part, sliding_transfer=False)
+        got = arcs_of(g)
+        for s in g.states:
+            targets = {Node(iv.to_edge, iv.to_palm)
+                       for iv in lemma9_reference(part, s.edge, s.palm, False)}
+            assert {t for (a, t) in got if a == s} == targets
+
+
+# ---------------------------------------------------------------------------------- theorems
+def test_premise_predicates_hand_cases():
+    tri, sq, hexa = builtin_part("triangle"), builtin_part("square"), builtin_part("hexagon")
+    assert relative_angle(sq, 0, 2) == pytest.approx(math.pi)
+    assert relative_angle(tri, 0, 2) == pytest.approx(4 * math.pi / 3)
+    assert not theorem12_condition2(tri)       # "a triangle ... not Condition 2"
+    assert theorem12_premise(tri, sliding_transfer=True)
+    assert theorem12_condition2(sq) and theorem12_condition2(hexa)
+    assert theorem14_premise(tri, sliding_transfer=True)
+    assert not theorem14_premise(tri, sliding_transfer=False)
+    # the triangle's apex is straight above the CG: e_{i+2}'s arc does not reach the open right
+    # half plane, so Thm. 15 does not apply either (and the graph is indeed disconnected)
+    assert not theorem15_premise(tri, sliding_transfer=False)
+    assert theorem15_premise(sq, sliding_transfer=False)
+
+
+def test_subpolygon_of_a_chamfered_square():
+    """A unit square with one corner cut by a steep unstable chamfer: P' is the square again."""
+    part = Part.create([[0, 0], [1, 0], [1, 0.7], [0.98, 1], [0, 1]])
+    assert [e.stable for e in part.edges] == [True, True, False, True, True]
+    sub = subpolygon(part)
+    assert sub.bounded and sub.edges == (0, 1, 3, 4)
+    assert sub.vertices.tolist() == pytest.approx([[0, 0], [1, 0], [1, 1], [0, 1]])
+    assert corollary13_premise(part, sliding_transfer=False)
+    g = transition_graph(part, sliding_transfer=False)
+    assert g.orientable
+
+
+def test_subpolygon_unbounded_with_two_stable_edges():
+    # a thin slab: two stable edges, nearly parallel, their lines never close the subpolygon
+    part = Part.create([[0, 0], [6, 0], [6.2, 0.4], [0.2, 0.6]])
+    sub = subpolygon(part)
+    assert len(part.stable_edges) < 3 and not sub.bounded
+    assert not corollary13_premise(part, sliding_transfer=True)
+
+
+def _random_parts(seed: int, count: int):
+    rng = np.random.default_rng(seed)
+    for k in range(count):
+        n = int(rng.integers(3, 10))
+        yield random_polygon(rng, n, cg_jitter=0.0 if k % 2 == 0 else 0.25)
+
+
+def test_orientability_theorems_on_random_polygons():
+    """Where a premise of Thm. 12, 14, 15 or Cor. 13 holds, G must be strongly connected."""
+    held = {"12": 0, "13": 0, "14": 0, "15": 0}
+    for part in _random_parts(seed=12, count=40):
+        for sliding in (True, False):
+            g = transition_graph(part, sliding_transfer=sliding)
+            assert g.orientable == strongly_connected(g)
+            checks = {
+                "12": theorem12_premise(part, sliding_transfer=sliding),
+                "13": corollary13_premise(part, sliding_transfer=sliding),
+                "14": theorem14_premise(part, sliding_transfer=sliding),
+                "15": theorem15_premise(part, sliding_transfer=sliding),
+            }
+            for name, ok in checks.items():
+                if ok:
+                    held[name] += 1
+                    assert g.orientable, (name, part.vertices.tolist(), part.cg.tolist(), sliding)
+    # the test is not vacuous: every premise held on some of the polygons
+    assert all(v >= 3 for v in held.values()), held
+
+
+def test_theorem12_path_length_bound():
+    """Thm. 12/14: with sliding transfers, shortest plans have at most N (all stable) arcs."""
+    for part in _random_parts(seed=3, count=10):
+        g = transition_graph(part, sliding_transfer=True)
+        lengths = dict(nx.all_pairs_shortest_path_length(g.digraph))
+        longest = max(max(d.values()) for d in lengths.values())
+        if all(e.stable for e in part.edges):
+            assert longest <= len(part.edges)
+        assert longest <= 2 * len(part.stable_edges)
+
+
+# ---------------------------------------------------------------------------------- symmetry
+def test_mirror_image_graph():
+    """Mirroring swaps the palms and the tilt senses and keeps every opening interval."""
+    for part in list(_random_parts(seed=5, count=6)) + [builtin_part("rectangle-3x2")]:
+        mir = part.mirrored()
+        mp = mirror_map(part, mir)
+        swap = {"left": "right", "right": "left"}
+        for sliding in (True, False):
+            g, h = transition_graph(part, sliding_transfer=sliding), \
+                transition_graph(mir, sliding_transfer=sliding)
+            ga = arcs_of(g)
+            ha = arcs_of(h)
+            assert len(ga) == len(ha)
+            for (s, t), ivs in ga.items():
+                key = (Node(mp[s.edge], swap[s.palm]), Node(mp[t.edge], swap[t.palm]))
+                assert key in ha
+                assert np.allclose(ha[key], ivs, atol=OPENING_AGREEMENT)
+            assert g.orientable == h.orientable
+
+
+def test_rigid_motion_and_scale_invariance():
+    part = builtin_part("rectangle-3x2")
+    moved = part.transformed(angle=0.7, offset=(3.0, -2.0), scale=2.5)
+    for sliding in (True, False):
+        a = arcs_of(transition_graph(part, sliding_transfer=sliding))
+        b = arcs_of(transition_graph(moved, sliding_transfer=sliding))
+        assert set(a) == set(b)
+        for k in a:
+            assert np.allclose(a[k], b[k], atol=OPENING_AGREEMENT)
+
+
+# ---------------------------------------------------------------------------------- options
+def test_min_opening_cuts_intervals():
+    part = builtin_part("rectangle-3x2")
+    g = transition_graph(part, min_opening=0.5)
+    assert all(lo >= 0.5 - 1e-12 for a in g.arcs for lo, _ in a.openings)
+    # with the widest possible minimum (the flat cone) only sliding transfers can remain
+    flat = transition_graph(part, min_opening=math.pi, sliding_transfer=False)
+    assert flat.arcs == () and not flat.orientable
+
+
+def test_mu_annotations_follow_mu_crit_module():
+    from quasistatic.mu_crit import frictionally_unstable, mu_crit
+
+    part = builtin_part("rectangle-3x2")
+    g0 = transition_graph(part)
+    assert all(n.frictionally_unstable is None for n in g0.nodes)
+    g = transition_graph(part, mu=0.5)
+    for n in g.nodes:
+        crit = mu_crit(part, n.node.edge, n.node.palm)
+        assert n.mu_crit == (None if crit is None else pytest.approx(crit))
+        assert n.frictionally_unstable == frictionally_unstable(part, n.node.edge,
+                                                                n.node.palm, 0.5)
+
+
+def test_to_dict_is_exactly_the_contract():
+    g = transition_graph(builtin_part("square"), mu=0.3)
+    doc = json.loads(json.dumps(g.to_dict()))
+    assert set(doc) == {"nodes", "arcs", "components", "orientable"}
+    assert set(doc["nodes"][0]) == {"edge", "palm", "mu_crit", "frictionally_unstable"}
+    assert set(doc["arcs"][0]) == {"from", "to", "tilt", "openings"}
+    assert set(doc["arcs"][0]["from"]) == {"edge", "palm"}
+    assert all(len(iv) == 2 for a in doc["arcs"] for iv in a["openings"])
+    assert set(doc["components"][0][0]) == {"edge", "palm"}
+    assert isinstance(doc["orientable"], bool)
+
+
+@pytest.mark.parametrize("kwargs", [{"min_opening": -0.1}, {"min_opening": 4.0},
+                                    {"min_opening": float("nan")}, {"min_opening": "1"},
+                                    {"mu": -1.0}, {"mu": float("inf")}, {"mu": True}])
+def test_bad_options_raise_input_error(kwargs):
+    with pytest.raises(InputError):
+        transition_graph(builtin_part("square"), **kwargs)
+
+
+def test_bad_part_raises_input_error():
+    with pytest.raises(InputError):
+        transition_graph("square")  # type: ignore[arg-type]
