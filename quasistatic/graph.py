@@ -371,7 +371,7 @@ def _condition2(part: Part, edges: Sequence[int]) -> bool:
 
 
 def theorem12_condition2(part: Part) -> bool:
-    r"""Condition 2 of Thm. 12: every edge :math:`e_i` has two edges with :math:`\alpha_{ij} \le \pi`.
+    r"""Condition 2 of Thm. 12: each edge e_i has two edges with :math:`\alpha_{ij} \le \pi`.
 
     (Only the edges ``i+1`` and ``i+2`` can qualify, the relative angles grow going ccw.)
     """

@@ -1,4 +1,4 @@
-"""Transition graph (Sec. 3.3) and the orientability theorems (Thm. 12, 14, 15, Cor. 13, Fig. 7.7)."""
+"""Transition graph (Sec. 3.3), orientability (Thm. 12, 14, 15, Cor. 13) and Fig. 7.7."""
 
 from __future__ import annotations
 
@@ -193,7 +193,7 @@ def test_builtin_arcs_match_lemma9_reference(name):
         for key, ivs in want.items():
             ref = merge_intervals(ivs)
             assert len(got[key]) == len(ref)
-            for (a, b), (c, d) in zip(got[key], ref):
+            for (a, b), (c, d) in zip(got[key], ref, strict=True):
                 assert a == pytest.approx(c, abs=OPENING_AGREEMENT)
                 assert b == pytest.approx(d, abs=OPENING_AGREEMENT)
 
@@ -251,7 +251,7 @@ def test_subpolygon_of_a_chamfered_square():
     assert [e.stable for e in part.edges] == [True, True, False, True, True]
     sub = subpolygon(part)
     assert sub.bounded and sub.edges == (0, 1, 3, 4)
-    assert sub.vertices.tolist() == pytest.approx([[0, 0], [1, 0], [1, 1], [0, 1]])
+    assert np.allclose(sub.vertices, [[0, 0], [1, 0], [1, 1], [0, 1]])
     assert corollary13_premise(part, sliding_transfer=False)
     g = transition_graph(part, sliding_transfer=False)
     assert g.orientable

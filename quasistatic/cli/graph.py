@@ -1,0 +1,67 @@
+"""``quasistatic graph PART``: the transition graph of a part in the two-palm cone (Sec. 3.3).
+
+Python equivalent: ``quasistatic.transition_graph(load_part(PART), sliding_transfer=...,
+min_opening=..., mu=...)``; ``--plot FILE`` draws it with :func:`quasistatic.plot.plot_graph`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..graph import TransitionGraph, transition_graph
+from ..part import load_part
+
+NAME = "graph"
+HELP = "transition graph of a part: states (edge, palm), tilt arcs with opening intervals"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
+                        help="the device cannot slide the part over the hinge")
+    parser.add_argument("--min-opening", type=float, default=0.0, metavar="PHI",
+                        help="smallest cone opening the device reaches (rad, default 0)")
+    parser.add_argument("--mu", type=float, default=None, metavar="MU",
+                        help="friction coefficient: flag frictionally unstable states")
+    parser.add_argument("--plot", default=None, metavar="FILE",
+                        help="draw the graph into FILE (needs matplotlib)")
+
+
+def run(args: argparse.Namespace) -> TransitionGraph:
+    part = load_part(args.part)
+    g = transition_graph(part, sliding_transfer=args.sliding_transfer,
+                         min_opening=args.min_opening, mu=args.mu)
+    if args.plot:
+        from ..plot import plot_graph
+
+        plot_graph(g, args.plot)
+    return g
+
+
+def _fmt_mu(x: float | None) -> str:
+    return "-" if x is None else ("inf" if math.isinf(x) else f"{x:.4g}")
+
+
+def format_text(g: TransitionGraph) -> str:
+    opts = [("sliding transfers" if g.sliding_transfer else "no sliding transfers")]
+    if g.min_opening > 0:
+        opts.append(f"min opening {g.min_opening:.4g} rad")
+    if g.mu is not None:
+        opts.append(f"mu = {g.mu:g}")
+    lines = [f"transition graph of {g.part_name} ({', '.join(opts)}): {len(g.nodes)} states, "
+             f"{len(g.arcs)} arcs, {'orientable' if g.orientable else 'NOT orientable'}",
+             "states (edge:palm  mu_crit  frictionally unstable):"]
+    for n in g.nodes:
+        flag = "-" if n.frictionally_unstable is None else ("yes" if n.frictionally_unstable
+                                                            else "no")
+        lines.append(f"  {str(n.node):<10} {_fmt_mu(n.mu_crit):>8}  {flag}")
+    lines.append("arcs (from -> to, tilt, openings in rad):")
+    for a in g.arcs:
+        ivs = ", ".join(f"[{lo:.4f}, {hi:.4f})" for lo, hi in a.openings)
+        extra = "  (sliding transfer)" if a.sliding_transfer else ""
+        lines.append(f"  {str(a.source):<8} -> {str(a.target):<8} {a.tilt:<4} {ivs}{extra}")
+    lines.append("strongly connected components:")
+    for c in g.components:
+        lines.append("  {" + ", ".join(str(n) for n in c) + "}")
+    return "\n".join(lines)

@@ -1,0 +1,56 @@
+"""``quasistatic plan PART --start I:palm --goal J:palm|J:any``: a validated reorientation plan.
+
+Python equivalent: ``quasistatic.plan(load_part(PART), "I:left", "J:any", sliding_transfer=...,
+min_opening=...)``; ``--plot FILE`` draws the plan as a strip of snapshots
+(:func:`quasistatic.plot.plot_plan`). A plan that is not found is ``found: false`` with a reason
+(exit status 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from ..part import load_part
+from ..plan import Plan, plan
+
+NAME = "plan"
+HELP = "reorientation plan (palm tilts and squeezes) from one resting state to another"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    parser.add_argument("--start", required=True, metavar="I:left|I:right",
+                        help="start state: stable edge I resting on that palm")
+    parser.add_argument("--goal", required=True, metavar="J:left|J:right|J:any",
+                        help="goal state (any: either palm)")
+    parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
+                        help="the device cannot slide the part over the hinge")
+    parser.add_argument("--min-opening", type=float, default=0.0, metavar="PHI",
+                        help="smallest cone opening the device reaches (rad, default 0)")
+    parser.add_argument("--plot", default=None, metavar="FILE",
+                        help="draw the plan as a strip of snapshots into FILE (needs matplotlib)")
+
+
+def run(args: argparse.Namespace) -> Plan:
+    part = load_part(args.part)
+    p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
+             min_opening=args.min_opening)
+    if args.plot and p.found:
+        from ..plot import plot_plan
+
+        plot_plan(part, p, args.plot)
+    return p
+
+
+def format_text(p: Plan) -> str:
+    goal = "" if p.goal is None else f"{p.goal[0]}:{p.goal[1] or 'any'}"
+    head = f"plan from {p.start} to {goal}"
+    if not p.found:
+        return f"{head}: not found\nreason: {p.reason}"
+    lines = [f"{head}: found, {len(p.path) - 1} transition(s), {len(p.steps)} palm motion(s)",
+             "path: " + " -> ".join(str(n) for n in p.path),
+             "steps (opening phi, tilt beta in rad):"]
+    for k, s in enumerate(p.steps, 1):
+        lines.append(f"  {k:>2}. {s.motion:<8} ({s.start[0]:.4f}, {s.start[1]:+.4f}) -> "
+                     f"({s.end[0]:.4f}, {s.end[1]:+.4f})")
+    return "\n".join(lines)

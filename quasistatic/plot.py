@@ -1,0 +1,253 @@
+r"""Pictures (the ``plot`` extra): U(theta), region shadows, the transition graph, a plan strip.
+
+matplotlib is imported inside each function (never at import time) and only its object API is
+used (``matplotlib.figure.Figure``), so no GUI backend is needed. Every function writes its
+figure to ``path`` through :func:`quasistatic.cli.framework.atomic_write` (the format follows the
+file's extension) and returns the path.
+
+Frames: world frame, gravity -y, angles ccw; the cone's hinge at the origin, the left palm along
+the direction :math:`\pi/2 + \phi/2 + \beta`, the right palm along :math:`\pi/2 - \phi/2 + \beta`
+(Sec. 3.1 of the thesis).
+
+* :func:`plot_potential` -- :math:`U(\theta)` at fixed :math:`(\phi, \beta)` (Fig. 3.3);
+* :func:`plot_region_shadows` -- the shadows of the stable equivalence regions in the
+  :math:`(\phi, \beta)` plane (Fig. 3.6);
+* :func:`plot_graph` -- the transition graph, left-palm states left, right-palm states right,
+  sliding transfers dashed (Fig. 3.8, 7.7);
+* :func:`plot_plan` -- a plan as a strip of snapshots of palms and part (Fig. 3.9).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .cli.framework import atomic_write
+from .graph import Node, TransitionGraph
+from .part import Part
+from .plan import Plan
+
+__all__ = [
+    "plot_potential",
+    "plot_region_shadows",
+    "plot_graph",
+    "plot_plan",
+    "resting_pose",
+    "palm_directions",
+]
+
+#: Palms are drawn this many part sizes long (the model's palms are infinite).
+PALM_DRAW_LENGTH = 2.2
+
+
+def _figure(width: float, height: float) -> Any:
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), dpi=100)
+
+
+def _save(fig: Any, path: str) -> str:
+    ext = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
+
+    def write(tmp: str) -> None:
+        fig.savefig(tmp, format=ext, bbox_inches="tight")
+
+    atomic_write(path, write)
+    return path
+
+
+def palm_directions(phi: float, beta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors along the left and right palms (rays from the hinge), world frame."""
+    a_l = math.pi / 2 + phi / 2 + beta
+    a_r = math.pi / 2 - phi / 2 + beta
+    return np.array([math.cos(a_l), math.sin(a_l)]), np.array([math.cos(a_r), math.sin(a_r)])
+
+
+def resting_pose(part: Part, node: Node, phi: float, beta: float) -> np.ndarray:
+    """Hull vertices (world frame) of the part resting on ``node`` at cone ``(phi, beta)``.
+
+    The edge lies flush on its palm (the edge's inward normal along the palm's normal into the
+    cone) and the part is slid along that palm towards the hinge until it touches the other
+    palm: the two-palm contact pose of Sec. 3.1 in the region of ``node``. (Drawing only: the
+    mechanics of which pose is reached is :mod:`quasistatic.simulate`'s business.)
+    """
+    u_l, u_r = palm_directions(phi, beta)
+    n_l = np.array([u_l[1], -u_l[0]])   # left palm's normal into the cone (cw of u_l)
+    n_r = np.array([-u_r[1], u_r[0]])   # right palm's normal into the cone (ccw of u_r)
+    u, n, n_other = (u_l, n_l, n_r) if node.palm == "left" else (u_r, n_r, n_l)
+    e = part.edges[node.edge]
+    ne = e.inward_normal
+    ang = math.atan2(n[1], n[0]) - math.atan2(ne[1], ne[0])
+    c, s = math.cos(ang), math.sin(ang)
+    rot = np.array([[c, -s], [s, c]])
+    hv = (part.hull_vertices - e.start) @ rot.T  # the edge's first vertex at the hinge
+    denom = float(n_other @ u)
+    if denom > 1e-12:
+        shift = float(np.max(-(hv @ n_other) / denom))
+    else:  # flat cone (phi = pi): the other palm is the same line; start at the hinge
+        shift = float(np.max(-(hv @ u)))
+    return hv + shift * u
+
+
+# ---------------------------------------------------------------------------------- U(theta)
+def plot_potential(part: Part, phi: float, beta: float, path: str, *,
+                   samples: int = 721) -> str:
+    r"""Potential energy :math:`U(\theta)` of the part in the cone at fixed :math:`(\phi, \beta)`.
+
+    Uses :func:`quasistatic.energy.potential_energy` on :math:`\theta \in [0, 2\pi)`; U is
+    the CG height for unit weight (Fig. 3.3).
+    """
+    from .energy import potential_energy
+
+    theta = np.linspace(0.0, 2 * math.pi, samples)
+    u = np.array([float(potential_energy(part, float(t), phi, beta)) for t in theta])
+    fig = _figure(7.0, 3.2)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot(theta, u, color="tab:blue")
+    inner = (u[1:-1] < u[:-2]) & (u[1:-1] < u[2:])
+    ax.plot(theta[1:-1][inner], u[1:-1][inner], "v", color="tab:green", label="stable")
+    outer = (u[1:-1] > u[:-2]) & (u[1:-1] > u[2:])
+    ax.plot(theta[1:-1][outer], u[1:-1][outer], "^", color="tab:red", label="unstable")
+    ax.set_xlabel(r"part orientation $\theta$ (rad)")
+    ax.set_ylabel(r"$U(\theta)$ (CG height, unit weight)")
+    ax.set_title(f"{part.name}: potential energy at opening {phi:.3f}, tilt {beta:+.3f}")
+    ax.legend(loc="best", fontsize=8)
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- shadows
+def plot_region_shadows(part: Part, path: str, *, resolution: int = 120,
+                        states: Sequence[Node] | None = None) -> str:
+    r"""Shadows of the stable equivalence regions in the :math:`(\phi, \beta)` plane (Fig. 3.6).
+
+    A grid over :math:`\phi \in (0, \pi]`, :math:`|\beta| \le (\pi - \phi)/2` (the region of
+    eq. 3.4) is tested with :func:`quasistatic.regions.contains`; each state gets a colour.
+    """
+    from .regions import contains
+
+    if states is None:
+        states = [Node(i, p) for i in part.stable_edges for p in ("left", "right")]
+    phis = np.linspace(math.pi / resolution, math.pi, resolution)
+    betas = np.linspace(-math.pi / 2, math.pi / 2, resolution)
+    fig = _figure(6.5, 5.0)
+    ax = fig.add_subplot(1, 1, 1)
+    cmap = _colours(len(states))
+    for k, s in enumerate(states):
+        pts = [(ph, be) for ph in phis for be in betas
+               if abs(be) <= (math.pi - ph) / 2 and contains(part, s.edge, s.palm, ph, be)]
+        if pts:
+            arr = np.array(pts)
+            ax.scatter(arr[:, 0], arr[:, 1], s=4, color=cmap[k], alpha=0.35, label=str(s),
+                       linewidths=0)
+    edge_phi = np.linspace(0, math.pi, 50)
+    ax.plot(edge_phi, (math.pi - edge_phi) / 2, "k--", lw=0.8)
+    ax.plot(edge_phi, -(math.pi - edge_phi) / 2, "k--", lw=0.8)
+    ax.set_xlabel(r"cone opening $\phi$ (rad)")
+    ax.set_ylabel(r"cone tilt $\beta$ (rad)")
+    ax.set_title(f"{part.name}: equivalence region shadows")
+    ax.legend(loc="upper right", fontsize=7, markerscale=3, ncol=2)
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- graph
+def _colours(n: int) -> list[Any]:
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab10" if n <= 10 else "tab20"]
+    return [cmap(k % cmap.N) for k in range(max(n, 1))]
+
+
+def plot_graph(graph: TransitionGraph, path: str, *, label_openings: bool | None = None) -> str:
+    """Draw the transition graph: left-palm states in the left column, right-palm states right.
+
+    Arcs are arrows (cw tilts from the left column, ccw from the right); sliding transfers are
+    dashed, as in Fig. 3.8 and 7.7; node colours mark the strongly connected components.
+    """
+    states = graph.states
+    edges = sorted({s.edge for s in states})
+    row = {e: k for k, e in enumerate(edges)}
+    pos = {s: (0.0 if s.palm == "left" else 1.0, -float(row[s.edge])) for s in states}
+    comp_of = {n: k for k, c in enumerate(graph.components) for n in c}
+    cols = _colours(len(graph.components))
+    if label_openings is None:
+        label_openings = len(graph.arcs) <= 16
+    fig = _figure(5.5, 1.0 + 0.9 * max(len(edges), 1))
+    ax = fig.add_subplot(1, 1, 1)
+    for a in graph.arcs:
+        (x0, y0), (x1, y1) = pos[a.source], pos[a.target]
+        rad = 0.12
+        ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
+                    arrowprops=dict(arrowstyle="-|>", lw=0.9, shrinkA=11, shrinkB=11,
+                                    connectionstyle=f"arc3,rad={rad}",
+                                    linestyle="--" if a.sliding_transfer else "-",
+                                    color="0.35"))
+        if label_openings:
+            lo, hi = a.openings[0][0], a.openings[-1][1]
+            t = 0.3 if a.source.palm == "left" else 0.7
+            ax.text(x0 + t * (x1 - x0), y0 + t * (y1 - y0), f"{lo:.2f}-{hi:.2f}", fontsize=6,
+                    ha="center", va="center", color="0.2",
+                    bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
+    for s, (x, y) in pos.items():
+        ax.scatter([x], [y], s=420, color=cols[comp_of.get(s, 0)], zorder=3, edgecolors="k")
+        ax.text(x, y, f"e{s.edge}", ha="center", va="center", fontsize=8, zorder=4)
+    ax.set_xlim(-0.4, 1.4)
+    ax.set_ylim(-len(edges) + 0.4, 0.6)
+    ax.set_xticks([0, 1], ["left palm", "right palm"])
+    ax.set_yticks([])
+    for side in ("top", "right", "left"):
+        ax.spines[side].set_visible(False)
+    verdict = "orientable" if graph.orientable else f"{len(graph.components)} components"
+    lim = "" if graph.sliding_transfer else ", no sliding transfers"
+    ax.set_title(f"{graph.part_name}: transition graph ({verdict}{lim})", fontsize=9)
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- plan
+def plan_snapshots(part: Part, plan: Plan) -> list[tuple[Node, tuple[float, float], str]]:
+    """(state, control point, caption) at the start and after every step of ``plan``."""
+    if not plan.found or not plan.path:
+        return []
+    node = plan.path[0]
+    k = 0
+    ctrl = plan.controls
+    if not ctrl:
+        return [(node, (math.pi / 2, (math.pi / 4) * (1 if node.palm == "left" else -1)),
+                 f"start = goal {node}")]
+    out = [(node, ctrl[0], f"start {node}")]
+    for step in plan.steps:
+        if step.motion == "tilt":
+            k += 1
+            node = plan.path[k]
+        out.append((node, step.end, f"{step.motion} -> {node}"))
+    return out
+
+
+def plot_plan(part: Part, plan: Plan, path: str) -> str:
+    """A plan as a strip of snapshots (Fig. 3.9): palms and part after each motion."""
+    snaps = plan_snapshots(part, plan)
+    if not snaps:
+        raise ValueError(f"plot_plan: no plan to draw ({plan.reason})")
+    n = len(snaps)
+    fig = _figure(2.1 * n, 2.6)
+    length = PALM_DRAW_LENGTH * part.size
+    for k, (node, (phi, beta), caption) in enumerate(snaps):
+        ax = fig.add_subplot(1, n, k + 1)
+        u_l, u_r = palm_directions(phi, beta)
+        for u, name in ((u_l, "left"), (u_r, "right")):
+            ax.plot([0, length * u[0]], [0, length * u[1]], color="k",
+                    lw=2.5 if name == node.palm else 1.2)
+        poly = resting_pose(part, node, phi, beta)
+        ax.fill(poly[:, 0], poly[:, 1], color="tab:orange", alpha=0.6, ec="k", lw=0.8)
+        i0 = node.edge  # edge i joins hull vertices i and i+1
+        ax.plot(poly[[i0, (i0 + 1) % len(poly)], 0], poly[[i0, (i0 + 1) % len(poly)], 1],
+                color="tab:red", lw=2.5)
+        ax.set_aspect("equal")
+        ax.set_xlim(-length, length)
+        ax.set_ylim(-0.3 * length, 1.05 * length)
+        ax.axis("off")
+        ax.set_title(f"{caption}\n$\\phi$={phi:.2f} $\\beta$={beta:+.2f}", fontsize=7)
+    fig.suptitle(f"{part.name}: plan " + " -> ".join(str(s) for s in plan.path), fontsize=9)
+    return _save(fig, path)
