@@ -20,7 +20,17 @@ from .cone import (
     solve_lp,
 )
 from .errors import InputError, QuasistaticError, SolverError
+from .motions import MotionsResult, feasible_motions
+from .mu_crit import (
+    MU_CRIT_TOL,
+    EdgeMuCrit,
+    MuCritTable,
+    frictionally_unstable,
+    mu_crit,
+    mu_crit_table,
+)
 from .part import BUILTIN_PARTS, GEOMETRY_TOL, Edge, Part, builtin_part, load_part, part_from_dict
+from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
 from .wrench import (
     cone_combination,
     contact_wrench,
@@ -32,6 +42,19 @@ from .wrench import (
 )
 
 __all__ = [
+    # issue 2: centers of rotation, motions, mu_crit
+    "PointContact",
+    "MotionClass",
+    "enumerate_motion_classes",
+    "contact_force_cone",
+    "MotionsResult",
+    "feasible_motions",
+    "MU_CRIT_TOL",
+    "EdgeMuCrit",
+    "MuCritTable",
+    "mu_crit",
+    "frictionally_unstable",
+    "mu_crit_table",
     # errors
     "QuasistaticError",
     "InputError",
