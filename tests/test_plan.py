@@ -1,0 +1,311 @@
+"""Reorientation plans: BFS over the graph, Thm. 8 instantiation, re-execution in the model."""
+
+from __future__ import annotations
+
+import json
+import math
+from types import SimpleNamespace
+
+import networkx as nx
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+import quasistatic.plan as P
+from quasistatic.errors import InputError
+from quasistatic.graph import Node, transition_graph
+from quasistatic.part import Part, builtin_part
+from quasistatic.plan import (
+    NARROW_MARGIN_FRACTION,
+    OPENING_MARGIN,
+    beta_max,
+    candidate_openings,
+    parse_state,
+    plan,
+)
+from quasistatic.simulate import execute
+
+#: Control points are computed from phi by one subtraction and a halving; a step is a pure tilt
+#: or a fixed-theta squeeze if its slope matches to round-off.
+SLOPE_TOL = 1e-9
+
+
+def random_polygon(rng: np.random.Generator, n: int, cg_jitter: float = 0.0) -> Part:
+    ang = np.sort(rng.uniform(0.0, 2 * np.pi, n))
+    r = rng.uniform(0.6, 1.4, n)
+    pts = np.c_[r * np.cos(ang), r * np.sin(ang)]
+    v = pts[ConvexHull(pts).vertices]
+    if cg_jitter:
+        c = Part.create(v).cg
+        for _ in range(50):
+            try:
+                return Part.create(v, cg=c + rng.normal(scale=cg_jitter, size=2))
+            except InputError:
+                pass
+    return Part.create(v)
+
+
+def final_node(res) -> Node:
+    f = res.final
+    return f if isinstance(f, Node) else Node(int(f[0]), str(f[1])) if isinstance(
+        f, (tuple, list)) else Node(int(f.edge), str(f.palm))
+
+
+def reexecute(part: Part, p) -> Node:
+    """Run the plan's control points in the model from its start state; the final state."""
+    start = p.path[0]
+    return final_node(execute(part, start.edge, start.palm, controls=list(p.controls)))
+
+
+def assert_pure_motions(p) -> None:
+    """Every step is a pure tilt (phi fixed) or a fixed-theta squeeze (dbeta/dphi = eps/2)."""
+    node_k = 0
+    for s in p.steps:
+        (f0, b0), (f1, b1) = s.start, s.end
+        if s.motion == "tilt":
+            assert f0 == f1
+            node_k += 1
+        else:
+            assert s.motion == "squeeze"
+            eps = -1.0 if p.path[node_k].palm == "left" else 1.0
+            assert (b1 - b0) == pytest.approx(eps / 2 * (f1 - f0), abs=SLOPE_TOL)
+    assert node_k == len(p.path) - 1
+    # consecutive steps join
+    for a, b in zip(p.steps, p.steps[1:], strict=False):
+        assert a.end == b.start
+
+
+def assert_openings_inside_with_margin(part, p, **opts) -> None:
+    g = transition_graph(part, **opts)
+    tilts = [s for s in p.steps if s.motion == "tilt"]
+    for k, s in enumerate(tilts):
+        arc = g.arc(p.path[k], p.path[k + 1])
+        phi = s.start[0]
+        ok = False
+        for lo, hi in arc.openings:
+            m = min(OPENING_MARGIN, NARROW_MARGIN_FRACTION * (hi - lo))
+            ok |= lo + m - 1e-12 <= phi <= hi - m + 1e-12
+        assert ok, (phi, arc.openings)
+        # the tilt runs between the two baselines: start palm horizontal -> other palm horizontal
+        sign = 1.0 if p.path[k].palm == "left" else -1.0
+        assert s.start[1] == pytest.approx(sign * beta_max(phi))
+        assert s.end[1] == pytest.approx(-sign * beta_max(phi))
+
+
+# ---------------------------------------------------------------------------------- known plans
+def test_square_one_tilt_hand_derived():
+    """Square on e0, left palm: a cw tilt at phi in (pi/4, 3pi/4) lands on e1, right palm."""
+    sq = builtin_part("square")
+    p = plan(sq, "0:left", "1:right")
+    assert p.found and p.reason is None
+    assert [str(n) for n in p.path] == ["0:left", "1:right"]
+    assert [s.motion for s in p.steps] == ["tilt"]
+    phi = p.steps[0].start[0]
+    assert math.pi / 4 + OPENING_MARGIN <= phi <= 3 * math.pi / 4 - OPENING_MARGIN
+    assert p.steps[0].start == (phi, pytest.approx((math.pi - phi) / 2))
+    assert reexecute(sq, p) == Node(1, "right")
+
+
+def test_triangle_fig_7_7_plans():
+    tri = builtin_part("triangle")
+    none = plan(tri, "0:left", "0:right", sliding_transfer=False)
+    assert not none.found and none.path == () and none.steps == ()
+    assert none.reason.startswith("No path between 0:left and 0:right")
+    assert "no sliding transfers" in none.reason
+    ok = plan(tri, "0:left", "0:right", sliding_transfer=True)
+    assert ok.found and len(ok.path) == 2 and reexecute(tri, ok) == Node(0, "right")
+    pair = plan(tri, "0:left", "1:right", sliding_transfer=False)
+    assert pair.found and reexecute(tri, pair) == Node(1, "right")
+
+
+def test_start_equals_goal_and_goal_any():
+    rect = builtin_part("rectangle-3x2")
+    same = plan(rect, "0:left", "0:any")
+    assert same.found and same.path == (Node(0, "left"),) and same.steps == ()
+    anyp = plan(rect, (0, "left"), (1, None))
+    assert anyp.found and anyp.path[-1].edge == 1 and len(anyp.path) == 2
+
+
+def test_all_pairs_of_an_orientable_part_have_validated_plans():
+    rect = builtin_part("rectangle-3x2")
+    g = transition_graph(rect)
+    assert g.orientable
+    dist = dict(nx.all_pairs_shortest_path_length(g.digraph))
+    for s in g.states:
+        for t in g.states:
+            p = plan(rect, s, t, graph=g)
+            assert p.found, (s, t, p.reason)
+            assert p.path[0] == s and p.path[-1] == t
+            assert len(p.path) - 1 == dist[s][t]  # BFS: a shortest path
+            assert_pure_motions(p)
+            assert_openings_inside_with_margin(rect, p)
+            if p.steps:
+                assert reexecute(rect, p) == t
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_random_polygon_plans_reexecute_in_model(sliding):
+    rng = np.random.default_rng(41 if sliding else 42)
+    found = 0
+    for k in range(8):
+        part = random_polygon(rng, int(rng.integers(4, 9)), cg_jitter=0.2 if k % 2 else 0.0)
+        g = transition_graph(part, sliding_transfer=sliding)
+        states = g.states
+        for _ in range(4):
+            s = states[int(rng.integers(len(states)))]
+            t = states[int(rng.integers(len(states)))]
+            p = plan(part, s, t, sliding_transfer=sliding, graph=g)
+            reachable = nx.has_path(g.digraph, s, t)
+            if not p.found:
+                assert p.reason
+                # only unreachable goals, or paths the model refused, may fail
+                assert not reachable or "re-execution" in p.reason
+                continue
+            found += 1
+            assert_pure_motions(p)
+            assert_openings_inside_with_margin(part, p, sliding_transfer=sliding)
+            if p.steps:
+                assert reexecute(part, p) == t
+    assert found >= 10
+
+
+def test_min_opening_respected():
+    rect = builtin_part("rectangle-3x2")
+    p = plan(rect, "0:left", "2:left", min_opening=0.6)
+    assert p.found
+    assert all(s.start[0] >= 0.6 and s.end[0] >= 0.6 for s in p.steps)
+    assert reexecute(rect, p) == Node(2, "left")
+
+
+def test_mirror_symmetry_of_plans():
+    """The mirror image of a plan (palms swapped, tilts negated) works on the mirrored part."""
+    rng = np.random.default_rng(9)
+    swap = {"left": "right", "right": "left"}
+    for _ in range(4):
+        part = random_polygon(rng, int(rng.integers(4, 8)))
+        mir = part.mirrored()
+        mp = {}
+        for e in part.edges:
+            for f in mir.edges:
+                if np.allclose(f.start, e.end * [-1, 1]) and np.allclose(f.end, e.start * [-1, 1]):
+                    mp[e.index] = f.index
+        g = transition_graph(part)
+        s, t = g.states[0], g.states[-1]
+        p = plan(part, s, t, graph=g)
+        q = plan(mir, Node(mp[s.edge], swap[s.palm]), Node(mp[t.edge], swap[t.palm]))
+        assert p.found == q.found and len(p.path) == len(q.path)
+        if p.found and p.steps:
+            controls = [(phi, -beta) for phi, beta in p.controls]
+            res = execute(mir, mp[s.edge], swap[s.palm], controls=controls)
+            assert final_node(res) == Node(mp[t.edge], swap[t.palm])
+
+
+# ---------------------------------------------------------------------------------- inputs
+@pytest.mark.parametrize("start,goal", [("7:left", "0:any"), ("-1:left", "0:any"),
+                                        ("0:middle", "1:any"), ("0", "1:any"),
+                                        ("a:left", "1:any"), ("0:left", "1:up"),
+                                        ("0:left", "9:any"), ("0:any", "1:left"),
+                                        ((0.5, "left"), "1:any"), (None, "1:any")])
+def test_bad_states_raise_input_error(start, goal):
+    with pytest.raises(InputError):
+        plan(builtin_part("rectangle-3x2"), start, goal)
+
+
+def test_unstable_start_is_input_error_unstable_goal_is_not_found():
+    part = Part.create([[0, 0], [1, 0], [1, 0.7], [0.98, 1], [0, 1]])
+    assert not part.edges[2].stable
+    with pytest.raises(InputError, match="stable edge"):
+        plan(part, "2:left", "0:any")
+    p = plan(part, "0:left", "2:any")
+    assert not p.found and "unstable" in p.reason
+
+
+@pytest.mark.parametrize("phi", [-0.1, 3.5, float("nan")])
+def test_bad_min_opening(phi):
+    with pytest.raises(InputError):
+        plan(builtin_part("square"), "0:left", "1:any", min_opening=phi)
+
+
+def test_parse_state():
+    assert parse_state(" 3:RIGHT ", "start") == (3, "right")
+    assert parse_state("3:any", "goal", allow_any=True) == (3, None)
+    with pytest.raises(InputError):
+        parse_state("3:any", "start")
+
+
+def test_to_dict_is_exactly_the_contract():
+    doc = json.loads(json.dumps(plan(builtin_part("square"), "0:left", "2:any").to_dict()))
+    assert set(doc) == {"found", "path", "steps", "reason"}
+    assert set(doc["path"][0]) == {"edge", "palm"}
+    assert set(doc["steps"][0]) == {"motion", "start", "end"}
+    assert set(doc["steps"][0]["start"]) == {"opening", "tilt"}
+    assert doc["reason"] is None
+    miss = plan(builtin_part("triangle"), "0:left", "0:right", sliding_transfer=False).to_dict()
+    assert miss["found"] is False and miss["path"] == [] and isinstance(miss["reason"], str)
+
+
+# ---------------------------------------------------------------------------------- planner logic
+def test_candidate_openings_keep_the_margin():
+    arc = SimpleNamespace(openings=((0.2, 1.0), (1.5, 1.52)))
+    c = candidate_openings(arc, previous=0.1)
+    assert c[0] == pytest.approx(0.6)               # midpoint of the widest interval first
+    assert 0.2 + OPENING_MARGIN in c and 1.0 - OPENING_MARGIN in c
+    narrow = [x for x in c if x > 1.4]
+    assert all(1.5 + NARROW_MARGIN_FRACTION * 0.02 - 1e-12 <= x
+               <= 1.52 - NARROW_MARGIN_FRACTION * 0.02 + 1e-12 for x in narrow)
+
+
+def _fake_model(part, refuse=lambda phi: False):
+    """A stand-in model: a tilt follows the graph's arc at that opening unless refused."""
+    g = transition_graph(part)
+
+    def fake_execute(p, node, controls):
+        here = node
+        visited = [node]
+        for (f0, b0), (f1, b1) in zip(controls, controls[1:], strict=False):
+            if f0 == f1 and b0 != b1:  # a tilt
+                nxt = None
+                for a in g.arcs_from(here):
+                    if any(lo <= f0 < hi for lo, hi in a.openings):
+                        nxt = a.target
+                if nxt is None or refuse(f0):
+                    nxt = Node(here.edge, here.palm)  # "stays": a failed transition
+                here = nxt
+                visited.append(here)
+        return here, tuple(visited)
+
+    return fake_execute
+
+
+def test_planner_skips_openings_the_model_refuses(monkeypatch):
+    sq = builtin_part("square")
+    mid = math.pi / 2  # the first candidate for 0:left -> 1:right
+    monkeypatch.setattr(P, "_execute", _fake_model(sq, refuse=lambda phi: abs(phi - mid) < 1e-9))
+    monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
+    p = plan(sq, "0:left", "1:right")
+    assert p.found and abs(p.openings[0] - mid) > 1e-6
+
+
+def test_planner_never_returns_a_refused_plan(monkeypatch):
+    sq = builtin_part("square")
+    monkeypatch.setattr(P, "_execute", _fake_model(sq, refuse=lambda phi: True))
+    monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
+    p = plan(sq, "0:left", "1:right")
+    assert not p.found and p.steps == () and "re-execution" in p.reason
+
+
+def test_whole_plan_revalidation(monkeypatch):
+    """Steps that pass one by one but fail when the whole plan is replayed are rejected."""
+    sq = builtin_part("square")
+    step_model = _fake_model(sq)
+
+    def flaky(part, node, controls):
+        final, visited = step_model(part, node, controls)
+        if len(controls) > 3:  # the whole-plan replay of a multi-step plan
+            return Node(3, "left"), visited
+        return final, visited
+
+    monkeypatch.setattr(P, "_execute", flaky)
+    monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
+    p = plan(sq, "0:left", "2:left", sliding_transfer=False)
+    assert not p.found and "re-executing the whole plan" in p.reason
