@@ -53,7 +53,7 @@ from .kinematics import (
 )
 from .system import ContactSystem
 
-__all__ = ["FSCellReport", "analyze"]
+__all__ = ["FSCellReport", "analyze", "format_report"]
 
 
 def _names(system: ContactSystem, idx: Any) -> list[str]:
@@ -275,6 +275,51 @@ def analyze(system: ContactSystem) -> FSCellReport:
         theorem="1" if system.frictionless else "3",
         reasons=tuple(reasons),
     )
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.6g}"
+
+
+def format_report(report: FSCellReport) -> str:
+    """A readable multi-line text of ``report`` (the CLI's default output)."""
+    yes = {True: "yes", False: "no", None: "undetermined"}
+    kind = "planar" if report.dimension == 2 else "spatial"
+    law = "frictionless, Theorem 1" if report.frictionless else "Coulomb friction, Theorem 3"
+    lines = [f"FS-cell report ({kind}, {law})"]
+    lines.append("contacts:      " + ", ".join(
+        f"{n} ({i})" for n, i in zip(report.contacts, report.interactions, strict=True)))
+    lines.append("joints:        " + (", ".join(report.joints) or "none")
+                 + "; effort-controlled: " + (", ".join(report.effort_joints) or "none"))
+    lines.append(f"constraints:   m = {report.constraint_count}, rank W_A = {report.rank_W_A}, "
+                 f"rank W_Amu = {report.rank_W_Amu if report.rank_W_Amu is not None else '-'}"
+                 f"  -> rank conditions (23)-(24), (30)-(31): {yes[report.rank_ok]}")
+    lines.append("cell class:    " + ("passive (no effort-controlled joint needed)"
+                                      if report.passive else "active"))
+    if report.contact_forces is None:
+        lines.append("contact forces c_A: undetermined")
+    else:
+        lines.append("contact forces c_A:")
+        for lab, v in zip(report.contact_force_labels, report.contact_forces, strict=True):
+            lines.append(f"  {lab:<24} {_fmt(v)}")
+    lines.append(f"forces ok (25)-(26): {yes[report.forces_ok]}")
+    if report.position_efforts:
+        lines.append("position-joint efforts tau_II: " + ", ".join(
+            f"{k} = {_fmt(v)}" for k, v in report.position_efforts.items()))
+    if report.jamming_matrix is None:
+        lines.append("jamming matrix (39): undefined")
+    else:
+        lines.append("jamming matrix (39) (rows: " + (", ".join(report.jammed_joints) or "none")
+                     + "):")
+        for row in report.jamming_matrix:
+            lines.append("  [" + ", ".join(_fmt(v) for v in row) + "]")
+    lines.append(f"jamming possible (Thm. 2 LP): {yes[report.jamming_possible]}"
+                 + ("" if report.corollary2_no_jam is None else
+                    f"; Cor. 2 rules jamming out: {yes[report.corollary2_no_jam]}"))
+    lines.append(f"first-order stable: {'YES' if report.first_order_stable else 'NO'}")
+    for r in report.reasons:
+        lines.append(f"  - {r}")
+    return "\n".join(lines) + "\n"
 
 
 def _no_velocity():

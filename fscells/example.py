@@ -32,14 +32,28 @@ through eq. (4) (:func:`fscells.kinematics.sliding_directions`), not typed in. T
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import dataclass
+from typing import Any
 
 from quasistatic.errors import InputError
 from quasistatic.part import Part
 
+from .analysis import FSCellReport, analyze
 from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, planar_system
 from .system import ContactSystem, Joint
 
-__all__ = ["block_finger_system", "BLOCK_FINGER_DEFAULTS", "FINGER_SPEED"]
+__all__ = [
+    "block_finger_system",
+    "BLOCK_FINGER_DEFAULTS",
+    "FINGER_SPEED",
+    "SWEEP_MAX_POINTS",
+    "ExampleResult",
+    "SweepResult",
+    "block_finger_report",
+    "parse_sweep",
+    "block_finger_sweep",
+]
 
 #: The example's parameters and their defaults (the paper's values, mg = 1).
 BLOCK_FINGER_DEFAULTS = {"x": 0.5, "mu": 0.5, "alpha": 1.0, "beta": 2.0, "mg": 1.0}
@@ -94,3 +108,87 @@ def block_finger_system(
     ]
     joints = [Joint("finger", "position", velocity=FINGER_SPEED)]
     return planar_system(block, mg, [finger], contacts, joints)
+
+
+#: Largest number of points of one sweep (a guard against a typo such as STEP = 1e-9).
+SWEEP_MAX_POINTS = 1_000_000
+
+#: Relative slack when counting sweep points, so that STOP is included despite round-off in
+#: (STOP - START) / STEP (e.g. 0.3 / 0.1 = 2.9999999999999996).
+SWEEP_COUNT_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class ExampleResult:
+    """The block-finger report at one parameter set (``to_dict``: the report + ``parameters``)."""
+
+    parameters: dict[str, float]
+    report: FSCellReport
+    system: ContactSystem
+
+    def to_dict(self) -> dict[str, Any]:
+        doc = self.report.to_dict()
+        doc["parameters"] = dict(self.parameters)
+        return doc
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A sweep over one parameter; ``to_dict`` is the JSON *list* of the reports."""
+
+    parameter: str
+    values: tuple[float, ...]
+    results: tuple[ExampleResult, ...]
+
+    def to_dict(self) -> list[dict[str, Any]]:  # type: ignore[override]
+        return [r.to_dict() for r in self.results]
+
+
+def block_finger_report(**params: float) -> ExampleResult:
+    """:func:`block_finger_system` with ``params`` (defaults :data:`BLOCK_FINGER_DEFAULTS`)
+    analysed by :func:`fscells.analysis.analyze`."""
+    unknown = sorted(set(params) - set(BLOCK_FINGER_DEFAULTS))
+    if unknown:
+        raise InputError("parameter", unknown[0], f"one of {sorted(BLOCK_FINGER_DEFAULTS)}")
+    full = {**BLOCK_FINGER_DEFAULTS, **{k: v for k, v in params.items() if v is not None}}
+    system = block_finger_system(**full)
+    return ExampleResult({k: float(v) for k, v in full.items()}, analyze(system), system)
+
+
+_SWEEP_RE = re.compile(r"^\s*([A-Za-z_]+)\s*=\s*([^:]+):([^:]+):([^:]+)\s*$")
+
+
+def parse_sweep(spec: str) -> tuple[str, tuple[float, ...]]:
+    """Parse ``PARAM=START:STOP:STEP`` (STOP included) into ``(PARAM, values)``.
+
+    >>> parse_sweep("x=0.25:1:0.25")
+    ('x', (0.25, 0.5, 0.75, 1.0))
+    """
+    want = (f"PARAM=START:STOP:STEP with PARAM one of {', '.join(BLOCK_FINGER_DEFAULTS)}, "
+            "numbers START <= STOP and STEP > 0")
+    m = _SWEEP_RE.match(spec) if isinstance(spec, str) else None
+    if m is None:
+        raise InputError("--sweep", spec, want)
+    name = m.group(1)
+    if name not in BLOCK_FINGER_DEFAULTS:
+        raise InputError("--sweep", spec, want)
+    try:
+        start, stop, step = (float(m.group(k)) for k in (2, 3, 4))
+    except ValueError:
+        raise InputError("--sweep", spec, want) from None
+    if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
+        raise InputError("--sweep", spec, want)
+    count = int(math.floor((stop - start) / step * (1 + SWEEP_COUNT_TOL) + SWEEP_COUNT_TOL)) + 1
+    if count > SWEEP_MAX_POINTS:
+        raise InputError("--sweep", spec, f"at most {SWEEP_MAX_POINTS} points")
+    values = tuple(round(start + k * step, 12) for k in range(count))
+    return name, values
+
+
+def block_finger_sweep(parameter: str, values: Any, **fixed: float) -> SweepResult:
+    """Reports of the block-finger example at each value of ``parameter`` (others ``fixed``)."""
+    if parameter not in BLOCK_FINGER_DEFAULTS:
+        raise InputError("parameter", parameter, f"one of {sorted(BLOCK_FINGER_DEFAULTS)}")
+    vals = tuple(float(v) for v in values)
+    results = tuple(block_finger_report(**{**fixed, parameter: v}) for v in vals)
+    return SweepResult(parameter, vals, results)

@@ -1,0 +1,82 @@
+"""``fscells example block-finger [--x X] [--mu MU] [--alpha A] [--beta B] [--mg W] [--json]
+[--export FILE] [--sweep PARAM=START:STOP:STEP]``: the jamming example of Fig. 4.
+
+Python: ``fscells.example.block_finger_report(x=X, mu=MU, alpha=A, beta=B, mg=W)`` (the report is
+``.report``, the system ``.system``; ``fscells.analyze(fscells.block_finger_system(...))`` gives the
+same report), ``fscells.example.block_finger_sweep("x", values, mu=MU, ...)`` for a sweep.
+``--export`` writes ``system.to_dict()`` as the JSON file that ``fscells check`` reads.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from quasistatic.cli.framework import atomic_write
+from quasistatic.errors import InputError
+
+from ..analysis import format_report
+from ..example import (
+    BLOCK_FINGER_DEFAULTS,
+    ExampleResult,
+    SweepResult,
+    block_finger_report,
+    block_finger_sweep,
+    parse_sweep,
+)
+
+NAME = "example"
+HELP = "the FS-cell paper's worked examples (block-finger: Fig. 4, eq. (41)-(44))"
+
+EXAMPLES = ("block-finger",)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("example", metavar="EXAMPLE", choices=EXAMPLES,
+                        help="the example: block-finger")
+    for key, label in (("x", "X"), ("mu", "MU"), ("alpha", "A"), ("beta", "B"), ("mg", "W")):
+        parser.add_argument(f"--{key}", type=float, default=None, metavar=label,
+                            help=f"{key} (default {BLOCK_FINGER_DEFAULTS[key]:g})")
+    parser.add_argument("--sweep", metavar="PARAM=START:STOP:STEP", default=None,
+                        help="report at every value of one parameter (STOP included)")
+    parser.add_argument("--export", metavar="FILE", default=None,
+                        help="write the system as a JSON file for `fscells check`")
+
+
+def run(args: argparse.Namespace) -> ExampleResult | SweepResult:
+    fixed = {k: getattr(args, k) for k in BLOCK_FINGER_DEFAULTS if getattr(args, k) is not None}
+    if args.sweep is not None:
+        if args.export is not None:
+            raise InputError("--export", args.export, "no --export together with --sweep")
+        name, values = parse_sweep(args.sweep)
+        if name in fixed:
+            raise InputError("--sweep", args.sweep, f"a parameter other than --{name} (given)")
+        return block_finger_sweep(name, values, **fixed)
+    result = block_finger_report(**fixed)
+    if args.export is not None:
+        doc = result.system.to_dict()
+
+        def write(path: str) -> None:
+            with open(path, "w", encoding="utf-8") as fh:
+                json.dump(doc, fh, indent=2)
+                fh.write("\n")
+
+        atomic_write(args.export, write)
+    return result
+
+
+def format_text(result: ExampleResult | SweepResult) -> str:
+    if isinstance(result, SweepResult):
+        lines = [f"block-finger sweep over {result.parameter} ({len(result.values)} values)",
+                 f"{result.parameter:>10}  {'stable':>6}  {'forces':>6}  {'jam?':>5}  c_A"]
+        for v, r in zip(result.values, result.results, strict=True):
+            rep = r.report
+            ca = ("undetermined" if rep.contact_forces is None
+                  else "[" + ", ".join(f"{c:.4g}" for c in rep.contact_forces) + "]")
+            jam = {True: "yes", False: "no", None: "?"}[rep.jamming_possible]
+            lines.append(f"{v:>10.6g}  {'yes' if rep.first_order_stable else 'no':>6}  "
+                         f"{'ok' if rep.forces_ok else 'bad':>6}  {jam:>5}  {ca}")
+        return "\n".join(lines) + "\n"
+    head = "block-finger example: " + ", ".join(f"{k} = {v:g}"
+                                                for k, v in result.parameters.items())
+    return head + "\n" + format_report(result.report)
