@@ -262,7 +262,7 @@ def bounds_many(
         ``(A, W, tau, g)`` per configuration: :math:`J^\top V`, :math:`W`, the command and the
         gravity wrench.
     directions:
-        ``(D, w)`` unit axes :math:`u_k`.
+        ``(D, w)`` unit axes :math:`u_k`, or ``(P, D, w)``: axes of their own per configuration.
     method:
         ``"exact"``, ``"clarabel"`` or ``"cvxpy"``.
 
@@ -272,18 +272,23 @@ def bounds_many(
     """
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
+    P = len(problems)
     U = np.asarray(directions, dtype=float)
-    P, D = len(problems), len(U)
+    if U.ndim == 2:
+        U = np.broadcast_to(U, (P,) + U.shape)
+    if U.ndim != 3 or U.shape[0] != P:
+        raise InputError("directions", U.shape, f"(D, w) or ({P}, D, w)")
+    D = U.shape[1]
     mins = np.zeros((P, D))
     maxs = np.zeros((P, D))
     feasible = np.ones(P, dtype=bool)
     for k, (_, _, _, g) in enumerate(problems):
-        mins[k] += U @ g
-        maxs[k] += U @ g
+        mins[k] += U[k] @ g
+        maxs[k] += U[k] @ g
     if method == "cvxpy":
         for k, (A, W, tau, _) in enumerate(problems):
             for j in range(D):
-                c = W.T @ U[j]
+                c = W.T @ U[k, j]
                 lo = solve_lp(c, A_eq=A, b_eq=tau, method="cvxpy")
                 if lo.status == "infeasible":
                     feasible[k] = False
@@ -298,7 +303,7 @@ def bounds_many(
     groups: dict[tuple[int, int], list[tuple[int, np.ndarray, np.ndarray, np.ndarray]]]
     groups = defaultdict(list)
     for k, (A, W, tau, _) in enumerate(problems):
-        C = W.T @ U.T  # n_lambda x D: objective coefficients per axis
+        C = W.T @ U[k].T  # n_lambda x D: objective coefficients per axis
         for rows, cols in _components(A):
             if _zero_row_violation(rows, cols, tau):
                 feasible[k] = False

@@ -1,0 +1,313 @@
+r"""The paper's example: a three-fingered hand enveloping an axisymmetric object (Figs. 7 and 9).
+
+The legible parameters of the enveloping-grasp paper (``001_aeebfb616ae6600d.txt``, Sec. 6) are
+``l = 1.0 m``, ``d = 0.05 m``, ``R = 0.2 m``, ``Mg = -1 N``, friction angle
+``alpha = pi/18`` and, for the tsuzumi, ``N = 40`` and ``r`` in {0.3, 0.2, 0.1} m. Everything
+else (the layout of the fingers, the profile of the tsuzumi, the torque command) is illegible
+and is reconstructed here; ``notes/forceflow.md`` gives each choice and why.
+
+Frame (hand frame, metres)::
+
+            palm (z = z_p = l/2)
+     ===B0=================B1,B2===          z toward the palm
+        |\                  /|                ^
+        | \  link 1        / |                |
+        |  (   object  )     |                +--> x     y: out of the page
+         \  \___CG___/  /                     (the hand's axis is the z axis,
+          `-- link 2 --'                       the origin the nominal CG)
+
+* The object's axis of symmetry is the y axis through its centre of gravity ``cg`` (the CG is
+  the centre of the symmetric object); rotations about that axis do not change any contact, so
+  the min/max over the object's orientation (Theorem 1) is over that single configuration.
+* Finger 0 (the thumb) moves in the plane y = 0 with its base B0 at (-b, 0, z_p); fingers 1 and
+  2 move in the planes y = +d and y = -d with bases at (+b, +-d, z_p) (no swing degree of
+  freedom, Sec. 4). ``b`` is the object's largest radius (the hand is pre-shaped to the object).
+* Each finger has ``links`` straight links of length ``l`` (zero thickness), joint k at the
+  proximal end of link k, closing torques positive. Assumption 6 (every link touches the
+  object) fixes the configuration: link k is the tangent from its joint to the object's
+  cross-section in the finger's plane (a circle of radius :math:`\rho(\eta)`,
+  :math:`\eta = y_i - y_G`), with the object on the inner side; the configuration is outside
+  :math:`U_G` when a tangent point falls beyond the link or a plane misses the object.
+* A contact's outward normal is that of the surface of revolution,
+  :math:`n \propto (\text{radial unit}, -\rho'(\eta))`; its polyhedral friction cone has
+  ``edges`` edges on the circular cone of half-angle ``alpha`` about :math:`-n`.
+
+>>> g = EnvelopingGrasp(sphere())
+>>> hand = g.configure([0.0, 0.0, 0.0])
+>>> hand.joints, len(hand.contacts)
+((2, 2, 2), 6)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from quasistatic.errors import InputError
+
+from .grasp import Contact, Hand, friction_cone, revolute_jacobian
+
+__all__ = [
+    "PAPER",
+    "TANGENT_TOL",
+    "AxisymmetricObject",
+    "EnvelopingGrasp",
+    "sphere",
+    "tsuzumi",
+]
+
+#: The legible parameters of Sec. 6 of the paper (SI units).
+PAPER = {
+    "l": 1.0,
+    "d": 0.05,
+    "R": 0.2,
+    "Mg": -1.0,
+    "alpha": np.pi / 18,
+    "N": 40,
+}
+
+#: A joint closer than TANGENT_TOL (relative to the cross-section radius) to the object's
+#: cross-section has no well-defined tangent (the link would start inside the object).
+TANGENT_TOL = 1e-9
+
+#: Planes closer than this (relative to R) to the sphere's poles cut a vanishing circle; the
+#: contact normal there is undefined, so those configurations are outside U_G.
+POLE_TOL = 1e-6
+
+
+def _positive(value: Any, name: str) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError) as err:
+        raise InputError(name, value, "a positive number (metres)") from err
+    if not np.isfinite(v) or v <= 0:
+        raise InputError(name, value, "a positive number (metres)")
+    return v
+
+
+@dataclass(frozen=True)
+class AxisymmetricObject:
+    r"""A solid of revolution about the y axis through its CG: radius :math:`\rho(\eta)`.
+
+    ``kind="sphere"``: :math:`\rho = \sqrt{R^2 - \eta^2}`, :math:`|\eta| < R`.
+    ``kind="tsuzumi"``: :math:`\rho = r + (R - r)(\eta / h)^2`, :math:`|\eta| \le h` -- end
+    radius ``R``, waist radius ``r`` (``r = R`` cylinder, ``r < R`` concave hourglass,
+    ``r > R`` convex barrel), half-length ``h``.
+    """
+
+    kind: str
+    R: float
+    r: float
+    half_length: float
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("sphere", "tsuzumi"):
+            raise InputError("object", self.kind, '"sphere" or "tsuzumi"')
+        object.__setattr__(self, "R", _positive(self.R, "R"))
+        object.__setattr__(self, "r", _positive(self.r, "r"))
+        object.__setattr__(self, "half_length", _positive(self.half_length, "half_length"))
+
+    @property
+    def name(self) -> str:
+        return self.kind
+
+    @property
+    def max_radius(self) -> float:
+        return self.R if self.kind == "sphere" else max(self.R, self.r)
+
+    @property
+    def shape(self) -> str:
+        if self.kind == "sphere":
+            return "sphere"
+        if np.isclose(self.r, self.R):
+            return "cylinder"
+        return "concave" if self.r < self.R else "convex"
+
+    def profile(self, eta: float) -> tuple[float, float] | None:
+        r""":math:`(\rho(\eta), \rho'(\eta))`, or ``None`` when the plane misses the object."""
+        if self.kind == "sphere":
+            if abs(eta) >= self.R * (1.0 - POLE_TOL):
+                return None
+            rho = float(np.sqrt(self.R**2 - eta**2))
+            return rho, -eta / rho
+        h = self.half_length
+        if abs(eta) > h:
+            return None
+        k = (self.R - self.r) / h**2
+        return self.r + k * eta**2, 2.0 * k * eta
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "R": self.R, "r": self.r, "half_length": self.half_length}
+
+
+def sphere(R: float = PAPER["R"]) -> AxisymmetricObject:
+    """The sphere of Fig. 7 (radius ``R``)."""
+    return AxisymmetricObject("sphere", R, R, R)
+
+
+def tsuzumi(R: float = PAPER["R"], r: float | None = None, half_length: float | None = None):
+    """The tsuzumi of Fig. 9: end radius ``R``, waist ``r`` (default R), half-length (default R)."""
+    R = _positive(R, "R")
+    h = R if half_length is None else half_length
+    return AxisymmetricObject("tsuzumi", R, R if r is None else r, h)
+
+
+def _tangent(P: np.ndarray, C: np.ndarray, rho: float) -> tuple[np.ndarray, float] | None:
+    """Unit direction t and distance s of the tangent from P to circle (C, rho), circle on the
+    left of t (the finger curls counterclockwise in its (u, v) plane)."""
+    D = C - P
+    delta = float(np.hypot(D[0], D[1]))
+    if delta <= rho * (1.0 + TANGENT_TOL):
+        return None
+    beta = np.arcsin(rho / delta)
+    phi = np.arctan2(D[1], D[0]) - beta
+    return np.array([np.cos(phi), np.sin(phi)]), float(np.sqrt(delta**2 - rho**2))
+
+
+@dataclass(frozen=True)
+class FingerGeometry:
+    """The planar chain of one finger at one CG: joints, link directions, contacts (u, v)."""
+
+    joints: np.ndarray
+    directions: np.ndarray
+    contacts: np.ndarray
+    distances: np.ndarray
+
+
+@dataclass(frozen=True)
+class EnvelopingGrasp:
+    r"""The three-fingered hand of Sec. 6 enveloping ``obj`` under a constant torque command.
+
+    Parameters
+    ----------
+    obj:
+        The enveloped :class:`AxisymmetricObject`.
+    link_length:
+        ``l`` (m), every link.
+    links:
+        Links (= joints) per finger, ``n_i``.
+    spacing:
+        ``d`` (m): fingers 1 and 2 move in the planes ``y = +d`` and ``y = -d``.
+    palm_height:
+        ``z_p`` (m) of the palm above the origin (default ``l / 2``).
+    base_offset:
+        ``b`` (m): distance of the finger bases from the hand's axis (default: the object's
+        largest radius).
+    alpha:
+        Friction angle (rad), :math:`\mu = \tan\alpha`.
+    edges:
+        ``L``, edges of each polyhedral friction cone.
+    torques:
+        The command, ``(3, links)`` (finger by finger, joint by joint) or flat; default
+        ``1 N m`` per joint of fingers 1, 2 and ``2 N m`` per joint of the thumb, which opposes
+        them both.
+    weight:
+        ``Mg`` (N) along z (negative: away from the palm).
+    """
+
+    obj: AxisymmetricObject
+    link_length: float = PAPER["l"]
+    links: int = 2
+    spacing: float = PAPER["d"]
+    palm_height: float | None = None
+    base_offset: float | None = None
+    alpha: float = PAPER["alpha"]
+    edges: int = 8
+    torques: Any = None
+    weight: float = PAPER["Mg"]
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.obj, AxisymmetricObject):
+            raise InputError("object", self.obj, "an AxisymmetricObject (sphere or tsuzumi)")
+        object.__setattr__(self, "link_length", _positive(self.link_length, "link_length"))
+        object.__setattr__(self, "spacing", _positive(self.spacing, "spacing"))
+        if isinstance(self.links, bool) or int(self.links) != self.links or self.links < 1:
+            raise InputError("links", self.links, "an integer >= 1")
+        object.__setattr__(self, "links", int(self.links))
+        zp = self.link_length / 2 if self.palm_height is None else self.palm_height
+        object.__setattr__(self, "palm_height", _positive(zp, "palm_height"))
+        b = self.obj.max_radius if self.base_offset is None else self.base_offset
+        object.__setattr__(self, "base_offset", _positive(b, "base_offset"))
+        if not np.isfinite(self.weight):
+            raise InputError("weight", self.weight, "a finite Mg (N)")
+        # validate the cone parameters once
+        friction_cone([0.0, 0.0, 1.0], alpha=self.alpha, edges=self.edges)
+        n = self.links
+        if self.torques is None:
+            tau = np.array([[2.0] * n, [1.0] * n, [1.0] * n])
+        else:
+            try:
+                tau = np.array(self.torques, dtype=float)
+            except (TypeError, ValueError) as err:
+                raise InputError("torques", self.torques, f"{3 * n} joint torques") from err
+        if tau.size != 3 * n or not np.all(np.isfinite(tau)):
+            raise InputError("torques", self.torques, f"{3 * n} finite joint torques (3 x {n})")
+        object.__setattr__(self, "torques", tau.reshape(-1))
+
+    # ------------------------------------------------------------------ layout
+    @property
+    def fingers(self) -> tuple[tuple[float, int], ...]:
+        """``(y_i, sigma_i)`` per finger: its plane and closing sense (+1: toward +x)."""
+        return ((0.0, 1), (self.spacing, -1), (-self.spacing, -1))
+
+    def finger_geometry(self, finger: int, cg: Any) -> FingerGeometry | None:
+        """The finger's chain in its (u, v) = (sigma x, z) plane, or None outside U_G."""
+        y_i, sigma = self.fingers[finger]
+        c = np.asarray(cg, dtype=float)
+        prof = self.obj.profile(y_i - c[1])
+        if prof is None:
+            return None
+        rho = prof[0]
+        C = np.array([sigma * c[0], c[2]])
+        P = np.array([-self.base_offset, self.palm_height])
+        joints, dirs, pts, dist = [], [], [], []
+        for _ in range(self.links):
+            tan = _tangent(P, C, rho)
+            if tan is None or tan[1] > self.link_length:
+                return None
+            t, s = tan
+            joints.append(P)
+            dirs.append(t)
+            pts.append(P + s * t)
+            dist.append(s)
+            P = P + self.link_length * t
+        return FingerGeometry(np.array(joints), np.array(dirs), np.array(pts), np.array(dist))
+
+    def configure(self, cg: Any) -> Hand | None:
+        """The hand (contacts, cones, Jacobians) with every link touching, or None outside U_G."""
+        c = np.asarray(cg, dtype=float).reshape(-1)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise InputError("cg", cg, "a finite point (x, y, z)")
+        contacts = []
+        for i, (y_i, sigma) in enumerate(self.fingers):
+            geo = self.finger_geometry(i, c)
+            if geo is None:
+                return None
+            rho, drho = self.obj.profile(y_i - c[1])
+            def to3(uv: np.ndarray, sigma: int = sigma, y_i: float = y_i) -> np.ndarray:
+                return np.array([sigma * uv[0], y_i, uv[1]])
+
+            q3 = np.array([to3(q) for q in geo.joints])
+            axes = np.tile([0.0, -float(sigma), 0.0], (self.links, 1))
+            C3 = np.array([c[0], y_i, c[2]])
+            for k in range(self.links):
+                p3 = to3(geo.contacts[k])
+                radial = (p3 - C3) / rho
+                n_out = radial - drho * np.array([0.0, 1.0, 0.0])
+                n_out /= np.linalg.norm(n_out)
+                t3 = np.array([sigma * geo.directions[k][0], 0.0, geo.directions[k][1]])
+                V = friction_cone(-n_out, alpha=self.alpha, edges=self.edges, tangent=t3)
+                J = revolute_jacobian(q3, axes, p3, link=k)
+                contacts.append(Contact(i, p3, V, J, name=f"finger {i} link {k}"))
+        return Hand((self.links,) * 3, tuple(contacts))
+
+    def configurations(self, cg: Any) -> list[Hand]:
+        """The configurations at ``cg`` over the object's orientations (one: axisymmetric)."""
+        h = self.configure(cg)
+        return [] if h is None else [h]
+
+    @property
+    def gravity(self) -> np.ndarray:
+        return np.array([0.0, 0.0, float(self.weight)])
