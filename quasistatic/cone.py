@@ -314,6 +314,26 @@ class PersistentLP:
             data[:, -1] = -1.0
         return data.reshape(-1)
 
+    def _solve_prepared(
+        self, q: np.ndarray, data: np.ndarray, b: np.ndarray
+    ) -> tuple[str, np.ndarray | None]:
+        """Solve with the CSC data array and the full right-hand side already laid out.
+
+        Returns Clarabel's status name and its primal solution (``None`` unless ``Solved``).
+        The hot path of :class:`ConeLP` and of the motion LPs (no per-call validation).
+        """
+        if self._solver is None:
+            A = sp.csc_matrix((data, self._indices, self._indptr), shape=(self._nrows, self.n))
+            self._solver = self._clarabel.DefaultSolver(
+                self._P, q, A, b, self._cones, self._settings
+            )
+        else:
+            self._solver.update(q=q, A=data, b=b)
+        sol = self._solver.solve()
+        status = str(sol.status).split(".")[-1]
+        xs = np.asarray(sol.x, dtype=float) if status in _DEFINITIVE_FEASIBLE else None
+        return status, xs
+
     def solve(
         self,
         q: Any,
@@ -342,17 +362,8 @@ class PersistentLP:
             )
         data = self._a_data(A_eq, A_ub)
         b = np.concatenate([b_eq, b_ub, np.zeros(self.n if self.nonneg else 0)])
-        if self._solver is None:
-            A = sp.csc_matrix((data, self._indices, self._indptr), shape=(self._nrows, self.n))
-            self._solver = self._clarabel.DefaultSolver(
-                self._P, q, A, b, self._cones, self._settings
-            )
-        else:
-            self._solver.update(q=q, A=data, b=b)
-        sol = self._solver.solve()
-        status = str(sol.status).split(".")[-1]
+        status, xs = self._solve_prepared(q, data, b)
         if status in _DEFINITIVE_FEASIBLE:
-            xs = np.asarray(sol.x, dtype=float)
             return LPResult("optimal", xs, float(q @ xs), "clarabel", status)
         if status in _DEFINITIVE_INFEASIBLE:
             return LPResult("infeasible", None, None, "clarabel", status)
@@ -479,25 +490,35 @@ class ConeLP:
         self.d, self.n = int(d), int(n)
         self._lp = PersistentLP(self.n, m_eq=self.d, m_ub=0, nonneg=True)
         self._ones = np.ones(self.n)
+        # CSC data laid out once: per column j, the d entries of M[:, j], then -1 (c_j >= 0)
+        self._data = np.empty((self.n, self.d + 1))
+        self._data[:, self.d] = -1.0
+        self._b = np.zeros(self.d + self.n)
 
     def contains(self, M: Any, x: Any) -> ContainmentResult:
-        M = _matrix(M)
-        if M.shape != (self.d, self.n):
-            raise InputError("M", M.shape, f"shape ({self.d}, {self.n})")
-        x = _vector(x, self.d)
-        r = self._lp.solve(self._ones, A_eq=M, b_eq=x)
-        if r.method != "clarabel":
-            # Clarabel was not definitive: decide exactly instead of trusting HiGHS's tolerance.
-            return _fallback(M, x, r.solver_status)
-        if r.status == "optimal":
-            coef = np.maximum(r.x, 0.0)
-            residual = _certificate(M, x, coef)
-            if residual is not None and _residual_ok(residual, x, M):
-                return ContainmentResult(
-                    True, "feasible", "clarabel", coef, residual, r.solver_status
-                )
-            return _fallback(M, x, r.solver_status)
-        return ContainmentResult(False, "infeasible", "clarabel", None, None, r.solver_status)
+        M = np.asarray(M, dtype=float)
+        if M.shape != (self.d, self.n) or not np.isfinite(M).all():
+            M = _matrix(M)
+            if M.shape != (self.d, self.n):
+                raise InputError("M", M.shape, f"shape ({self.d}, {self.n})")
+        x = np.asarray(x, dtype=float)
+        if x.shape != (self.d,) or not np.isfinite(x).all():
+            x = _vector(x, self.d)
+        # the hot path: write M and x into the solver's arrays, no per-call re-layout
+        self._data[:, : self.d] = M.T
+        self._b[: self.d] = x
+        status, xs = self._lp._solve_prepared(self._ones, self._data.reshape(-1), self._b)
+        if status in _DEFINITIVE_FEASIBLE and xs is not None:
+            coef = np.maximum(xs, 0.0)
+            residual = float(np.linalg.norm(M @ coef - x))  # recomputed, never trusted
+            if _residual_ok(residual, x, M):
+                return ContainmentResult(True, "feasible", "clarabel", coef, residual, status)
+            return _fallback(M, x, status)
+        if status in _DEFINITIVE_INFEASIBLE:
+            return ContainmentResult(False, "infeasible", "clarabel", None, None, status)
+        # Clarabel was not definitive (AlmostSolved, NumericalError, InsufficientProgress, ...)
+        # near the boundary: decide exactly (facets for d <= 3, HiGHS simplex otherwise).
+        return _fallback(M, x, status)
 
 
 # ============================================================================ exact facet route
@@ -513,9 +534,8 @@ def _facet_normals_in_subspace(G: np.ndarray) -> np.ndarray:
     if r == 2:
         cands = np.column_stack([-G[1], G[0]])  # each generator rotated by +90 degrees
     else:
-        cols = G.shape[1]
-        pairs = list(itertools.combinations(range(cols), 2))
-        cands = np.array([np.cross(G[:, i], G[:, j]) for i, j in pairs]).reshape(-1, 3)
+        ii, jj = np.triu_indices(G.shape[1], 1)
+        cands = np.cross(G[:, ii].T, G[:, jj].T).reshape(-1, 3)  # all generator pairs at once
     norms = np.linalg.norm(cands, axis=1)
     keep = norms > PARALLEL_TOL
     cands = cands[keep] / norms[keep, None]
@@ -525,12 +545,9 @@ def _facet_normals_in_subspace(G: np.ndarray) -> np.ndarray:
     normals = cands[valid]
     if len(normals) == 0:
         return np.zeros((0, r))
-    # de-duplicate (parallel generator pairs produce the same facet)
-    out: list[np.ndarray] = []
-    for f in normals:
-        if not any(float(f @ g) > 1.0 - 1e-12 for g in out):
-            out.append(f)
-    return np.array(out)
+    # de-duplicate (parallel generator pairs produce the same facet): keep the first of each
+    same = np.tril(normals @ normals.T > 1.0 - 1e-12, -1)
+    return normals[~np.any(same, axis=1)]
 
 
 class Cone:
@@ -562,12 +579,14 @@ class Cone:
         Gu = G[:, norms > 0] / norms[norms > 0]
         self._lp: ConeLP | None = None
         if self.d > 3:
+            self.rank = int(np.linalg.matrix_rank(Gu)) if Gu.shape[1] else 0
             self.inequalities = None
             self.equalities = None
             return
         if Gu.shape[1] == 0:
             self.rank = 0
             self.inequalities = np.zeros((0, self.d))
+            self._ineq_t = np.zeros((self.d, 0))
             self.equalities = np.eye(self.d)
             return
         U, s, _ = np.linalg.svd(Gu, full_matrices=True)
@@ -577,6 +596,7 @@ class Cone:
         self.equalities = U[:, rank:].T.copy()
         F_sub = _facet_normals_in_subspace(basis.T @ Gu)
         self.inequalities = F_sub @ basis.T
+        self._ineq_t = np.ascontiguousarray(self.inequalities.T)
 
     def contains(self, x: Any) -> Any:
         """Whether ``x`` (a vector, or ``(K, d)`` rows) lies in the cone; bool or bool array."""
@@ -590,15 +610,15 @@ class Cone:
                 self._lp = ConeLP(self.d, self.generators.shape[1])
             out = np.array([self._lp.contains(self.generators, v).contained for v in X2])
         else:
-            norms = np.linalg.norm(X2, axis=1)
-            safe = np.where(norms > 0, norms, 1.0)
-            Xn = X2 / safe[:, None]
-            ok = np.ones(len(X2), dtype=bool)
+            # f . x >= -CONE_TOL |x| for every facet, |e . x| <= CONE_TOL |x| off the span: the
+            # angular test on x / |x| without dividing (x = 0 passes both)
+            tol = CONE_TOL * np.sqrt(np.einsum("ij,ij->i", X2, X2))
             if len(self.inequalities):
-                ok &= np.min(Xn @ self.inequalities.T, axis=1) >= -CONE_TOL
+                ok = (X2 @ self._ineq_t).min(axis=1) >= -tol
+            else:
+                ok = np.ones(len(X2), dtype=bool)
             if len(self.equalities):
-                ok &= np.max(np.abs(Xn @ self.equalities.T), axis=1) <= CONE_TOL
-            ok |= norms == 0
+                ok &= np.abs(X2 @ self.equalities.T).max(axis=1) <= tol
             out = ok
         return bool(out[0]) if single else out
 
