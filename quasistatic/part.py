@@ -149,6 +149,7 @@ class Part:
         if scale <= 0.0:
             raise InputError("part.vertices", v.tolist(), "a polygon of non-zero area")
         _check_duplicates(v, scale)
+        _check_simple(v, scale)
         area, centroid, polar = _area_moments(v)
         if abs(area) <= GEOMETRY_TOL * scale * scale:
             raise InputError("part.vertices", v.tolist(), "a polygon of non-zero area")
@@ -350,6 +351,38 @@ def _check_duplicates(v: np.ndarray, scale: float) -> None:
                     f"vertex {j} {v[j].tolist()} repeats vertex {i}",
                     "distinct vertices",
                 )
+
+
+def _check_simple(v: np.ndarray, scale: float) -> None:
+    """Reject a self-intersecting polygon: two non-adjacent edges that properly cross.
+
+    Its "hull in input order" would not be the counterclockwise hull, and its signed area and
+    centroid would not be the lamina's. Vectorized orientation test over all edge pairs.
+    """
+    n = len(v)
+    if n < 4:
+        return
+    a, b = v, np.roll(v, -1, axis=0)
+    i, j = np.triu_indices(n, 2)
+    keep = ~((i == 0) & (j == n - 1))  # edges n-1 and 0 are adjacent
+    i, j = i[keep], j[keep]
+    tol = GEOMETRY_TOL * scale * scale
+
+    def orient(p, q, r):
+        return (q[:, 0] - p[:, 0]) * (r[:, 1] - p[:, 1]) - (q[:, 1] - p[:, 1]) * (r[:, 0] - p[:, 0])
+
+    d1 = orient(a[i], b[i], a[j])
+    d2 = orient(a[i], b[i], b[j])
+    d3 = orient(a[j], b[j], a[i])
+    d4 = orient(a[j], b[j], b[i])
+    cross = (d1 * d2 < -tol * tol) & (d3 * d4 < -tol * tol)
+    if np.any(cross):
+        k = int(np.flatnonzero(cross)[0])
+        raise InputError(
+            "part.vertices",
+            f"edge {int(i[k])} crosses edge {int(j[k])}",
+            "a simple polygon (no self-intersections)",
+        )
 
 
 def _area_moments(v: np.ndarray) -> tuple[float, np.ndarray, float]:
