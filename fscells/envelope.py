@@ -47,7 +47,7 @@ import numpy as np
 
 from quasistatic.errors import InputError
 
-from .grasp import Contact, Hand, friction_cone, revolute_jacobian
+from .grasp import Contact, Hand, _cone3, _cross3, friction_cone
 
 __all__ = [
     "PAPER",
@@ -298,9 +298,12 @@ class EnvelopingGrasp:
                 n_out = radial - drho * np.array([0.0, 1.0, 0.0])
                 n_out /= np.linalg.norm(n_out)
                 t3 = np.array([sigma * geo.directions[k][0], 0.0, geo.directions[k][1]])
-                V = friction_cone(-n_out, alpha=self.alpha, edges=self.edges, tangent=t3)
-                J = revolute_jacobian(q3, axes, p3, link=k)
-                contacts.append(Contact(i, p3, V, J, name=f"finger {i} link {k}"))
+                # t3 is a unit tangent of the surface (the link is tangent to the section)
+                V = _cone3(-n_out, t3, self.alpha, self.edges)
+                J = np.zeros((3, self.links))
+                for q in range(k + 1):
+                    J[:, q] = _cross3(axes[q], p3 - q3[q])
+                contacts.append(Contact.trusted(i, p3, V, J, f"finger {i} link {k}"))
         return Hand((self.links,) * 3, tuple(contacts))
 
     def configurations(self, cg: Any) -> list[Hand]:

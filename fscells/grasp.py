@@ -78,7 +78,16 @@ def _cross(r: np.ndarray, F: np.ndarray) -> np.ndarray:
     """Moment of the columns of ``F`` (d x L) applied at offset ``r`` (d,)."""
     if r.shape[0] == 2:
         return (r[0] * F[1] - r[1] * F[0])[None, :]
-    return np.cross(r[None, :], F.T).T
+    return np.array(
+        [r[1] * F[2] - r[2] * F[1], r[2] * F[0] - r[0] * F[2], r[0] * F[1] - r[1] * F[0]]
+    )
+
+
+def _cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` for two 3-vectors (np.cross is slow on tiny arrays)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def _finite_array(value: Any, field_name: str, expected: str) -> np.ndarray:
@@ -145,6 +154,17 @@ class Contact:
         object.__setattr__(self, "position", p)
         object.__setattr__(self, "edges", V / norms)
         object.__setattr__(self, "jacobian", J)
+
+    @classmethod
+    def trusted(
+        cls, finger: int, position: np.ndarray, edges: np.ndarray, jacobian: np.ndarray, name=""
+    ) -> Contact:
+        """Build without validation (unit edges, shapes already right): for generated models."""
+        self = object.__new__(cls)
+        for k, v in (("finger", finger), ("position", position), ("edges", edges),
+                     ("jacobian", jacobian), ("name", name)):
+            object.__setattr__(self, k, v)
+        return self
 
     @property
     def dimension(self) -> int:
@@ -329,8 +349,12 @@ def friction_cone(
     t1 = helper - (helper @ n) * n
     if np.linalg.norm(t1) <= EDGE_TOL:
         raise InputError("tangent", tangent, "a direction not parallel to the normal")
-    t1 /= np.linalg.norm(t1)
-    t2 = np.cross(n, t1)
+    return _cone3(n, t1 / np.linalg.norm(t1), float(alpha), L)
+
+
+def _cone3(n: np.ndarray, t1: np.ndarray, alpha: float, L: int) -> np.ndarray:
+    """Edges of the spatial cone about unit ``n`` with unit tangent ``t1`` (no checks)."""
+    t2 = _cross3(n, t1)
     th = 2.0 * np.pi * np.arange(L) / L
     return (
         np.cos(alpha) * n[:, None]
@@ -378,5 +402,5 @@ def revolute_jacobian(
         raise InputError("joint_axes", A.shape, f"({n}, 3) joint axes")
     for k in range(int(link) + 1):
         a = A[k] / np.linalg.norm(A[k])
-        J[:, k] = np.cross(a, p - Q[k])
+        J[:, k] = _cross3(a, p - Q[k])
     return J

@@ -228,8 +228,21 @@ class SlidingResult:
 
 
 # ============================================================================ the LP core
+_COMPONENT_CACHE: dict[tuple[tuple[int, int], bytes], list[tuple[np.ndarray, np.ndarray]]] = {}
+
+
 def _components(A: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """Independent blocks of ``A lambda = tau``: (rows, cols) coupled by non-zero entries."""
+    key = (A.shape, np.packbits(A != 0).tobytes())
+    hit = _COMPONENT_CACHE.get(key)
+    if hit is None:
+        hit = _components_uncached(A)
+        if len(_COMPONENT_CACHE) < 256:  # sparsity patterns repeat across configurations
+            _COMPONENT_CACHE[key] = hit
+    return hit
+
+
+def _components_uncached(A: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     nr, nc = A.shape
     rr, cc = np.nonzero(A)
     adj = csr_matrix((np.ones(len(rr)), (rr, nr + cc)), shape=(nr + nc, nr + nc))

@@ -808,18 +808,17 @@ def solve_lp_batch(q: Any, A_eq: Any, b_eq: Any) -> BatchLPResult:
             colnorm = np.prod(np.linalg.norm(AB, axis=2), axis=2)
             singular = np.abs(det) <= BATCH_SINGULAR_TOL * np.maximum(colnorm, 1e-300)
             AB = np.where(singular[..., None, None], eye, AB)
-            xB = np.linalg.solve(AB, np.broadcast_to(bk[:, None, :, None], AB.shape[:3] + (1,)))
-            xB = xB[..., 0]  # k x C x m
+            inv = np.linalg.inv(AB)  # k x C x m x m (one inversion serves x_B and y)
+            xB = (inv @ bk[:, None, :, None])[..., 0]  # k x C x m
             xscale = np.maximum(1.0, np.abs(xB).max(axis=2))
             primal = ~singular & np.all(xB >= -BATCH_LP_TOL * xscale[..., None], axis=2)
             QB = Qk[:, :, combos]  # k x p x C x m
-            ABT = np.swapaxes(AB, 2, 3)[:, None]  # k x 1 x C x m x m
-            y = np.linalg.solve(np.broadcast_to(ABT, QB.shape + (m,)), QB[..., None])[..., 0]
-            red = Qk[:, :, None, :] - np.einsum("kpcm,kmn->kpcn", y, Ak)  # k x p x C x n
+            y = (np.swapaxes(inv, 2, 3)[:, None] @ QB[..., None])[..., 0]  # y = A_B^{-T} q_B
+            red = Qk[:, :, None, :] - y @ Ak[:, None]  # k x p x C x n (reduced costs)
             qscale = np.maximum(1.0, np.abs(Qk).max(axis=2))  # k x p
             dual = np.all(red >= -BATCH_LP_TOL * qscale[..., None, None], axis=3)
             both = dual & primal[:, None, :]
-            vals = np.einsum("kpcm,kcm->kpc", QB, xB)
+            vals = np.sum(QB * xB[:, None], axis=3)
             vals = np.where(both, vals, np.inf)
             best = vals.min(axis=2)
             any_primal = primal.any(axis=1)
