@@ -57,6 +57,7 @@ from .reuleaux import (
     contact_force_cone,
     enumerate_motion_classes,
 )
+from .wrench import normal_wrench, tangent_wrench
 
 __all__ = [
     "MOTION_TOL",
@@ -142,53 +143,59 @@ def class_feasibility(
         Friction coefficient, center of gravity (input frame), radius of gyration.
     """
     mu = _check_mu(mu)
+    F = _check_applied(applied)
+    M = contact_force_cone(contacts, mclass.modes, mu, cg, rho)
+    E, G = class_twist_constraints(contacts, mclass, cg, rho)
+    return _solve_class(mclass, M, E, G, F, cg, rho)
+
+
+def _check_applied(applied: Any) -> np.ndarray:
     F = np.asarray(applied, dtype=float)
     if F.shape != (3,) or not np.all(np.isfinite(F)):
         raise InputError("applied", applied, "a finite wrench (fx, fy, tau/rho)")
-    M = contact_force_cone(contacts, mclass.modes, mu, cg, rho)
-    E, G = class_twist_constraints(contacts, mclass, cg, rho)
-    N, me = M.shape[1], E.shape[0]
-    n = 3 + N + 2  # a, c, lambda, tau
-    ia, ic, il, it = 0, 3, 3 + N, 4 + N
+    return F
+
+
+def _solve_class(
+    mclass: MotionClass,
+    M: np.ndarray,
+    E: np.ndarray,
+    G: np.ndarray,
+    F: np.ndarray,
+    cg: Any,
+    rho: float,
+) -> ClassFeasibility:
+    """The margin LP; variables ``(a[3], c[N], lambda, tau)``, all free, bounds as rows."""
+    N, me, mg = M.shape[1], E.shape[0], G.shape[0]
+    n = 3 + N + 2
+    ic, il, it = 3, 3 + N, 4 + N
     A_eq = np.zeros((3 + me, n))
-    A_eq[:3, ia:ia + 3] = np.eye(3)
-    A_eq[:3, ic:ic + N] = -M
+    A_eq[:3, :3] = np.eye(3)
+    A_eq[:3, ic:il] = -M
     A_eq[:3, il] = -F
-    A_eq[3:, ia:ia + 3] = E
-    rows: list[np.ndarray] = []
-    rhs: list[float] = []
-
-    def row(coef: dict[int, float], b: float) -> None:
-        r = np.zeros(n)
-        for j, v in coef.items():
-            r[j] += v
-        rows.append(r)
-        rhs.append(b)
-
-    for j in range(N):
-        row({ic + j: -1.0}, 0.0)
-    row({il: -1.0}, 0.0)
-    row({il: -1.0, it: 1.0}, 0.0)
-    for g in G:
-        r = np.zeros(n)
-        r[ia:ia + 3] = -g
-        r[it] = 1.0
-        rows.append(r)
-        rhs.append(0.0)
-    for j in range(3):
-        row({ia + j: 1.0}, 1.0)
-        row({ia + j: -1.0}, 1.0)
-    row({il: 1.0}, 1.0)
-    row({it: 1.0}, 1.0)
-    A_ub = np.array(rows)
-    b_ub = np.array(rhs)
+    A_eq[3:, :3] = E
+    m_ub = N + 2 + mg + 8
+    A_ub = np.zeros((m_ub, n))
+    b_ub = np.zeros(m_ub)
+    A_ub[np.arange(N), ic + np.arange(N)] = -1.0  # c >= 0
+    A_ub[N, il] = -1.0  # lambda >= 0
+    A_ub[N + 1, il], A_ub[N + 1, it] = -1.0, 1.0  # tau <= lambda
+    r = N + 2
+    A_ub[r:r + mg, :3] = -G  # tau <= G a
+    A_ub[r:r + mg, it] = 1.0
+    r += mg
+    A_ub[r:r + 3, :3] = np.eye(3)  # |a|_inf <= 1
+    A_ub[r + 3:r + 6, :3] = -np.eye(3)
+    A_ub[r + 6, il] = 1.0  # lambda <= 1
+    A_ub[r + 7, it] = 1.0  # tau <= 1
+    b_ub[r:] = 1.0
     q = np.zeros(n)
     q[it] = -1.0
-    res = _solver(n, 3 + me, len(rows)).solve(q, A_eq, np.zeros(3 + me), A_ub, b_ub)
+    res = _solver(n, 3 + me, m_ub).solve(q, A_eq, np.zeros(3 + me), A_ub, b_ub)
     if res.status != "optimal" or res.x is None:  # cannot happen: tau = 0 is always feasible
         return ClassFeasibility(mclass, False, float("nan"), None, None, res.method)
     tau = float(res.x[it])
-    a = np.asarray(res.x[ia:ia + 3], dtype=float)
+    a = np.asarray(res.x[:3], dtype=float)
     ok = tau > MOTION_TOL
     center = None
     if ok and mclass.sense != 0 and abs(a[2]) > 0:
@@ -197,14 +204,62 @@ def class_feasibility(
     return ClassFeasibility(mclass, ok, tau, a if ok else None, center, res.method)
 
 
+_CLASS_CACHE: dict[bytes, tuple[MotionClass, ...]] = {}
+_CLASS_CACHE_SIZE = 4096
+
+
+def _classes(contacts: Sequence[PointContact]) -> tuple[MotionClass, ...]:
+    """Enumerated classes, memoized on the exact contact data (pure kinematics)."""
+    key = np.concatenate([np.r_[c.point, c.normal] for c in contacts]).tobytes()
+    got = _CLASS_CACHE.get(key)
+    if got is None:
+        if len(_CLASS_CACHE) >= _CLASS_CACHE_SIZE:
+            _CLASS_CACHE.clear()
+        got = _CLASS_CACHE[key] = enumerate_motion_classes(contacts)
+    return got
+
+
 def feasible_classes(
     contacts: Sequence[Any], applied: Any, mu: float, cg: Any, rho: float
 ) -> tuple[ClassFeasibility, ...]:
-    """:func:`class_feasibility` for every admissible class of the contacts."""
-    return tuple(
-        class_feasibility(contacts, c, applied, mu, cg, rho)
-        for c in enumerate_motion_classes(contacts)
-    )
+    r""":func:`class_feasibility` for every admissible class of the contacts.
+
+    The contact wrenches are computed once: :math:`N_i, T_i` (eq. (2.1), (2.2)) and the cone
+    edges :math:`N_i \pm \mu T_i` (the wrench map is linear in the force).
+    """
+    mu = _check_mu(mu)
+    F = _check_applied(applied)
+    cs = [c if isinstance(c, PointContact) else PointContact.create(*c) for c in contacts]
+    Nw = np.array([normal_wrench(c.point, c.normal, cg, rho) for c in cs])
+    Tw = np.array([tangent_wrench(c.point, c.normal, cg, rho) for c in cs])
+    e3 = np.array([0.0, 0.0, 1.0])
+    out = []
+    for mc in _classes(cs):
+        cols, eq, strict = [], [], []
+        if mc.kind == "stick":
+            eq = [np.eye(3)[0], np.eye(3)[1], e3]
+        for i, ch in enumerate(mc.modes):
+            if ch in "lf":
+                cols.append(Nw[i] + mu * Tw[i])
+            if ch in "rf":
+                cols.append(Nw[i] - mu * Tw[i])
+            if mc.kind == "stick":
+                continue
+            if ch == "b":
+                strict.append(Nw[i])
+                continue
+            eq.append(Nw[i])
+            if ch == "f":
+                eq.append(Tw[i])
+            else:
+                strict.append(-Tw[i] if ch == "l" else Tw[i])
+        if mc.kind != "stick":
+            (eq if mc.sense == 0 else strict).append(e3 if mc.sense == 0 else mc.sense * e3)
+        M = np.array(cols, dtype=float).reshape(-1, 3).T
+        E = np.array(eq, dtype=float).reshape(-1, 3)
+        G = np.array(strict, dtype=float).reshape(-1, 3)
+        out.append(_solve_class(mc, M, E, G, F, cg, rho))
+    return tuple(out)
 
 
 def twist_in_cone(twist: Any, cf: Any, applied: Any, method: str = "facets") -> bool:
