@@ -7,12 +7,30 @@ from quasistatic.errors import InputError, QuasistaticError, SolverError
 
 # issue 3 (numeric FS-cells and jamming)
 from .analysis import FSCellReport, analyze
+from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi  # issue 5
 from .example import block_finger_system
+from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
 from .fscell import adjugate, frictionless_fs_cell
+from .grasp import Contact as GraspContact
+from .grasp import Hand, friction_cone, revolute_jacobian
 from .jamming import corollary2_no_jam, jamming_lp
 from .kinematics import admissible_selections, solve_velocities, velocity_constraints
 from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, TipContact, planar_system
+from .sliding import (
+    AxisBound,
+    ResultantWrenchSpace,
+    SlidingResult,
+    resultant_wrench_space,
+    sliding_condition,
+)
 from .system import Contact, ContactSystem, Joint
+from .transition import (
+    GraspModel,
+    TransitionResult,
+    VirtualPipe,
+    find_stable_pipe,
+    transition_stability,
+)
 
 __all__ = ["InputError", "QuasistaticError", "SolverError",
     # issue 3 (numeric FS-cells and jamming)
@@ -20,4 +38,10 @@ __all__ = ["InputError", "QuasistaticError", "SolverError",
     "LinkEdgeContact", "planar_system", "block_finger_system", "velocity_constraints",
     "solve_velocities", "admissible_selections", "adjugate", "frictionless_fs_cell",
     "jamming_lp", "corollary2_no_jam", "FSCellReport", "analyze",
+    # issue 5 (enveloping grasps, sliding condition, transition stability, force-flow diagrams)
+    "GraspContact", "Hand", "friction_cone", "revolute_jacobian", "AxisBound", "SlidingResult",
+    "ResultantWrenchSpace", "sliding_condition", "resultant_wrench_space", "GraspModel",
+    "VirtualPipe", "TransitionResult", "transition_stability", "find_stable_pipe",
+    "AxisymmetricObject", "EnvelopingGrasp", "sphere", "tsuzumi", "ForceFlowDiagram",
+    "ForceFlowPoint", "force_flow", "force_flow_model",
 ]
