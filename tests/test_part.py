@@ -105,8 +105,9 @@ def test_unknown_builtin_malformed_json_and_edge_range(tmp_path):
     with pytest.raises(InputError, match="JSON object"):
         load_part(_json_file(tmp_path, "[1, 2, 3]", "list.json"))
     part = builtin_part("square")
+    pattern = r"edge: got .*expected an integer edge index in \[0, 3\]"
     for bad in (4, -1, 1.5, True, "0"):
-        with pytest.raises(InputError, match=r"edge: got .*expected an integer edge index in \[0, 3\]"):
+        with pytest.raises(InputError, match=pattern):
             part.edge(bad)
 
 
