@@ -19,7 +19,16 @@ from .cone import (
     contains_lp,
     solve_lp,
 )
+from .energy import (
+    Equilibria,
+    descend,
+    energy_pieces,
+    equilibria,
+    potential_energy,
+    resting_node,
+)
 from .errors import InputError, QuasistaticError, SolverError
+from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
 from .motions import MotionsResult, feasible_motions
 from .mu_crit import (
     MU_CRIT_TOL,
@@ -30,7 +39,17 @@ from .mu_crit import (
     mu_crit_table,
 )
 from .part import BUILTIN_PARTS, GEOMETRY_TOL, Edge, Part, builtin_part, load_part, part_from_dict
+from .regions import MotionStep, RegionShadow, decompose, equivalence_regions, in_region, tilt_range
 from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
+from .simulate import ExecutionResult, execute
+from .tilt import (
+    TiltInterval,
+    TiltOutcome,
+    circle_arcs,
+    critical_openings,
+    tilt_intervals,
+    tilt_outcome,
+)
 from .wrench import (
     cone_combination,
     contact_wrench,
@@ -42,6 +61,31 @@ from .wrench import (
 )
 
 __all__ = [
+    # issue 4 (mechanics): cone manipulator, energy, regions, tilts, execution
+    "ConeManipulator",
+    "ContactPose",
+    "contact_pose",
+    "resting_orientation",
+    "Equilibria",
+    "potential_energy",
+    "equilibria",
+    "energy_pieces",
+    "descend",
+    "resting_node",
+    "MotionStep",
+    "RegionShadow",
+    "in_region",
+    "tilt_range",
+    "equivalence_regions",
+    "decompose",
+    "ExecutionResult",
+    "execute",
+    "TiltOutcome",
+    "TiltInterval",
+    "tilt_outcome",
+    "tilt_intervals",
+    "critical_openings",
+    "circle_arcs",
     # issue 2: centers of rotation, motions, mu_crit
     "PointContact",
     "MotionClass",

@@ -1,0 +1,447 @@
+r"""Potential energy of a part in two-palm contact, its equilibria and frictionless descent.
+
+Model (Sec. 3.1 of the thesis; frictionless palms, quasistatic motion)
+------------------------------------------------------------------------
+For a cone :math:`(\phi, \beta)` and a part orientation :math:`\theta` (conventions of
+:mod:`quasistatic.manipulator`) the lowest pose touches both palms, and the CG height is
+
+.. math::
+
+    U(\theta) = c_L\, s_L(\theta) + c_R\, s_R(\theta), \qquad
+    c_L = \frac{\sin(\delta + \beta)}{2 \sin(\phi/2) \sin\delta}, \quad
+    c_R = \frac{\sin(\delta - \beta)}{2 \sin(\phi/2) \sin\delta}, \quad
+    \delta = \frac{\pi - \phi}{2}
+
+(solve :math:`n_L \cdot c = s_L`, :math:`n_R \cdot c = s_R` for the CG's height; at
+:math:`\phi = \pi`, :math:`c_L = c_R = 1/2`). :math:`s_P(\theta) = \max_k g_{P,k}(\theta)`,
+:math:`g_{P,k} = -n_P \cdot R(\theta)(p_k - g)`. Between two consecutive *breakpoints* (an edge flat
+on a palm) the contact vertices are fixed and :math:`U = A\cos\theta + B\sin\theta`: a sinusoid
+*without constant term*, because both palm lines pass through the hinge. Hence
+:math:`U'' = -U < 0` wherever :math:`U > 0` (the CG is strictly above the hinge inside an upward
+cone), so every critical point inside a piece is a maximum: each contact pair's curve is monotone
+or has a single interior maximum (Appendix A, Thm. 17/19). At a breakpoint the max-of-functions
+has a convex kink, so minima sit at breakpoints only: a stable part always has an edge flat on a
+palm.
+
+Frictionless quasistatic descent: the part slides down :math:`U(\theta)` (at fixed cone) to the
+local minimum of its basin (:func:`descend`).
+
+>>> import math
+>>> from quasistatic.part import builtin_part
+>>> sq = builtin_part("square")
+>>> round(potential_energy(sq, 0.0, math.pi, 0.0), 12)          # flat floor: CG height 1/2
+0.5
+>>> eq = equilibria(sq, math.pi / 2, 0.0)
+>>> [round(t, 6) for t in eq.stable]                              # square wedged in a right angle
+[-2.356194, -0.785398, 0.785398, 2.356194]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+from .manipulator import (
+    FLAT_TOL,
+    check_cone,
+    check_palm,
+    palm_angles,
+    wrap_angle,
+)
+from .part import Part
+
+__all__ = [
+    "SLOPE_TOL",
+    "ANGLE_TOL",
+    "REST_TOL",
+    "Equilibria",
+    "EnergyPiece",
+    "potential_energy",
+    "energy_slopes",
+    "equilibria",
+    "energy_pieces",
+    "breakpoints",
+    "descend",
+    "resting_node",
+    "is_local_minimum",
+]
+
+#: Relative slope tolerance (times the part's size): dU/dtheta is a sum of a few O(size) products,
+#: so |slope| below 1e-10 * size is round-off and the point is treated as flat (an equilibrium).
+SLOPE_TOL = 1e-10
+
+#: Two breakpoints closer than this (rad) coincide (four-point contact, or the flat floor); ties
+#: of the support function within this relative amount count as simultaneous contacts.
+ANGLE_TOL = 1e-9
+
+#: An orientation within this (rad) of a breakpoint has that edge flat on that palm
+#: (:func:`resting_node`); user-supplied angles may carry printed-decimal round-off.
+REST_TOL = 1e-7
+
+_MAX_PIECES_FACTOR = 4  # descend visits at most this many times 2m breakpoints (safety bound)
+
+
+class _Geometry:
+    """Per-part arrays: hull vectors from the CG, their quarter-turns, edge angles."""
+
+    __slots__ = ("r", "jr", "alpha", "m", "size")
+
+    def __init__(self, part: Part) -> None:
+        self.r = np.ascontiguousarray(part.hull_vertices - part.cg, dtype=float)
+        self.jr = np.column_stack([-self.r[:, 1], self.r[:, 0]])
+        self.m = len(self.r)
+        d = np.roll(self.r, -1, axis=0) - self.r
+        self.alpha = np.arctan2(d[:, 1], d[:, 0])
+        self.size = part.size
+
+
+class _Cone:
+    """Per-cone scalars: palm angles, inward normals, the energy weights c_L, c_R."""
+
+    __slots__ = ("phi", "beta", "psi_l", "psi_r", "n_l", "n_r", "c_l", "c_r", "flat")
+
+    def __init__(self, phi: float, beta: float) -> None:
+        self.phi, self.beta = phi, beta
+        self.psi_l, self.psi_r = palm_angles(phi, beta)
+        self.n_l = (math.sin(self.psi_l), -math.cos(self.psi_l))
+        self.n_r = (-math.sin(self.psi_r), math.cos(self.psi_r))
+        delta = 0.5 * (math.pi - phi)
+        self.flat = delta <= FLAT_TOL
+        if self.flat:
+            self.c_l = self.c_r = 0.5
+        else:
+            k = 2.0 * math.sin(0.5 * phi) * math.sin(delta)
+            self.c_l = math.sin(delta + beta) / k
+            self.c_r = math.sin(delta - beta) / k
+
+    def breakpoint(self, alpha: float, palm: str) -> float:
+        return wrap_angle(self.psi_l + math.pi - alpha if palm == "left" else self.psi_r - alpha)
+
+
+def _support(geo: _Geometry, n: tuple[float, float], theta: float
+             ) -> tuple[float, np.ndarray, np.ndarray]:
+    """g_k = -n . R(theta) r_k and g_k' for all hull vertices."""
+    c, s = math.cos(theta), math.sin(theta)
+    mx, my = c * n[0] + s * n[1], -s * n[0] + c * n[1]  # R(theta)^T n
+    g = -(geo.r[:, 0] * mx + geo.r[:, 1] * my)
+    dg = -(geo.jr[:, 0] * mx + geo.jr[:, 1] * my)
+    return float(g.max()), g, dg
+
+
+def _one_sided(geo: _Geometry, n: tuple[float, float], theta: float
+               ) -> tuple[float, float, float, int, int]:
+    """(s, left derivative, right derivative, active vertex on the left, on the right)."""
+    s, g, dg = _support(geo, n, theta)
+    ties = np.flatnonzero(g >= s - ANGLE_TOL * geo.size)
+    d = dg[ties]
+    kl, kr = int(ties[int(np.argmin(d))]), int(ties[int(np.argmax(d))])
+    return s, float(d.min()), float(d.max()), kl, kr
+
+
+def _slopes(geo: _Geometry, cone: _Cone, theta: float) -> tuple[float, float, float, tuple, tuple]:
+    """U, U'(theta-), U'(theta+), (left-vertex, right-vertex) active below and above theta."""
+    s_l, dl_l, dr_l, kl_l, kr_l = _one_sided(geo, cone.n_l, theta)
+    s_r, dl_r, dr_r, kl_r, kr_r = _one_sided(geo, cone.n_r, theta)
+    u = cone.c_l * s_l + cone.c_r * s_r
+    return (u, cone.c_l * dl_l + cone.c_r * dl_r, cone.c_l * dr_l + cone.c_r * dr_r,
+            (kl_l, kl_r), (kr_l, kr_r))
+
+
+def _breakpoints(geo: _Geometry, cone: _Cone) -> np.ndarray:
+    """All 2m breakpoints, wrapped to (-pi, pi]: first the m left ones, then the m right ones."""
+    raw = np.concatenate([cone.psi_l + math.pi - geo.alpha, cone.psi_r - geo.alpha])
+    return np.mod(raw + math.pi, 2.0 * math.pi) - math.pi
+
+
+def _cone(phi: float, beta: float) -> _Cone:
+    p, b = check_cone(phi, beta)
+    return _Cone(p, b)
+
+
+def _theta(theta: Any) -> float:
+    if isinstance(theta, bool) or not isinstance(theta, (int, float, np.integer, np.floating)):
+        raise InputError("theta", theta, "a finite part orientation (radians)")
+    t = float(theta)
+    if not math.isfinite(t):
+        raise InputError("theta", theta, "a finite part orientation (radians)")
+    return t
+
+
+def potential_energy(part: Part, theta: Any, phi: float, beta: float) -> Any:
+    r"""CG height :math:`U(\theta)` of ``part`` in two-palm contact in the cone ``(phi, beta)``.
+
+    ``theta`` may be a float or an array (then an array is returned). Units: the part's length
+    unit (energy per unit weight); the hinge is at height 0.
+    """
+    cone = _cone(phi, beta)
+    geo = _Geometry(part)
+    if np.ndim(theta) == 0:
+        t = _theta(theta)
+        return cone.c_l * _support(geo, cone.n_l, t)[0] + cone.c_r * _support(geo, cone.n_r, t)[0]
+    th = np.asarray(theta, dtype=float)
+    c, s = np.cos(th)[..., None], np.sin(th)[..., None]
+    out = 0.0
+    for n, w in ((cone.n_l, cone.c_l), (cone.n_r, cone.c_r)):
+        mx, my = c * n[0] + s * n[1], -s * n[0] + c * n[1]
+        g = -(geo.r[:, 0] * mx + geo.r[:, 1] * my)
+        out = out + w * g.max(axis=-1)
+    return out
+
+
+def energy_slopes(part: Part, theta: float, phi: float, beta: float) -> tuple[float, float]:
+    """One-sided derivatives :math:`(U'(\\theta^-), U'(\\theta^+))` (equal off breakpoints)."""
+    cone = _cone(phi, beta)
+    _, dl, dr, _, _ = _slopes(_Geometry(part), cone, _theta(theta))
+    return dl, dr
+
+
+def breakpoints(part: Part, phi: float, beta: float) -> tuple[tuple[float, int, str], ...]:
+    """``(theta, edge, palm)`` for every edge flat on every palm, sorted by theta."""
+    cone = _cone(phi, beta)
+    geo = _Geometry(part)
+    b = _breakpoints(geo, cone)
+    m = geo.m
+    rows = [(float(b[k]), k % m, "left" if k < m else "right") for k in range(2 * m)]
+    return tuple(sorted(rows))
+
+
+def _is_min(geo: _Geometry, cone: _Cone, theta: float) -> bool:
+    _, dl, dr, _, _ = _slopes(geo, cone, theta)
+    tol = SLOPE_TOL * geo.size
+    return dl <= tol and dr >= -tol
+
+
+def is_local_minimum(part: Part, theta: float, phi: float, beta: float) -> bool:
+    """Whether :math:`U` has a (weak) local minimum at ``theta``: U'(theta-) <= 0 <= U'(theta+)."""
+    return _is_min(_Geometry(part), _cone(phi, beta), _theta(theta))
+
+
+@dataclass(frozen=True)
+class EnergyPiece:
+    r"""A smooth piece of :math:`U`: contact vertices fixed, :math:`U = A\cos\theta + B\sin\theta`.
+
+    ``lo < hi`` (rad, ``hi`` may exceed pi by the wrap); ``left_vertex``/``right_vertex`` are hull
+    vertex indices touching the left/right palm.
+    """
+
+    lo: float
+    hi: float
+    left_vertex: int
+    right_vertex: int
+    a: float
+    b: float
+
+    def value(self, theta: Any) -> Any:
+        return self.a * np.cos(theta) + self.b * np.sin(theta)
+
+    def critical_points(self) -> tuple[float, ...]:
+        """Critical points of the sinusoid strictly inside (lo, hi)."""
+        if self.a == 0.0 and self.b == 0.0:
+            return ()
+        t0 = math.atan2(self.b, self.a)  # U = R cos(theta - t0): critical at t0 + k pi
+        out = []
+        for k in range(-4, 5):
+            t = t0 + k * math.pi
+            if self.lo + ANGLE_TOL < t < self.hi - ANGLE_TOL:
+                out.append(t)
+        return tuple(out)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"lo": self.lo, "hi": self.hi, "left_vertex": self.left_vertex,
+                "right_vertex": self.right_vertex, "a": self.a, "b": self.b}
+
+
+def _pieces(geo: _Geometry, cone: _Cone) -> list[EnergyPiece]:
+    b = np.unique(np.round(np.sort(_breakpoints(geo, cone)), 12))
+    # merge coincident breakpoints
+    pts: list[float] = []
+    for x in b:
+        if not pts or x - pts[-1] > ANGLE_TOL:
+            pts.append(float(x))
+    if len(pts) > 1 and pts[0] + 2.0 * math.pi - pts[-1] <= ANGLE_TOL:
+        pts.pop()
+    out = []
+    for i, lo in enumerate(pts):
+        hi = pts[i + 1] if i + 1 < len(pts) else pts[0] + 2.0 * math.pi
+        mid = 0.5 * (lo + hi)
+        u, _, du, _, (kl, kr) = _slopes(geo, cone, mid)
+        a = u * math.cos(mid) - du * math.sin(mid)
+        bb = u * math.sin(mid) + du * math.cos(mid)
+        out.append(EnergyPiece(lo, hi, kl, kr, a, bb))
+    return out
+
+
+def energy_pieces(part: Part, phi: float, beta: float) -> tuple[EnergyPiece, ...]:
+    """The smooth pieces of :math:`U` over one turn, in increasing theta (Appendix A's curves)."""
+    return tuple(_pieces(_Geometry(part), _cone(phi, beta)))
+
+
+@dataclass(frozen=True)
+class Equilibria:
+    """Stable (local minima) and unstable (local maxima) orientations of U at a fixed cone.
+
+    ``stable_nodes[i]`` is :func:`resting_node` of ``stable[i]``.
+    """
+
+    opening: float
+    tilt: float
+    stable: tuple[float, ...]
+    unstable: tuple[float, ...]
+    stable_nodes: tuple[tuple[int, str] | None, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "opening": self.opening,
+            "tilt": self.tilt,
+            "stable": list(self.stable),
+            "unstable": list(self.unstable),
+            "stable_nodes": [None if n is None else {"edge": n[0], "palm": n[1]}
+                             for n in self.stable_nodes],
+        }
+
+
+def equilibria(part: Part, phi: float, beta: float) -> Equilibria:
+    r"""Stable and unstable equilibria of ``part`` in the cone ``(phi, beta)`` (Fig. 3.3).
+
+    Stable: breakpoints with :math:`U'(\theta^-) \le 0 \le U'(\theta^+)`. Unstable: interior
+    critical points of the pieces (all maxima, Appendix A). Angles in :math:`(-\pi, \pi]`, sorted.
+    """
+    cone = _cone(phi, beta)
+    geo = _Geometry(part)
+    pieces = _pieces(geo, cone)
+    stable = sorted({round(p.lo, 12) for p in pieces if _is_min(geo, cone, p.lo)})
+    unstable = []
+    for p in pieces:
+        for t in p.critical_points():
+            if p.value(t) > 0:  # a maximum (U'' = -U)
+                unstable.append(wrap_angle(t))
+    st = tuple(float(wrap_angle(t)) for t in stable)
+    st = tuple(sorted(st))
+    nodes = tuple(_resting(geo, cone, t, None) for t in st)
+    return Equilibria(cone.phi, cone.beta, st, tuple(sorted(unstable)), nodes)
+
+
+def _next_breakpoint(bps: np.ndarray, theta: float, direction: int) -> float:
+    """The nearest breakpoint strictly beyond theta (by ANGLE_TOL) in the given direction."""
+    d = np.mod(direction * (bps - theta), 2.0 * math.pi)
+    d = d[d > ANGLE_TOL]
+    if d.size == 0:
+        return theta + direction * 2.0 * math.pi
+    return theta + direction * float(d.min())
+
+
+def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_bridging: bool = False) -> float:
+    bps = _breakpoints(geo, cone)
+    tol = SLOPE_TOL * geo.size
+    m = geo.m
+    for _ in range(_MAX_PIECES_FACTOR * 2 * m + 4):
+        _, dl, dr, below, above = _slopes(geo, cone, theta)
+        down_plus, down_minus = dr < -tol, dl > tol
+        if down_plus and down_minus:
+            direction = 1 if -dr >= dl else -1
+        elif down_plus:
+            direction = 1
+        elif down_minus:
+            direction = -1
+        else:
+            return wrap_angle(theta)
+        kl, kr = above if direction > 0 else below
+        if forbid_bridging and kr == (kl + 1) % m and _edge_flat_at(geo, cone, kl, theta):
+            # the piece ahead has edge kl's first vertex on the left palm and its second on the
+            # right, entered from edge kl lying flat on a palm with its other end at the hinge:
+            # the edge would slide across the hinge (a sliding transfer); the device blocks it
+            return wrap_angle(theta)
+        nxt = _next_breakpoint(bps, theta, direction)
+        # Appendix A: no interior minimum on a piece (kept as a guard against degenerate input)
+        u, du = _piece_value(geo, cone, theta, direction)
+        a = u * math.cos(theta) - du * math.sin(theta)
+        b = u * math.sin(theta) + du * math.cos(theta)
+        stop = _interior_min(a, b, theta, nxt)
+        if stop is not None:
+            return wrap_angle(stop)
+        theta = nxt
+    raise InputError("theta", theta, "an orientation from which U descends to a minimum")
+
+
+def _edge_flat_at(geo: _Geometry, cone: _Cone, edge: int, theta: float) -> bool:
+    a = float(geo.alpha[edge])
+    return any(abs(wrap_angle(theta - cone.breakpoint(a, p))) <= REST_TOL
+               for p in ("left", "right"))
+
+
+def _piece_value(geo: _Geometry, cone: _Cone, theta: float, direction: int) -> tuple[float, float]:
+    u, dl, dr, _, _ = _slopes(geo, cone, theta)
+    return u, (dr if direction > 0 else dl)
+
+
+def _interior_min(a: float, b: float, t0: float, t1: float) -> float | None:
+    lo, hi = min(t0, t1), max(t0, t1)
+    tc = math.atan2(b, a)
+    for k in range(-4, 5):
+        t = tc + k * math.pi
+        if lo + ANGLE_TOL < t < hi - ANGLE_TOL and a * math.cos(t) + b * math.sin(t) < 0:
+            return t
+    return None
+
+
+def descend(part: Part, theta0: float, phi: float, beta: float, *,
+            forbid_bridging: bool = False) -> float:
+    r"""Frictionless quasistatic settling: follow :math:`-U'(\theta)` from ``theta0`` to a minimum.
+
+    The part slides down the piecewise-sinusoidal :math:`U` at the fixed cone ``(phi, beta)``;
+    it stops at the first local minimum (a breakpoint: an edge flat on a palm). At an exact
+    maximum it leaves on the steeper side. With ``forbid_bridging`` the part also stops where an
+    edge lying flat on one palm, its other end at the hinge, would start to slide across the
+    hinge (the piece ahead has that edge's first vertex on the left palm and its second on the
+    right): that is the sliding transfer a device with an obstruction at the hinge forbids.
+    Returns the final orientation in :math:`(-\pi, \pi]`.
+    """
+    return _descend(_Geometry(part), _cone(phi, beta), _theta(theta0), forbid_bridging)
+
+
+def _flat_edges(geo: _Geometry, cone: _Cone, theta: float, tol: float) -> list[tuple[int, str]]:
+    bps = _breakpoints(geo, cone)
+    d = np.abs(np.mod(bps - theta + math.pi, 2.0 * math.pi) - math.pi)
+    m = geo.m
+    return [(int(k) % m, "left" if k < m else "right") for k in np.flatnonzero(d <= tol)]
+
+
+def _resting(geo: _Geometry, cone: _Cone, theta: float, prefer: str | None,
+             tol: float = REST_TOL) -> tuple[int, str] | None:
+    cands = _flat_edges(geo, cone, theta, tol)
+    if not cands:
+        return None
+    if len(cands) == 1:
+        return cands[0]
+    if prefer is not None:
+        pref = [c for c in cands if c[1] == prefer]
+        if cone.flat and pref:
+            return pref[0]
+    slope_l = abs(math.pi - cone.psi_l)
+    slope_r = abs(cone.psi_r)
+    palms = [c[1] for c in cands]
+    if "left" in palms and "right" in palms:
+        if abs(slope_l - slope_r) <= ANGLE_TOL:
+            best = prefer if prefer in ("left", "right") else "left"
+        else:
+            best = "left" if slope_l < slope_r else "right"
+        return next(c for c in cands if c[1] == best)
+    return cands[0]
+
+
+def resting_node(part: Part, theta: float, phi: float, beta: float,
+                 prefer: str | None = None) -> tuple[int, str] | None:
+    """``(edge, palm)`` with that edge flat on that palm at orientation ``theta``, else None.
+
+    None means the part touches each palm with a vertex only (never a minimum, Appendix A). When
+    two edges are flat at once (four-point contact) the one on the palm nearer the horizontal is
+    reported. At :math:`\\phi = \\pi` both palms lie on one line and the model cannot say which
+    palm carries the part: ``prefer`` (the palm it was on) decides, else ``"left"``.
+    """
+    if prefer is not None:
+        check_palm(prefer, "prefer")
+    return _resting(_Geometry(part), _cone(phi, beta), _theta(theta), prefer)

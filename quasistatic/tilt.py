@@ -1,0 +1,360 @@
+r"""Outcomes of pure tilts: Lemma 9, the circle construction C_P (Sec. 7.4, Fig. 7.13).
+
+The motion
+----------
+The part rests stably on edge :math:`e_0` on the left palm, the left palm horizontal
+(:math:`\beta = +(\pi-\phi)/2`). The cone tilts clockwise at fixed opening :math:`\phi` until the
+right palm is horizontal (:math:`\beta = -(\pi-\phi)/2`). From the right palm the tilt is
+counterclockwise, mirror image. Palms infinite and frictionless, motion quasistatic.
+
+Lemma 9 as a ray test (our derivation, ``notes/cone-manipulator.md``)
+---------------------------------------------------------------------
+Put the part in the frame :math:`F_0` in which :math:`e_0` lies along +x with the part above it
+(the start pose). Let :math:`\gamma_k` be the direction angle of :math:`v_k = p_k - g` (CG to
+hull vertex k) in :math:`F_0`. :math:`\phi^\star_k` is the opening at which the right palm is
+perpendicular to :math:`v_k` (the thesis's definition), i.e. :math:`v_k` is antiparallel to the
+right palm's inward normal:
+
+.. math::
+
+    \phi^\star_k = \pi/2 - \gamma_k \pmod{2\pi} \quad\text{(left start)}, \qquad
+    \phi^\star_k = \gamma_k - \pi/2 \pmod{2\pi} \quad\text{(right start)}.
+
+Since :math:`\gamma_k` increases with k, :math:`\phi^\star_{k+1} < \phi < \phi^\star_k` says
+that the ray from the CG at angle :math:`\omega = \pi/2 - \phi` (left start; :math:`\pi/2 + \phi`
+from the right palm) -- the perpendicular from the CG onto the *other* palm -- crosses edge
+:math:`e_k`. Lemma 9 then says the part lands on :math:`e_k`; with unstable edges the part rolls on
+to the stable edge of :math:`e_k`'s arc of :math:`C_P` (each unstable edge coloured with the
+stable edge it rolls to on a flat floor). Equivalently: at the end of the tilt the right palm is
+horizontal, the potential is the floor's (:math:`U = s_R`), and the part ends in the floor basin
+that contains the orientation it would have if it had been carried rigidly by the left palm.
+
+Outcomes and their representation (``TiltOutcome.kind``)
+--------------------------------------------------------
+* ``"transfer"``: to stable edge J on the other palm (J != start edge).
+* ``"sliding-transfer"``: the ray hits the start edge's own arc, :math:`\phi > \phi^\star_1`
+  (Lemma 9 item 3): the part ends on the *same* edge on the other palm, after its edge bridged
+  the hinge. ``sliding_transfer`` is then true in ``to_dict()``.
+* ``"blocked"``: the same openings when the device forbids sliding transfers
+  (``sliding_transfer=False``): the part stays on its start edge on its start palm, pressed
+  into the hinge (``to`` equals ``from``; the graph has no arc for it).
+* ``"balanced"``: the opening is a critical opening (within :data:`CRITICAL_TOL`): the part ends
+  balanced on a vertex in unstable equilibrium and the model does not decide; ``to`` is None
+  (JSON ``null``).
+
+With infinite palms and :math:`|\beta| \le (\pi-\phi)/2` the part never falls off. At
+:math:`\phi = \pi` the tilt has zero length; its outcome is the limit :math:`\phi \to \pi^-`
+(a sliding transfer if allowed).
+
+>>> from quasistatic.part import builtin_part
+>>> rect = builtin_part("rectangle-3x2")
+>>> tilt_outcome(rect, 0, "left", 1.5).to_dict()["to"]
+{'edge': 1, 'palm': 'right'}
+>>> [(round(iv.lo, 4), round(iv.hi, 4), iv.to_edge, iv.to_palm)
+...  for iv in tilt_intervals(rect, 0, "left")]
+[(0.0, 0.9828, 2, 'right'), (0.9828, 2.1588, 1, 'right'), (2.1588, 3.1416, 0, 'right')]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+from .manipulator import check_opening, check_palm, other_palm, tilt_sense
+from .part import Part
+
+__all__ = [
+    "CRITICAL_TOL",
+    "TILT_KINDS",
+    "CircleArc",
+    "CriticalOpening",
+    "TiltOutcome",
+    "TiltInterval",
+    "floor_stable_edge",
+    "circle_arcs",
+    "lemma9_openings",
+    "critical_openings",
+    "tilt_outcome",
+    "tilt_intervals",
+    "check_stable_edge",
+]
+
+#: An opening within this (rad) of a critical opening phi*_k leaves the part balanced on vertex k
+#: at the end of the tilt; the angles come from one atan2 each, so 1e-9 is well above round-off.
+CRITICAL_TOL = 1e-9
+
+TILT_KINDS = ("transfer", "sliding-transfer", "blocked", "balanced")
+
+
+def check_stable_edge(part: Part, edge: Any, field: str = "edge") -> int:
+    """``edge`` if it is an in-range *stable* edge of ``part``, else :class:`InputError`."""
+    e = part.edge(edge)
+    if not e.stable:
+        raise InputError(
+            field, edge, "a stable edge (the CG's foot inside the edge): one of "
+            + str(list(part.stable_edges))
+        )
+    return e.index
+
+
+def floor_stable_edge(part: Part, edge: int) -> int:
+    """The stable edge the part rolls to when put on ``edge`` on a flat floor (its C_P colour).
+
+    The CG's foot beyond the edge's second vertex tips the part over that vertex onto the next
+    edge (counterclockwise index), before the first vertex onto the previous edge; the rolling
+    never reverses (a vertex is never a minimum of the floor potential).
+    """
+    e = part.edge(edge)
+    m = len(part.edges)
+    step = 1 if e.foot >= e.length else -1
+    i = e.index
+    for _ in range(m):
+        if part.edges[i].stable:
+            return i
+        i = (i + step) % m
+    raise InputError("part", part.name, "a part with at least one stable edge")  # pragma: no cover
+
+
+@dataclass(frozen=True)
+class CircleArc:
+    """An arc of C_P: the run of hull edges ``edges`` that roll to ``stable_edge``.
+
+    ``first_vertex``/``last_vertex`` are hull vertex indices of its ends (counterclockwise);
+    ``start_angle``/``end_angle`` their directions from the CG in the input frame (rad, ccw).
+    """
+
+    stable_edge: int
+    edges: tuple[int, ...]
+    first_vertex: int
+    last_vertex: int
+    start_angle: float
+    end_angle: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"stable_edge": self.stable_edge, "edges": list(self.edges),
+                "first_vertex": self.first_vertex, "last_vertex": self.last_vertex,
+                "start_angle": self.start_angle, "end_angle": self.end_angle}
+
+
+def circle_arcs(part: Part) -> tuple[CircleArc, ...]:
+    """The coloured arcs of C_P (Fig. 7.13), one per stable edge, in counterclockwise order."""
+    m = len(part.edges)
+    colour = [floor_stable_edge(part, i) for i in range(m)]
+    # rotate so that index 0 starts a run
+    start = next((i for i in range(m) if colour[i] != colour[i - 1]), 0)
+    r = part.hull_vertices - part.cg
+    ang = np.arctan2(r[:, 1], r[:, 0])
+    arcs = []
+    i = start
+    count = 0
+    while count < m:
+        c = colour[i]
+        run = []
+        while count < m and colour[i] == c:
+            run.append(i)
+            i = (i + 1) % m
+            count += 1
+        first, last = run[0], (run[-1] + 1) % m
+        arcs.append(CircleArc(c, tuple(run), first, last, float(ang[first]), float(ang[last])))
+    return tuple(arcs)
+
+
+def _frame_angles(part: Part, edge: int) -> np.ndarray:
+    """gamma_k: directions of the CG-to-vertex vectors in the frame with ``edge`` along +x."""
+    d = part.edge(edge).direction
+    a = math.atan2(float(d[1]), float(d[0]))
+    r = part.hull_vertices - part.cg
+    return np.arctan2(r[:, 1], r[:, 0]) - a
+
+
+def _opening_of(gamma: float, palm: str) -> float:
+    """phi*: the opening whose perpendicular ray (to the other palm) points along gamma."""
+    x = (math.pi / 2 - gamma) if palm == "left" else (gamma - math.pi / 2)
+    x = math.fmod(x, 2.0 * math.pi)
+    return x + 2.0 * math.pi if x <= 0.0 else x
+
+
+def _ray(palm: str, phi: float) -> float:
+    return math.pi / 2 - phi if palm == "left" else math.pi / 2 + phi
+
+
+@dataclass(frozen=True)
+class CriticalOpening:
+    """A critical opening phi*_k in (0, pi): the other palm is perpendicular to v_k (CG->vertex)."""
+
+    opening: float
+    vertex: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"opening": self.opening, "vertex": self.vertex}
+
+
+def lemma9_openings(part: Part, edge: int, palm: str) -> tuple[CriticalOpening, ...]:
+    r"""Lemma 9's :math:`\phi^\star_k` for each hull vertex k with :math:`\phi^\star_k \in (0,\pi)`.
+
+    Sorted by decreasing opening (k = 1, 2, ... from the left palm).
+    """
+    check_palm(palm)
+    g = _frame_angles(part, edge)
+    out = [CriticalOpening(_opening_of(float(g[k]), palm), int(k)) for k in range(len(g))]
+    out = [c for c in out if c.opening < math.pi]
+    return tuple(sorted(out, key=lambda c: -c.opening))
+
+
+def _arc_ends(part: Part) -> set[int]:
+    """Hull vertices between two differently coloured arcs (none if there is one stable edge)."""
+    arcs = circle_arcs(part)
+    return {a.first_vertex for a in arcs} if len(arcs) > 1 else set()
+
+
+def critical_openings(part: Part, edge: int, palm: str) -> tuple[CriticalOpening, ...]:
+    r"""The :math:`\phi^\star_i` of Sec. 7.4: Lemma 9's openings at the ends of C_P's arcs only."""
+    ends = _arc_ends(part)
+    return tuple(c for c in lemma9_openings(part, edge, palm) if c.vertex in ends)
+
+
+def _hit(part: Part, edge: int, palm: str, phi: float) -> tuple[int, float, int]:
+    """(edge whose radial arc holds the ray, angle to the nearest arc end, that vertex)."""
+    g = _frame_angles(part, edge)
+    w = _ray(palm, phi)
+    two_pi = 2.0 * math.pi
+    d = np.mod(w - g, two_pi)
+    span = np.mod(np.roll(g, -1) - g, two_pi)
+    inside = np.flatnonzero(d < span)
+    j = int(inside[0]) if inside.size else int(np.argmin(np.minimum(d, two_pi - d)))
+    ends = sorted(_arc_ends(part))
+    best, vbest = math.inf, -1
+    for v in ends:
+        dv = abs(math.remainder(w - float(g[v]), two_pi))
+        if dv < best:
+            best, vbest = dv, v
+    return j, best, vbest
+
+
+@dataclass(frozen=True)
+class TiltOutcome:
+    """The result of a pure tilt from ``(from_edge, from_palm)`` at opening ``opening``.
+
+    ``to_edge``/``to_palm`` are None when ``kind == "balanced"``. ``lemma9_edge`` is the hull
+    edge the ray crosses (before rolling to its C_P colour); ``balanced_vertex`` the vertex the
+    part balances on for ``kind == "balanced"``. See the module docstring for ``kind``.
+    ``to_dict()`` is the ``quasistatic tilt --json`` document.
+    """
+
+    from_edge: int
+    from_palm: str
+    opening: float
+    tilt: str
+    to_edge: int | None
+    to_palm: str | None
+    sliding_transfer: bool
+    kind: str = "transfer"
+    lemma9_edge: int | None = None
+    balanced_vertex: int | None = None
+
+    @property
+    def to(self) -> tuple[int, str] | None:
+        return None if self.to_edge is None else (self.to_edge, str(self.to_palm))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "from": {"edge": self.from_edge, "palm": self.from_palm},
+            "opening": self.opening,
+            "tilt": self.tilt,
+            "to": None if self.to_edge is None else {"edge": self.to_edge, "palm": self.to_palm},
+            "sliding_transfer": self.sliding_transfer,
+        }
+
+
+def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
+                 sliding_transfer: bool = True) -> TiltOutcome:
+    r"""Outcome of the pure tilt from stable ``edge`` on ``palm`` at opening :math:`\phi`.
+
+    .. math::
+
+        \omega = \pi/2 \mp \phi, \qquad e_k \ni \text{ray}(g, \omega), \qquad
+        J = \mathrm{colour}_{C_P}(e_k)
+
+    Parameters
+    ----------
+    part:
+        The part.
+    edge:
+        Start edge index (must be stable, else :class:`InputError`).
+    palm:
+        ``"left"`` (clockwise tilt) or ``"right"`` (counterclockwise tilt).
+    opening:
+        :math:`\phi \in (0, \pi]` (rad), else :class:`InputError`.
+    sliding_transfer:
+        Whether the device lets the part slide over the hinge (Lemma 9 item 3).
+    """
+    e = check_stable_edge(part, edge)
+    p = check_palm(palm)
+    phi = check_opening(opening)
+    j, dist, vertex = _hit(part, e, p, phi)
+    sense = tilt_sense(p)
+    if dist <= CRITICAL_TOL:
+        return TiltOutcome(e, p, phi, sense, None, None, False, "balanced", j, vertex)
+    target = floor_stable_edge(part, j)
+    if target != e:
+        return TiltOutcome(e, p, phi, sense, target, other_palm(p), False, "transfer", j)
+    if sliding_transfer:
+        return TiltOutcome(e, p, phi, sense, e, other_palm(p), True, "sliding-transfer", j)
+    return TiltOutcome(e, p, phi, sense, e, p, False, "blocked", j)
+
+
+@dataclass(frozen=True)
+class TiltInterval:
+    """Openings ``lo < phi < hi`` (open at critical openings) with one tilt outcome.
+
+    ``kind == "blocked"`` marks the sliding-transfer openings of a device without sliding transfer:
+    the part stays on its start node (``to`` equals the start), so the graph has no arc for them.
+    """
+
+    lo: float
+    hi: float
+    to_edge: int
+    to_palm: str
+    sliding_transfer: bool
+    kind: str = "transfer"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"lo": self.lo, "hi": self.hi, "to": {"edge": self.to_edge, "palm": self.to_palm},
+                "sliding_transfer": self.sliding_transfer, "kind": self.kind}
+
+
+def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
+                   min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
+    r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
+
+    The ends are the critical openings of :func:`critical_openings` (Sec. 7.4), ``min_opening``
+    and :math:`\pi`. ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`.
+    """
+    e = check_stable_edge(part, edge)
+    p = check_palm(palm)
+    if isinstance(min_opening, bool) or not isinstance(min_opening, (int, float, np.integer,
+                                                                     np.floating)):
+        raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
+    lo_lim = float(min_opening)
+    if not (math.isfinite(lo_lim) and 0.0 <= lo_lim < math.pi):
+        raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
+    cuts = sorted(c.opening for c in critical_openings(part, e, p) if c.opening > lo_lim)
+    ends = [lo_lim, *cuts, math.pi]
+    out: list[TiltInterval] = []
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
+        if b - a <= 2.0 * CRITICAL_TOL:
+            continue
+        o = tilt_outcome(part, e, p, 0.5 * (a + b), sliding_transfer)
+        assert o.to_edge is not None and o.to_palm is not None
+        if out and (out[-1].to_edge, out[-1].to_palm, out[-1].kind) == (o.to_edge, o.to_palm,
+                                                                          o.kind):
+            last = out[-1]
+            out[-1] = TiltInterval(last.lo, b, last.to_edge, last.to_palm, last.sliding_transfer,
+                                   last.kind)
+        else:
+            out.append(TiltInterval(a, b, o.to_edge, o.to_palm, o.sliding_transfer, o.kind))
+    return tuple(out)
