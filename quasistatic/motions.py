@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from .cone import PersistentLP, contains
+from .cone import PersistentLP, _lp_highs, contains
 from .errors import InputError
 from .part import Part
 from .reuleaux import (
@@ -61,6 +61,7 @@ from .wrench import normal_wrench, tangent_wrench
 
 __all__ = [
     "MOTION_TOL",
+    "CERT_TOL",
     "ClassFeasibility",
     "FeasibleMotion",
     "MotionsResult",
@@ -78,6 +79,12 @@ __all__ = [
 #: are 1e-8, so margins below ~1e-7 cannot be told from a class on the boundary (e.g. exactly at
 #: the tilt where sliding starts).
 MOTION_TOL = 1e-7
+
+#: A witness (a, c, lambda) of a feasible class must satisfy the LP's constraints with violations
+#: below CERT_TOL times its margin, recomputed from the returned point (never trusted from the
+#: solver). Genuine witnesses have violations ~1e-12 of their margin; a "margin" produced by the
+#: interior-point feasibility tolerance (~1e-8 absolute) next to a threshold has a ratio ~1e-3.
+CERT_TOL = 1e-6
 
 _SENSE = {1: "ccw", -1: "cw", 0: None}
 _SOLVERS: dict[tuple[int, int, int], PersistentLP] = {}
@@ -191,17 +198,35 @@ def _solve_class(
     b_ub[r:] = 1.0
     q = np.zeros(n)
     q[it] = -1.0
-    res = _solver(n, 3 + me, m_ub).solve(q, A_eq, np.zeros(3 + me), A_ub, b_ub)
-    if res.status != "optimal" or res.x is None:  # cannot happen: tau = 0 is always feasible
+    b_eq = np.zeros(3 + me)
+    res = _solver(n, 3 + me, m_ub).solve(q, A_eq, b_eq, A_ub, b_ub)
+    ok, tau = _certified(res, A_eq, A_ub, b_ub, it)
+    if not ok and res.method == "clarabel" and tau > MOTION_TOL:
+        # a margin without a certificate: ask the simplex (vertex solutions, exact residuals)
+        res = _lp_highs(q, A_eq, b_eq, A_ub, b_ub, False, res.solver_status)
+        ok, tau = _certified(res, A_eq, A_ub, b_ub, it)
+    if res.x is None:  # cannot happen: tau = 0 is always feasible
         return ClassFeasibility(mclass, False, float("nan"), None, None, res.method)
-    tau = float(res.x[it])
     a = np.asarray(res.x[:3], dtype=float)
-    ok = tau > MOTION_TOL
     center = None
     if ok and mclass.sense != 0 and abs(a[2]) > 0:
         g = np.asarray(cg, dtype=float)
         center = np.array([g[0] - rho * a[1] / a[2], g[1] + rho * a[0] / a[2]])
     return ClassFeasibility(mclass, ok, tau, a if ok else None, center, res.method)
+
+
+def _certified(res: Any, A_eq: np.ndarray, A_ub: np.ndarray, b_ub: np.ndarray, it: int):
+    """(verdict, margin): margin > MOTION_TOL and the witness's recomputed constraint
+    violations are below CERT_TOL times its margin (the witness, scaled to margin 1, is genuine)."""
+    if res.status != "optimal" or res.x is None:
+        return False, float("nan")
+    x = np.asarray(res.x, dtype=float)
+    tau = float(x[it])
+    if not tau > MOTION_TOL:
+        return False, tau
+    eq_res = float(np.max(np.abs(A_eq @ x))) if len(A_eq) else 0.0
+    ub_res = float(np.max(A_ub @ x - b_ub, initial=0.0))
+    return max(eq_res, ub_res) <= CERT_TOL * tau, tau
 
 
 _CLASS_CACHE: dict[bytes, tuple[MotionClass, ...]] = {}
