@@ -42,8 +42,9 @@ feasible with the variables normalized to a box; we solve
     \max_{c_y, c_z, s}\; s \quad\text{s.t.}\quad M\,[c_y; c_z] \ge s\,\mathbf{1},\quad
     -1 \le c_y \le 1,\quad 0 \le c_z \le 1,\quad 0 \le s \le 1
 
-with :func:`quasistatic.cone.solve_lp` (:math:`c_y = c_y^+ - c_y^-`) and call (39)-(40) feasible
-iff the optimal slack :math:`s^* > ` :data:`JAM_TOL` :math:`\cdot \max|M|`. The optimal
+with :func:`quasistatic.cone.solve_lp` (:math:`c_y = c_y^+ - c_y^-`) after scaling :math:`M` to
+:math:`\max|M| = 1`, and call (39)-(40) feasible iff the optimal slack :math:`s^* >`
+:data:`JAM_TOL` (a zero matrix is infeasible outright: :math:`0 > 0` fails). The optimal
 :math:`(c_y, c_z)` is a witness direction of the effort change. A jamming matrix without rows
 (no joint altered) makes (39) vacuous, hence feasible: nothing opposes the conversion.
 
@@ -80,9 +81,10 @@ __all__ = [
     "corollary2_no_jam",
 ]
 
-#: The optimal slack s* of the normalized LP counts as positive (strict (39) feasible) above
-#: JAM_TOL * max|M|: Clarabel meets its constraints to ~1e-8 relative, and a slack below 1e-7 of
-#: the matrix's size cannot be told from the equality case of (36), which the paper sets aside.
+#: The optimal slack s* of the normalized LP (M scaled to max|M| = 1, variables in a unit box)
+#: counts as positive (strict (39) feasible) above JAM_TOL: Clarabel meets its constraints to
+#: ~1e-8, so a slack below 1e-7 cannot be told from the equality case of (36), which the paper
+#: sets aside (an all-zero M gives s* ~ 2e-9 from the interior-point method).
 JAM_TOL = 1e-7
 
 #: A joint's error e_j (plan minus closest feasible motion) counts as non-zero above ERROR_TOL
@@ -163,7 +165,8 @@ def jamming_matrix(system: ContactSystem, fm: FrictionMatrices, effort: tuple[in
 @dataclass(frozen=True)
 class JammingTest:
     """Theorem 2's LP: ``feasible`` (jamming possible), the optimal slack ``margin`` and the
-    witness ``(c_y, c_z)`` (``None`` if infeasible)."""
+    witness ``(c_y, c_z)`` (``None`` if infeasible); the slack is that of the LP with ``M``
+    scaled to ``max|M| = 1``."""
 
     feasible: bool
     margin: float
@@ -198,8 +201,10 @@ def jamming_lp(M: Any, n_free: int = 0, method: str = "clarabel") -> JammingTest
     if rows == 0:
         return JammingTest(True, float("inf"), np.zeros(n_free), np.zeros(cols - n_free),
                            "vacuous")
-    if cols == 0:
-        return JammingTest(False, 0.0, None, None, "no columns")
+    scale = float(np.max(np.abs(M))) if M.size else 0.0
+    if cols == 0 or scale == 0.0:
+        return JammingTest(False, 0.0, None, None, "zero matrix")
+    M = M / scale  # (39) is homogeneous: normalize so that the slack test is scale-free
     # variables: c_y+ (n_free), c_y- (n_free), c_z (cols - n_free), s
     My, Mz = M[:, :n_free], M[:, n_free:]
     nv = 2 * n_free + (cols - n_free) + 1
@@ -213,10 +218,9 @@ def jamming_lp(M: Any, n_free: int = 0, method: str = "clarabel") -> JammingTest
         return JammingTest(False, 0.0, None, None, res.status)
     x = res.x
     s = float(x[-1])
-    scale = max(float(np.max(np.abs(M))), np.finfo(float).tiny)
-    feasible = s > JAM_TOL * scale
+    feasible = s > JAM_TOL
     c_y = x[:n_free] - x[n_free:2 * n_free]
-    c_z = x[2 * n_free:-1]
+    c_z = np.maximum(x[2 * n_free:-1], 0.0)  # interior-point round-off (~-1e-10) clipped
     return JammingTest(bool(feasible), s, c_y if feasible else None,
                        c_z if feasible else None, res.status)
 
