@@ -1,0 +1,70 @@
+"""``fscells forceflow``: the JSON contract, the text report, --plot, and bad input (exit 2)."""
+
+import json
+
+import pytest
+
+from fscells.cli import main
+
+
+def test_json_contract(capsys):
+    assert main(["forceflow", "--object", "sphere", "--grid", "3", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert list(doc) == ["object", "view", "points", "transition_stable"]
+    assert doc["object"] == "sphere" and doc["view"] == "top" and len(doc["points"]) == 9
+    p = doc["points"][0]
+    assert list(p) == ["position", "flow", "min", "max"]
+    assert set(p["flow"].values()) <= {-1, 0, 1}
+    assert all(isinstance(v, float) for v in p["min"].values())
+    assert doc["transition_stable"] is False
+
+
+def test_side_view_tsuzumi_and_python_equivalence(capsys):
+    from fscells import force_flow
+
+    argv = ["forceflow", "--object", "tsuzumi", "--R", "0.2", "--r", "0.1", "--grid", "3",
+            "--view", "side", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    ref = force_flow(object="tsuzumi", R=0.2, r=0.1, grid=3, view="side").to_dict()
+    assert doc == json.loads(json.dumps(ref))
+    assert doc["view"] == "side" and doc["transition_stable"] is True
+
+
+def test_text_report(capsys):
+    assert main(["forceflow", "--object", "tsuzumi", "--r", "0.1", "--grid", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "z toward the palm" in out and "transition stable: yes" in out
+
+
+def test_plot_file(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    path = tmp_path / "ff.png"
+    assert main(["forceflow", "--object", "sphere", "--grid", "3", "--plot", str(path)]) == 0
+    assert path.read_bytes()[:4] == b"\x89PNG"
+    missing = tmp_path / "no-such-dir" / "ff.png"
+    assert main(["forceflow", "--object", "sphere", "--grid", "3", "--plot", str(missing)]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--object", "sphere", "--R", "-0.2"],
+        ["--object", "sphere", "--R", "0"],
+        ["--object", "tsuzumi", "--r", "-0.1"],
+        ["--object", "tsuzumi", "--r", "0"],
+        ["--object", "sphere", "--grid", "4"],
+        ["--object", "sphere", "--grid", "0"],
+        ["--object", "sphere", "--grid", "many"],
+        ["--object", "cube"],
+        ["--object", "sphere", "--view", "front"],
+        [],
+    ],
+)
+def test_bad_input_exits_2_with_one_line(extra, capsys):
+    assert main(["forceflow", *extra, "--json"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in lines[0]
