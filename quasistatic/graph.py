@@ -316,7 +316,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         dg.add_node(s)
 
     arcs: list[GraphArc] = []
-    for s in states:
+    for s in states if phi_min < math.pi else ():  # at phi_min = pi no opening is left
         by_target: dict[Node, list[tuple[float, float]]] = {}
         slide_of: dict[Node, bool] = {}
         for iv in _tilt_intervals(part, s.edge, s.palm, sliding, phi_min):

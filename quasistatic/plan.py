@@ -23,11 +23,12 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
    tilts and one fixed-theta squeeze, here a single fixed-theta squeeze along the baseline,
    :math:`d\beta/d\phi = \epsilon/2`). The plan starts with the start palm horizontal at the
    first tilt's opening.
-3. **Validation**: every step is executed in the frictionless quasistatic model
-   (:func:`quasistatic.simulate.execute`: the part descends the potential energy), and the whole
-   plan once more from the start. A step that does not end in the next state of the path makes
-   the planner try the next candidate opening, then the next path; a plan that fails is never
-   returned (``found=False`` with the reason).
+3. **Validation**: the plan is executed in the frictionless quasistatic model
+   (:func:`quasistatic.simulate.execute`: the part descends the potential energy after every
+   small increment of every motion) and the states it visits must be exactly the path, step by
+   step. A tilt that leaves the path makes the planner try that arc's next candidate opening
+   (and execute the whole plan again), then the next path; a plan that fails is never returned
+   (``found=False`` with the reason).
 
 >>> from quasistatic.part import builtin_part
 >>> p = plan(builtin_part("square"), "0:left", "1:any")
@@ -211,11 +212,20 @@ def candidate_openings(arc: GraphArc, previous: float | None = None) -> list[flo
 # ---------------------------------------------------------------------------------- mechanics
 def _decompose(part: Part, node: Node, start: tuple[float, float], end: tuple[float, float]
                ) -> list[PlanStep]:
-    """Thm. 8 motions inside ``node``'s region from ``start`` to ``end`` (mechanics module)."""
-    from .regions import decompose
+    """Thm. 8 motions inside ``node``'s region from ``start`` to ``end`` (mechanics module).
 
+    Both ends are on the region's baseline here, where Thm. 8's answer is the single fixed-theta
+    squeeze along the baseline; that is also the fallback while :mod:`quasistatic.regions` is
+    not available.
+    """
+    try:
+        from .regions import decompose
+    except ImportError:
+        segs: list[Any] = [("squeeze", start, end)]
+    else:
+        segs = list(decompose(part, node.edge, node.palm, start=start, end=end))
     steps = []
-    for seg in decompose(part, node.edge, node.palm, start=start, end=end):
+    for seg in segs:
         motion, a, b = _segment_fields(seg)
         if abs(a[0] - b[0]) <= ANGLE_MATCH_TOL and abs(a[1] - b[1]) <= ANGLE_MATCH_TOL:
             continue
@@ -231,12 +241,13 @@ def _segment_fields(seg: Any) -> tuple[str, tuple[float, float], tuple[float, fl
     return str(motion), (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
 
 
-def _execute(part: Part, node: Node, controls: Sequence[tuple[float, float]]
-             ) -> tuple[Node | None, tuple[Node, ...]]:
+def _execute(part: Part, node: Node, controls: Sequence[tuple[float, float]],
+             sliding_transfer: bool = True) -> tuple[Node | None, tuple[Node, ...]]:
     """Run ``controls`` from ``node`` in the frictionless model; (final state, visited states)."""
     from .simulate import execute
 
-    res = execute(part, node.edge, node.palm, controls=list(controls))
+    res = execute(part, node.edge, node.palm, controls=list(controls),
+                  sliding_transfer=sliding_transfer)
     final = _as_node(res.final)
     visited = tuple(n for n in (_as_node(v) for v in res.visited) if n is not None)
     return final, visited
@@ -277,33 +288,60 @@ def _paths(graph: TransitionGraph, start: Node, targets: Sequence[Node]) -> Iter
         heads[k] = next(gens[k], None)
 
 
-def _instantiate(part: Part, graph: TransitionGraph, path: Sequence[Node]
-                 ) -> tuple[list[PlanStep], list[float]] | str:
-    """Steps and openings for ``path``, each step validated; or a failure description."""
+def _build(part: Part, path: Sequence[Node], openings: Sequence[float]) -> list[PlanStep]:
+    """The palm motions for ``path`` with the tilt openings ``openings`` (no execution)."""
     steps: list[PlanStep] = []
-    openings: list[float] = []
     here: tuple[float, float] | None = None  # the current cone configuration
-    for k in range(len(path) - 1):
+    for k, phi in enumerate(openings):
         src, dst = path[k], path[k + 1]
-        arc = graph.arc(src, dst)
+        t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
+        if here is not None:
+            steps += _decompose(part, src, here, t0)
+        steps.append(PlanStep("tilt", t0, t1))
+        here = t1
+    return steps
+
+
+def _first_deviation(path: Sequence[Node], visited: Sequence[Node]) -> int:
+    """Index of the first arc of ``path`` whose tilt did not end where the path says."""
+    for j in range(1, len(path)):
+        if j >= len(visited) or visited[j] != path[j]:
+            return j - 1
+    return len(path) - 2  # the path was followed but the part moved on: blame the last tilt
+
+
+def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
+               ) -> tuple[list[PlanStep], list[float]] | str:
+    """Steps and openings for ``path`` that the model executes exactly, or why there are none.
+
+    The plan with every arc's first candidate opening is executed as a whole
+    (:func:`quasistatic.simulate.execute` re-settles the part after every small increment and
+    reports the visited states); where the visited states leave the path, that arc's next
+    candidate opening is tried and the whole plan executed again. Executions are Markov in the
+    state at a baseline (the part lies flat on the palm), so an arc that failed is the only one
+    to change.
+    """
+    arcs = [graph.arc(path[k], path[k + 1]) for k in range(len(path) - 1)]
+    cands: list[list[float]] = []
+    for arc in arcs:
         assert arc is not None
-        last_failure = ""
-        for phi in candidate_openings(arc, openings[-1] if openings else None):
-            t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
-            move = [] if here is None else _decompose(part, src, here, t0)
-            tilt = PlanStep("tilt", t0, t1)
-            controls = [here if here is not None else t0] + [s.end for s in move] + [t1]
-            final, visited = _execute(part, src, controls)
-            if final == dst and set(visited) <= {src, dst}:
-                steps += move + [tilt]
-                openings.append(phi)
-                here = t1
-                break
-            last_failure = (f"step {k + 1} ({src} -> {dst}): the tilt at opening {phi:.6g} "
-                            f"ended in {final} in the model")
-        else:
-            return last_failure or f"step {k + 1} ({src} -> {dst}): no opening candidate"
-    return steps, openings
+        cands.append(candidate_openings(arc, cands[-1][0] if cands else None))
+    choice = [0] * len(arcs)
+    failure = ""
+    while True:
+        openings = [cands[k][choice[k]] for k in range(len(arcs))]
+        steps = _build(part, path, openings)
+        controls = [steps[0].start] + [s.end for s in steps]
+        final, visited = _execute(part, path[0], controls, graph.sliding_transfer)
+        seen = _dedup(visited)
+        if final == path[-1] and seen == tuple(path):
+            return steps, openings
+        k = _first_deviation(path, seen)
+        failure = (f"the tilt {path[k]} -> {path[k + 1]} at opening {openings[k]:.6g} "
+                   f"visited {[str(n) for n in seen]} in the model")
+        choice[k] += 1
+        if choice[k] >= len(cands[k]):
+            return failure
 
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
@@ -371,18 +409,13 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         if tried >= MAX_PATHS:
             break
         tried += 1
-        res = _instantiate(part, graph, path)
+        res = _validated(part, graph, path)
         if isinstance(res, str):
             failure = res
             continue
         steps, openings = res
-        controls = [steps[0].start] + [s.end for s in steps]
-        final, visited = _execute(part, src, controls)
-        if final == path[-1] and _dedup(visited) == tuple(path):
-            return Plan(True, tuple(path), tuple(steps), None, openings=tuple(openings),
-                        paths_tried=tried, **common)
-        failure = (f"re-executing the whole plan ended in {final} after visiting "
-                   f"{[str(n) for n in _dedup(visited)]}")
+        return Plan(True, tuple(path), tuple(steps), None, openings=tuple(openings),
+                    paths_tried=tried, **common)
     if tried == 0:
         return Plan(False, (), (), _no_path_reason(graph, src, targets, goal_txt), **common)
     return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
