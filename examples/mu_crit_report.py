@@ -1,0 +1,110 @@
+"""Regenerate the numbers of notes/mu-crit.md and notes/tables-4.md.
+
+Run:  PYTHONPATH=. .venv/bin/python examples/mu_crit_report.py
+
+1. the sympy derivation (roll and slide conditions, mu_crit);
+2. Table 4.3 (rectangle 3:2) reproduced by mu_crit_table;
+3. Tables 4.1-4.2: the printed outcomes against "roll iff mu > mu_crit";
+4. the numeric check: onset tilts of sliding and rolling found by bisection on the palm tilt
+   with feasible_motions (Reuleaux enumeration + LP), against arctan(mu) and arctan(w/h).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
+from quasistatic.mu_crit import behavior, derive
+
+TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
+             "c": (0.15, "roll", "roll"), "d": (1.0, "slide", "slide"),
+             "e": (0.73, "slide", "roll")}
+TABLE_4_2 = {"a": ((0.55, "slide", "roll"), (0.88, "slide", "roll")),
+             "b": ((2.7, "slide", "slide"), (1.8, "slide", "slide")),
+             "d": ((1.75, "slide", "slide"), (2.17, "slide", "slide"))}
+
+
+def random_polygon(rng: np.random.Generator, n: int = 7) -> Part:
+    ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
+    rad = rng.uniform(0.6, 1.4, n)
+    return Part.create(np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), name="random")
+
+
+def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> float | None:
+    """Smallest |tilt| in (0, hi) where ``test(result)`` holds, by bisection (1e-6 rad)."""
+    if not test(feasible_motions(part, e, sign * hi, mu)):
+        return None
+    lo = 0.0
+    while hi - lo > 1e-6:
+        mid = 0.5 * (lo + hi)
+        if test(feasible_motions(part, e, sign * mid, mu)):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def main() -> None:
+    d = derive()
+    print("1. symbolic derivation (palm frame, CG origin, downhill vertex D = (-w, -h))")
+    for name in ("roll_rate", "roll_force", "roll_onset_tan", "roll_onset_friction",
+                 "roll_max_tan", "slide_speed", "slide_loads", "slide_onset_tan",
+                 "slide_limit_mu", "mu_crit"):
+        print(f"   {name:<20} = {getattr(d, name)}")
+
+    print("\n2. Table 4.3, rectangle 3:2 (right palm)")
+    t = mu_crit_table(builtin_part("rectangle-3x2"), mus=("0.2", "0.9"))
+    print("   side  mu_crit(ours)  paper  mu=0.2 (ours/paper)  mu=0.9 (ours/paper)")
+    paper = {"a": (1.5, "slide", "slide"), "b": (0.67, "slide", "roll")}
+    for side, e in zip("ab", t.edges[:2], strict=True):
+        p = paper[side]
+        print(f"   {side}     {e.mu_crit_right:<13.4f}  {p[0]:<5}  "
+              f"{e.behavior['0.2']['right']}/{p[1]:<14} {e.behavior['0.9']['right']}/{p[2]}")
+
+    print("\n3. Tables 4.1-4.2: printed mu_crit -> predicted outcome vs observed")
+    bad = 0
+    for label, rows in (("4.1 House, right", {k: (v,) for k, v in TABLE_4_1.items()}),
+                        ("4.2 Pseudotriangle, left/right", TABLE_4_2)):
+        for side, entries in rows.items():
+            for mc, at02, at09 in entries:
+                pred = (behavior(mc, 0.2), behavior(mc, 0.9))
+                ok = pred == (at02, at09)
+                bad += not ok
+                print(f"   Table {label:<30} side {side}: mu_crit {mc:<5} predicted "
+                      f"{pred[0]}/{pred[1]}, observed {at02}/{at09} {'ok' if ok else 'MISMATCH'}")
+    print(f"   mismatches: {bad}")
+
+    print("\n4. numeric onsets (bisection with feasible_motions) vs arctan(mu), arctan(w/h)")
+    rng = np.random.default_rng(2026)
+    worst = 0.0
+    count = 0
+    for _ in range(3):
+        part = random_polygon(rng)
+        for e in part.stable_edges:
+            edge = part.edge(e)
+            for palm, sign in (("right", 1.0), ("left", -1.0)):
+                mc = mu_crit(part, e, palm)
+                w = edge.foot if palm == "right" else edge.length - edge.foot
+                slide = "ll" if palm == "right" else "rr"
+                roll = "fb" if palm == "right" else "bf"
+                for mu in (0.6 * mc, 1.4 * mc):
+                    moving = onset(part, e, sign, mu, lambda r: not r.has("stick"))
+                    if moving is None:
+                        continue
+                    first = feasible_motions(part, e, sign * (moving + 1e-4), mu)
+                    kind = "roll" if first.has("roll", roll) else (
+                        "slide" if first.has("slide", slide) else "other")
+                    expect_kind = "slide" if mu < mc else "roll"
+                    expect = math.atan(mu) if mu < mc else math.atan(w / edge.height)
+                    worst = max(worst, abs(moving - expect))
+                    count += 1
+                    print(f"   palm {palm:<5} edge {e} mu/mu_crit {mu / mc:.1f}: first motion "
+                          f"{kind:<5} (expected {expect_kind}) at {moving:.6f} rad "
+                          f"(predicted {expect:.6f})")
+    print(f"   {count} cases, largest |onset - prediction| = {worst:.2e} rad")
+
+
+if __name__ == "__main__":
+    main()
