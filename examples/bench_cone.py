@@ -9,13 +9,16 @@ Run:  PYTHONPATH=. .venv/bin/python examples/bench_cone.py [--seed 0] [--queries
 (d) batched decisions over 10,000 different cones (``contains_batch``), per cone;
 (e) one cone against 10,000 vectors (``Cone(M).contains``, facets computed once), per vector;
 plus the mu_crit table of 1,000 random 8-gons (``mu_crit_table``; part construction timed apart).
-Prints per-query times and the speed-up ratios to (a); all routes' verdicts are cross-checked.
+Prints per-query times (best of 3-5 repeats, so that other load on the machine inflates them
+least) and the speed-up ratios to (a); all routes' verdicts are cross-checked, and the load
+average is printed with the figures.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -47,7 +50,7 @@ def random_polygon(rng: np.random.Generator, n: int = 8) -> np.ndarray:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--queries", type=int, default=300, help="queries for (a); (b), (c) use 10x")
+    ap.add_argument("--queries", type=int, default=150, help="queries for (a); (b), (c) use 10x")
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     d, n = 3, 6
@@ -58,7 +61,7 @@ def main() -> None:
     qb = 10 * qa
 
     contains_lp(Ms[0], X[0])  # warm-up (imports cvxpy)
-    ta = _timed(lambda: [contains_lp(Ms[i], X[i]) for i in range(qa)]) / qa
+    ta = _timed(lambda: [contains_lp(Ms[i], X[i]) for i in range(qa)], 3) / qa
     lp = ConeLP(d, n)
     lp.contains(Ms[0], X[0])
     tb = _timed(lambda: [lp.contains(Ms[i], X[i]) for i in range(qb)], 3) / qb
@@ -78,7 +81,9 @@ def main() -> None:
     agree_bc = np.all((vb == vc)[away])
     agree_cd = np.all((vc == vd[:qb])[away])
 
-    print(f"cone containment, {d} x {n} cones (seed {args.seed})")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"cone containment, {d} x {n} cones (seed {args.seed}; 1-min load average {load:.2f}, "
+          f"{os.cpu_count()} cpus)")
     rows = [
         ("(a) cvxpy Problem per query (baseline)", ta, qa),
         ("(b) ConeLP: Clarabel API, persistent solver", tb, qb),
