@@ -334,12 +334,28 @@ def _next_breakpoint(bps: np.ndarray, theta: float, direction: int) -> float:
     return theta + direction * float(d.min())
 
 
-def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_bridging: bool = False) -> float:
+def _transfer_ahead(geo: _Geometry, cone: _Cone, bps: np.ndarray, theta: float, direction: int,
+                    kl: int, kr: int) -> bool:
+    """Whether the piece ahead is a sliding transfer of edge ``kl`` across the hinge.
+
+    That piece has the edge's first vertex on the left palm and its second on the right palm
+    (the edge bridges the corner), and it runs from the edge lying flat on one palm (its other
+    end at the hinge) to the same edge lying flat on the other palm.
+    """
+    if kr != (kl + 1) % geo.m or not _edge_flat_at(geo, cone, kl, theta):
+        return False
+    return _edge_flat_at(geo, cone, kl, _next_breakpoint(bps, theta, direction))
+
+
+def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = False
+             ) -> tuple[float, bool]:
+    """Descend U from theta; returns (final theta, whether a sliding transfer was crossed)."""
     bps = _breakpoints(geo, cone)
     tol = SLOPE_TOL * geo.size
     m = geo.m
+    crossed = False
     for _ in range(_MAX_PIECES_FACTOR * 2 * m + 4):
-        _, dl, dr, below, above = _slopes(geo, cone, theta)
+        u, dl, dr, below, above = _slopes(geo, cone, theta)
         down_plus, down_minus = dr < -tol, dl > tol
         if down_plus and down_minus:
             direction = 1 if -dr >= dl else -1
@@ -348,21 +364,21 @@ def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_bridging: bool = 
         elif down_minus:
             direction = -1
         else:
-            return wrap_angle(theta)
+            return wrap_angle(theta), crossed
         kl, kr = above if direction > 0 else below
-        if forbid_bridging and kr == (kl + 1) % m and _edge_flat_at(geo, cone, kl, theta):
-            # the piece ahead has edge kl's first vertex on the left palm and its second on the
-            # right, entered from edge kl lying flat on a palm with its other end at the hinge:
-            # the edge would slide across the hinge (a sliding transfer); the device blocks it
-            return wrap_angle(theta)
+        if _transfer_ahead(geo, cone, bps, theta, direction, kl, kr):
+            if forbid_transfer:
+                # the device's obstruction at the hinge holds the part (no sliding transfer)
+                return wrap_angle(theta), crossed
+            crossed = True
         nxt = _next_breakpoint(bps, theta, direction)
         # Appendix A: no interior minimum on a piece (kept as a guard against degenerate input)
-        u, du = _piece_value(geo, cone, theta, direction)
+        du = dr if direction > 0 else dl
         a = u * math.cos(theta) - du * math.sin(theta)
         b = u * math.sin(theta) + du * math.cos(theta)
         stop = _interior_min(a, b, theta, nxt)
         if stop is not None:
-            return wrap_angle(stop)
+            return wrap_angle(stop), crossed
         theta = nxt
     raise InputError("theta", theta, "an orientation from which U descends to a minimum")
 
@@ -371,11 +387,6 @@ def _edge_flat_at(geo: _Geometry, cone: _Cone, edge: int, theta: float) -> bool:
     a = float(geo.alpha[edge])
     return any(abs(wrap_angle(theta - cone.breakpoint(a, p))) <= REST_TOL
                for p in ("left", "right"))
-
-
-def _piece_value(geo: _Geometry, cone: _Cone, theta: float, direction: int) -> tuple[float, float]:
-    u, dl, dr, _, _ = _slopes(geo, cone, theta)
-    return u, (dr if direction > 0 else dl)
 
 
 def _interior_min(a: float, b: float, t0: float, t1: float) -> float | None:
@@ -389,18 +400,18 @@ def _interior_min(a: float, b: float, t0: float, t1: float) -> float | None:
 
 
 def descend(part: Part, theta0: float, phi: float, beta: float, *,
-            forbid_bridging: bool = False) -> float:
+            sliding_transfer: bool = True) -> float:
     r"""Frictionless quasistatic settling: follow :math:`-U'(\theta)` from ``theta0`` to a minimum.
 
     The part slides down the piecewise-sinusoidal :math:`U` at the fixed cone ``(phi, beta)``;
     it stops at the first local minimum (a breakpoint: an edge flat on a palm). At an exact
-    maximum it leaves on the steeper side. With ``forbid_bridging`` the part also stops where an
-    edge lying flat on one palm, its other end at the hinge, would start to slide across the
-    hinge (the piece ahead has that edge's first vertex on the left palm and its second on the
-    right): that is the sliding transfer a device with an obstruction at the hinge forbids.
-    Returns the final orientation in :math:`(-\pi, \pi]`.
+    maximum it leaves on the steeper side. With ``sliding_transfer=False`` the device has an
+    obstruction at the hinge: the part also stops where an edge lying flat on one palm, its end
+    at the hinge, would slide across the hinge onto the other palm (the piece ahead has that
+    edge's first vertex on the left palm and its second on the right, and ends with the same edge
+    flat on the other palm). Returns the final orientation in :math:`(-\pi, \pi]`.
     """
-    return _descend(_Geometry(part), _cone(phi, beta), _theta(theta0), forbid_bridging)
+    return _descend(_Geometry(part), _cone(phi, beta), _theta(theta0), not sliding_transfer)[0]
 
 
 def _flat_edges(geo: _Geometry, cone: _Cone, theta: float, tol: float) -> list[tuple[int, str]]:

@@ -45,7 +45,15 @@ from typing import Any
 
 import numpy as np
 
-from .energy import SLOPE_TOL, _Cone, _Geometry, _is_min, _one_sided
+from .energy import (
+    SLOPE_TOL,
+    _breakpoints,
+    _Cone,
+    _Geometry,
+    _is_min,
+    _one_sided,
+    _transfer_ahead,
+)
 from .errors import InputError
 from .manipulator import (
     BETA_TOL,
@@ -103,16 +111,6 @@ def in_region(part: Part, edge: int, palm: str, phi: float, beta: float) -> bool
     return _is_min(geo, cone, cone.breakpoint(float(geo.alpha[e]), pm))
 
 
-def _derivatives(geo: _Geometry, edge: int, palm: str, phi: float
-                 ) -> tuple[float, float, float, float]:
-    """beta-independent one-sided support slopes (dl_L, dr_L, dl_R, dr_R) at the breakpoint."""
-    cone = _Cone(phi, 0.0)
-    th = cone.breakpoint(float(geo.alpha[edge]), palm)
-    _, dl_l, dr_l, _, _ = _one_sided(geo, cone.n_l, th)
-    _, dl_r, dr_r, _, _ = _one_sided(geo, cone.n_r, th)
-    return dl_l, dr_l, dl_r, dr_r
-
-
 def _nonneg_interval(p: float, q: float, lo: float, hi: float, tol: float
                      ) -> tuple[float, float] | None:
     """Sub-interval of [lo, hi] where p cos(b) + q sin(b) >= -tol (at most one sign change)."""
@@ -135,6 +133,43 @@ def _nonneg_interval(p: float, q: float, lo: float, hi: float, tol: float
     return keep[0][0], keep[-1][1]
 
 
+def _stay_interval(geo: _Geometry, edge: int, palm: str, phi: float,
+                   forbid_transfer: bool = False) -> tuple[float, float] | None:
+    """Tilts at which a part at (edge, palm)'s breakpoint stays there (closed form).
+
+    Without ``forbid_transfer`` this is the region's tilt interval. With it, a side whose piece
+    ahead is a (blocked) sliding transfer imposes no condition: the hinge holds the part.
+    """
+    d = beta_max(phi)
+    if d <= FLAT_TOL:
+        cone = _Cone(phi, 0.0)
+        return (0.0, 0.0) if _is_min(geo, cone, cone.breakpoint(float(geo.alpha[edge]),
+                                                                 palm)) else None
+    cone = _Cone(phi, 0.0)
+    th = cone.breakpoint(float(geo.alpha[edge]), palm)
+    _, dl_l, dr_l, bl_l, ab_l = _one_sided(geo, cone.n_l, th)
+    _, dl_r, dr_r, bl_r, ab_r = _one_sided(geo, cone.n_r, th)
+    free_minus = free_plus = False
+    if forbid_transfer:
+        bps = _breakpoints(geo, cone)
+        free_minus = _transfer_ahead(geo, cone, bps, th, -1, bl_l, bl_r)
+        free_plus = _transfer_ahead(geo, cone, bps, th, 1, ab_l, ab_r)
+    k = 2.0 * math.sin(0.5 * phi) * math.sin(d)
+    tol = SLOPE_TOL * geo.size * k
+    sd, cd = math.sin(d), math.cos(d)
+    # x sin(d + b) + y sin(d - b) = (x + y) sin d cos b + (x - y) cos d sin b
+    a = (-d, d) if free_minus else _nonneg_interval(-(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd,
+                                                     -d, d, tol)             # U'(-) <= 0
+    b = (-d, d) if free_plus else _nonneg_interval((dr_l + dr_r) * sd, (dr_l - dr_r) * cd,
+                                                    -d, d, tol)              # U'(+) >= 0
+    if a is None or b is None:
+        return None
+    lo, hi = max(a[0], b[0]), min(a[1], b[1])
+    if lo > hi + BETA_TOL:
+        return None
+    return lo, max(lo, hi)
+
+
 def tilt_range(part: Part, edge: int, palm: str, phi: float) -> tuple[float, float] | None:
     r"""The interval :math:`[\beta_{lo}, \beta_{hi}]` of tilts in the region at opening ``phi``.
 
@@ -144,24 +179,7 @@ def tilt_range(part: Part, edge: int, palm: str, phi: float) -> tuple[float, flo
     e = part.edge(edge).index
     pm = check_palm(palm)
     p = check_opening(phi)
-    geo = _Geometry(part)
-    d = beta_max(p)
-    if d <= FLAT_TOL:
-        return (0.0, 0.0) if _is_min(geo, _Cone(p, 0.0),
-                                     _Cone(p, 0.0).breakpoint(float(geo.alpha[e]), pm)) else None
-    dl_l, dr_l, dl_r, dr_r = _derivatives(geo, e, pm, p)
-    k = 2.0 * math.sin(0.5 * p) * math.sin(d)
-    tol = SLOPE_TOL * geo.size * k
-    sd, cd = math.sin(d), math.cos(d)
-    # x sin(d + b) + y sin(d - b) = (x + y) sin d cos b + (x - y) cos d sin b
-    a = _nonneg_interval(-(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, -d, d, tol)  # U'(-) <= 0
-    b = _nonneg_interval((dr_l + dr_r) * sd, (dr_l - dr_r) * cd, -d, d, tol)    # U'(+) >= 0
-    if a is None or b is None:
-        return None
-    lo, hi = max(a[0], b[0]), min(a[1], b[1])
-    if lo > hi + BETA_TOL:
-        return None
-    return lo, max(lo, hi)
+    return _stay_interval(_Geometry(part), e, pm, p)
 
 
 @dataclass(frozen=True)

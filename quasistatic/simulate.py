@@ -15,9 +15,10 @@ was. The executor knows nothing of Lemma 9, regions or the transition graph: it 
 independent check of plans and of :func:`quasistatic.tilt.tilt_outcome`.
 
 With ``sliding_transfer=False`` the device has an obstruction at the hinge: an edge lying flat on
-one palm with its end vertex at the hinge cannot slide across the hinge onto the other palm (the
-motion of a sliding transfer, in which that edge's first vertex is on the left palm and its
-second on the right); the part stays pressed against the hinge instead.
+one palm with its end vertex at the hinge cannot slide across the hinge until it lies flat on the
+other palm (the motion of a sliding transfer: that edge's first vertex on the left palm, its second
+on the right, all the way from one breakpoint of the edge to its other one); the part stays pressed
+against the hinge instead. Other motions in which an edge spans the corner are not affected.
 
 >>> import math
 >>> from quasistatic.part import builtin_part
@@ -34,7 +35,18 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .energy import _Cone, _descend, _flat_edges, _Geometry, _is_min, _resting
+import numpy as np
+
+from .energy import (
+    ANGLE_TOL,
+    SLOPE_TOL,
+    _Cone,
+    _descend,
+    _flat_edges,
+    _Geometry,
+    _is_min,
+    _resting,
+)
 from .errors import InputError
 from .manipulator import check_cone, check_palm
 from .part import Part
@@ -56,7 +68,8 @@ class ExecutionResult:
     ``visited`` starts with the start node (or where the part settled if the start pose was not an
     equilibrium: ``start_stable`` False); ``final`` is the resting node at the last control point
     (None only if the part were left on two vertices, which a minimum never is). ``trajectory``
-    lists ``(phi, beta, theta)`` after every increment.
+    lists ``(phi, beta, theta)`` after every increment; ``hinge_crossings`` counts the sliding
+    transfers (an edge sliding across the hinge from one palm to the other).
     """
 
     start: tuple[int, str]
@@ -66,6 +79,7 @@ class ExecutionResult:
     final_theta: float
     start_stable: bool
     sliding_transfer: bool
+    hinge_crossings: int
     trajectory: tuple[tuple[float, float, float], ...]
 
     def to_dict(self) -> dict[str, Any]:
@@ -80,6 +94,7 @@ class ExecutionResult:
             "final_theta": self.final_theta,
             "start_stable": self.start_stable,
             "sliding_transfer": self.sliding_transfer,
+            "hinge_crossings": self.hinge_crossings,
         }
 
 
@@ -96,6 +111,40 @@ def _controls(controls: Any) -> list[tuple[float, float]]:
             raise InputError(f"controls[{i}]", c, "an (opening, tilt) pair")
         out.append(check_cone(c[0], c[1], f"controls[{i}]"))
     return out
+
+
+def _multi(geo: _Geometry, cone: _Cone, theta: float) -> bool:
+    """Whether two different edges lie flat at theta (four-point contact)."""
+    return len({f[0] for f in _flat_edges(geo, cone, theta, _REST_TRACK_TOL)}) > 1
+
+
+def _still_resting(geo: _Geometry, cone: _Cone, node: tuple[int, str], theta: float) -> bool:
+    """Is the breakpoint ``theta`` of ``node`` a (weak) minimum of U? Same test as energy._is_min.
+
+    The resting palm's active vertices are the edge's two ends; only the other palm needs the
+    support search.
+    """
+    e, palm = node
+    c, s = math.cos(theta), math.sin(theta)
+    n_p, n_q = (cone.n_l, cone.n_r) if palm == "left" else (cone.n_r, cone.n_l)
+    w_p, w_q = (cone.c_l, cone.c_r) if palm == "left" else (cone.c_r, cone.c_l)
+    mx, my = c * n_p[0] + s * n_p[1], -s * n_p[0] + c * n_p[1]
+    j1, j2 = geo.jr[e], geo.jr[(e + 1) % geo.m]
+    d1, d2 = -(j1[0] * mx + j1[1] * my), -(j2[0] * mx + j2[1] * my)
+    dl_p, dr_p = min(d1, d2), max(d1, d2)
+    qx, qy = c * n_q[0] + s * n_q[1], -s * n_q[0] + c * n_q[1]
+    g = -(geo.r[:, 0] * qx + geo.r[:, 1] * qy)
+    gmax = g.max()
+    ties = np.flatnonzero(g >= gmax - ANGLE_TOL * geo.size)
+    if ties.size == 1:
+        k = int(ties[0])
+        dq = -(geo.jr[k, 0] * qx + geo.jr[k, 1] * qy)
+        dl_q = dr_q = float(dq)
+    else:
+        dq = -(geo.jr[ties, 0] * qx + geo.jr[ties, 1] * qy)
+        dl_q, dr_q = float(dq.min()), float(dq.max())
+    tol = SLOPE_TOL * geo.size
+    return w_p * dl_p + w_q * dl_q <= tol and w_p * dr_p + w_q * dr_q >= -tol
 
 
 def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any], *,
@@ -126,27 +175,34 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     cone = _Cone(*pts[0])
     theta = cone.breakpoint(float(geo.alpha[e0]), p0)
     start_stable = _is_min(geo, cone, theta)
-    theta = _descend(geo, cone, theta, forbid)
+    theta, crossed = _descend(geo, cone, theta, forbid)
+    crossings = int(crossed)
     node = _resting(geo, cone, theta, p0)
     visited: list[tuple[int, str] | None] = [node]
     traj = [(cone.phi, cone.beta, theta)]
+    multi = _multi(geo, cone, theta)
     for (pa, ba), (pb, bb) in zip(pts[:-1], pts[1:], strict=True):
         n = max(1, math.ceil(max(abs(pb - pa), abs(bb - ba)) / step))
         for k in range(1, n + 1):
             t = k / n
             new = _Cone(pa + t * (pb - pa), ba + t * (bb - ba))
-            flat = _flat_edges(geo, cone, theta, _REST_TRACK_TOL)
-            edges = {f[0] for f in flat}
-            if node is not None and len(edges) == 1:
+            if node is not None and not multi:
                 start = new.breakpoint(float(geo.alpha[node[0]]), node[1])
+                cone = new
+                if _still_resting(geo, cone, node, start):
+                    theta = start  # the part moved with its palm (fast path, same test as _is_min)
+                    traj.append((cone.phi, cone.beta, theta))
+                    continue
             else:
                 start = theta
-            cone = new
-            theta = _descend(geo, cone, start, forbid)
+                cone = new
+            theta, crossed = _descend(geo, cone, start, forbid)
+            crossings += int(crossed)
             prefer = node[1] if node is not None else None
             node = _resting(geo, cone, theta, prefer)
+            multi = _multi(geo, cone, theta)
             if node != visited[-1]:
                 visited.append(node)
             traj.append((cone.phi, cone.beta, theta))
     return ExecutionResult((e0, p0), tuple(pts), tuple(visited), node, theta, start_stable,
-                           bool(sliding_transfer), tuple(traj))
+                           bool(sliding_transfer), crossings, tuple(traj))

@@ -63,9 +63,11 @@ from typing import Any
 
 import numpy as np
 
+from .energy import _Cone, _descend, _Geometry, _resting
 from .errors import InputError
-from .manipulator import check_opening, check_palm, other_palm, tilt_sense
+from .manipulator import BETA_TOL, beta_max, check_opening, check_palm, other_palm, tilt_sense
 from .part import Part
+from .regions import _stay_interval
 
 __all__ = [
     "CRITICAL_TOL",
@@ -80,7 +82,13 @@ __all__ = [
     "critical_openings",
     "tilt_outcome",
     "tilt_intervals",
+    "lemma9_outcome",
+    "lemma9_intervals",
     "check_stable_edge",
+    "EVENT_STEP",
+    "FLAT_PHI_MARGIN",
+    "BALANCE_PROBE",
+    "INTERVAL_SAMPLES",
 ]
 
 #: An opening within this (rad) of a critical opening phi*_k leaves the part balanced on vertex k
@@ -270,9 +278,9 @@ class TiltOutcome:
         }
 
 
-def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
-                 sliding_transfer: bool = True) -> TiltOutcome:
-    r"""Outcome of the pure tilt from stable ``edge`` on ``palm`` at opening :math:`\phi`.
+def lemma9_outcome(part: Part, edge: Any, palm: Any, opening: Any,
+                   sliding_transfer: bool = True) -> TiltOutcome:
+    r"""The thesis's prediction (Lemma 9 / Sec. 7.4) of a pure tilt from ``edge`` on ``palm``.
 
     .. math::
 
@@ -327,9 +335,9 @@ class TiltInterval:
                 "sliding_transfer": self.sliding_transfer, "kind": self.kind}
 
 
-def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
-                   min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
-    r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
+def lemma9_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
+                     min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
+    r"""Lemma 9's partition of :math:`[\phi_{min}, \pi]` (the thesis's prediction).
 
     The ends are the critical openings of :func:`critical_openings` (Sec. 7.4), ``min_opening``
     and :math:`\pi`. ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`.
@@ -348,7 +356,7 @@ def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool =
     for a, b in zip(ends[:-1], ends[1:], strict=True):
         if b - a <= 2.0 * CRITICAL_TOL:
             continue
-        o = tilt_outcome(part, e, p, 0.5 * (a + b), sliding_transfer)
+        o = lemma9_outcome(part, e, p, 0.5 * (a + b), sliding_transfer)
         assert o.to_edge is not None and o.to_palm is not None
         if out and (out[-1].to_edge, out[-1].to_palm, out[-1].kind) == (o.to_edge, o.to_palm,
                                                                           o.kind):
@@ -357,4 +365,198 @@ def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool =
                                    last.kind)
         else:
             out.append(TiltInterval(a, b, o.to_edge, o.to_palm, o.sliding_transfer, o.kind))
+    return tuple(out)
+
+
+# ------------------------------------------------------------------ the model's own tilt outcome
+def _min_opening(min_opening: Any) -> float:
+    if isinstance(min_opening, bool) or not isinstance(min_opening, (int, float, np.integer,
+                                                                     np.floating)):
+        raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
+    lo_lim = float(min_opening)
+    if not (math.isfinite(lo_lim) and 0.0 <= lo_lim < math.pi):
+        raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
+    return lo_lim
+
+
+@dataclass(frozen=True)
+class _Tilt:
+    final: tuple[int, str] | None
+    crossed: bool
+    route: tuple[tuple[int, str] | None, ...]
+
+
+def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) -> _Tilt:
+    """Event-driven pure tilt in the energy model (exact event tilts from the closed form)."""
+    if math.pi - phi <= FLAT_PHI_MARGIN:
+        phi = math.pi - FLAT_PHI_MARGIN  # zero-length tilt: the outcome is the limit phi -> pi-
+    s = -1.0 if palm == "left" else 1.0  # direction of beta during the tilt
+    d = beta_max(phi)
+    b, b_end = -s * d, s * d
+    cone = _Cone(phi, b)
+    theta, crossed = _descend(geo, cone, cone.breakpoint(float(geo.alpha[edge]), palm), forbid)
+    node = _resting(geo, cone, theta, palm)
+    route = [node]
+    push = EVENT_STEP
+    for _ in range(_MAX_EVENTS_FACTOR * geo.m + 8):
+        if node is None:  # pragma: no cover - a minimum always has an edge flat on a palm
+            break
+        iv = _stay_interval(geo, node[0], node[1], phi, forbid)
+        if iv is not None and iv[0] - BETA_TOL <= b <= iv[1] + BETA_TOL:
+            exit_b = iv[0] if s < 0 else iv[1]
+            if (exit_b - b_end) * s >= 0.0:
+                break  # stays to the end of the tilt
+            nb = exit_b + s * push
+        else:
+            nb = b + s * push
+        if (nb - b_end) * s > 0.0:
+            nb = b_end
+        cone = _Cone(phi, nb)
+        start = cone.breakpoint(float(geo.alpha[node[0]]), node[1])
+        theta, cr = _descend(geo, cone, start, forbid)
+        crossed = crossed or cr
+        new = _resting(geo, cone, theta, node[1])
+        push = EVENT_STEP if new != node else 10.0 * push
+        if new != node:
+            route.append(new)
+        node, b = new, nb
+        if b == b_end:
+            break
+    return _Tilt(node, crossed, tuple(route))
+
+
+#: Distance (rad) past an event (the region boundary in beta) at which the part is re-settled:
+#: the one-sided slope there is ~1e-8 * size, two orders above SLOPE_TOL * size.
+EVENT_STEP = 1e-8
+
+#: At phi = pi the tilt has zero length; its outcome is taken at pi - FLAT_PHI_MARGIN (the limit).
+FLAT_PHI_MARGIN = 1e-7
+
+#: Openings phi +- BALANCE_PROBE are compared to detect a critical opening (a knife-edge outcome).
+BALANCE_PROBE = 1e-7
+
+#: Uniform opening samples per node in :func:`tilt_intervals` on top of Lemma 9's openings; an
+#: outcome change that Lemma 9 does not predict is then located by bisection to CRITICAL_TOL.
+INTERVAL_SAMPLES = 48
+
+_MAX_EVENTS_FACTOR = 8
+
+
+def _outcome(part: Part, geo: _Geometry, e: int, p: str, phi: float, forbid: bool,
+             probe: bool) -> TiltOutcome:
+    sense = tilt_sense(p)
+    t = _model_tilt(geo, e, p, phi, forbid)
+    if probe:
+        others = [_model_tilt(geo, e, p, x, forbid).final
+                  for x in (phi - BALANCE_PROBE, phi + BALANCE_PROBE) if 0.0 < x < math.pi]
+        if any(f != others[0] for f in others) or (len(others) == 2 and t.final != others[0]):
+            j, _, vertex = _hit(part, e, p, phi)
+            return TiltOutcome(e, p, phi, sense, None, None, False, "balanced", j, vertex)
+    lemma_edge = _hit(part, e, p, phi)[0]
+    if t.final is None:  # pragma: no cover
+        return TiltOutcome(e, p, phi, sense, None, None, False, "balanced", lemma_edge)
+    j, q = t.final
+    if q == p:
+        kind = "blocked"
+    else:
+        kind = "sliding-transfer" if t.crossed else "transfer"
+    return TiltOutcome(e, p, phi, sense, j, q, bool(t.crossed and q != p), kind, lemma_edge)
+
+
+def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
+                 sliding_transfer: bool = True) -> TiltOutcome:
+    r"""Outcome of the pure tilt from stable ``edge`` on ``palm`` at opening :math:`\phi`.
+
+    Computed in the project's frictionless quasistatic model, event by event: the part stays on
+    its node while the tilt is inside the node's region interval (closed form,
+    :func:`quasistatic.regions.tilt_range`), then descends :math:`U` to the next minimum
+    (:func:`quasistatic.energy.descend`), until the other palm is horizontal. Lemma 9's
+    prediction is :func:`lemma9_outcome`; the two agree except where the thesis's argument has a
+    gap (``notes/cone-manipulator.md``). ``kind``: ``"transfer"``, ``"sliding-transfer"`` (the
+    route slid an edge across the hinge), ``"blocked"`` (the part ends on the start palm, held by
+    the hinge when sliding transfers are forbidden), ``"balanced"`` (a critical opening: the
+    outcome on either side differs; ``to`` is None).
+
+    Parameters
+    ----------
+    part:
+        The part.
+    edge:
+        Start edge index (must be stable, else :class:`InputError`).
+    palm:
+        ``"left"`` (clockwise tilt) or ``"right"`` (counterclockwise tilt).
+    opening:
+        :math:`\phi \in (0, \pi]` (rad), else :class:`InputError`.
+    sliding_transfer:
+        Whether the device lets an edge slide across the hinge (Lemma 9 item 3).
+    """
+    e = check_stable_edge(part, edge)
+    p = check_palm(palm)
+    phi = check_opening(opening)
+    return _outcome(part, _Geometry(part), e, p, phi, not sliding_transfer, True)
+
+
+def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
+                   min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
+    r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
+
+    Outcomes from the model (:func:`tilt_outcome`). Candidate ends: Lemma 9's openings
+    :math:`\phi^\star_k` (exact where Lemma 9 holds) and :data:`INTERVAL_SAMPLES` uniform
+    openings; a change of outcome between two samples that no :math:`\phi^\star_k` explains is
+    located by bisection to :data:`CRITICAL_TOL`. Intervals are open at their inner ends.
+    ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
+    "blocked"`` means the tilt leaves the part on its start palm: no arc of the graph.
+    """
+    e = check_stable_edge(part, edge)
+    p = check_palm(palm)
+    lo_lim = _min_opening(min_opening)
+    forbid = not sliding_transfer
+    geo = _Geometry(part)
+    cuts = sorted({c.opening for c in lemma9_openings(part, e, p) if c.opening > lo_lim})
+    grid = np.linspace(lo_lim, math.pi, INTERVAL_SAMPLES + 1)
+    pts = sorted({*grid.tolist(), *cuts})
+    cache: dict[float, tuple] = {}
+
+    def key(x: float) -> tuple:
+        if x not in cache:
+            o = _outcome(part, geo, e, p, x, forbid, False)
+            cache[x] = (o.to_edge, o.to_palm, o.kind)
+        return cache[x]
+
+    mids = [0.5 * (a + b) for a, b in zip(pts[:-1], pts[1:], strict=True)
+            if b - a > 4.0 * CRITICAL_TOL]
+    runs: list[list[Any]] = []  # [lo, hi, key]
+
+    def boundary(a: float, b: float, ka: tuple, kb: tuple) -> list[tuple[float, tuple]]:
+        """Change points in (a, b) from key ka to kb: [(x, key right of x), ...]."""
+        for c in cuts:
+            if a < c < b and key(c - BALANCE_PROBE) == ka and key(c + BALANCE_PROBE) == kb:
+                return [(c, kb)]
+        if b - a <= CRITICAL_TOL:
+            return [(0.5 * (a + b), kb)]
+        m = 0.5 * (a + b)
+        km = key(m)
+        if km == ka:
+            return boundary(m, b, ka, kb)
+        if km == kb:
+            return boundary(a, m, ka, kb)
+        return boundary(a, m, ka, km) + boundary(m, b, km, kb)
+
+    prev_x, prev_k = mids[0], key(mids[0])
+    runs.append([lo_lim, None, prev_k])
+    for x in mids[1:]:
+        k = key(x)
+        if k != prev_k:
+            for c, kr in boundary(prev_x, x, prev_k, k):
+                runs[-1][1] = c
+                runs.append([c, None, kr])
+        prev_x, prev_k = x, k
+    runs[-1][1] = math.pi
+    out = []
+    for lo, hi, (j, q, kind) in runs:
+        if out and (out[-1].to_edge, out[-1].to_palm, out[-1].kind) == (j, q, kind):
+            last = out[-1]
+            out[-1] = TiltInterval(last.lo, hi, j, q, last.sliding_transfer, kind)
+        else:
+            out.append(TiltInterval(lo, hi, j, q, kind == "sliding-transfer", kind))
     return tuple(out)
