@@ -184,10 +184,11 @@ class Part:
             a, b = hull[i], hull[(i + 1) % m]
             pa, pb = v[a], v[b]
             d = pb - pa
-            length = float(np.linalg.norm(d))
+            length = math.hypot(float(d[0]), float(d[1]))
             u = d / length
-            s = float(np.dot(g - pa, u))
-            h = float(u[0] * (g - pa)[1] - u[1] * (g - pa)[0])
+            gp = g - pa
+            s = float(u[0] * gp[0] + u[1] * gp[1])
+            h = float(u[0] * gp[1] - u[1] * gp[0])
             tol = GEOMETRY_TOL * scale
             stable = tol < s < length - tol
             edges.append(Edge(i, (a, b), pa.copy(), pb.copy(), stable, s, h))
@@ -342,15 +343,13 @@ def _as_vertices(vertices: Any) -> np.ndarray:
 
 
 def _check_duplicates(v: np.ndarray, scale: float) -> None:
-    n = len(v)
-    for i in range(n):
-        for j in range(i + 1, n):
-            if np.linalg.norm(v[i] - v[j]) <= GEOMETRY_TOL * scale:
-                raise InputError(
-                    "part.vertices",
-                    f"vertex {j} {v[j].tolist()} repeats vertex {i}",
-                    "distinct vertices",
-                )
+    diff = v[:, None, :] - v[None, :, :]
+    close = np.triu(np.einsum("ijk,ijk->ij", diff, diff) <= (GEOMETRY_TOL * scale) ** 2, 1)
+    if np.any(close):
+        i, j = (int(k) for k in np.argwhere(close)[0])
+        raise InputError(
+            "part.vertices", f"vertex {j} {v[j].tolist()} repeats vertex {i}", "distinct vertices"
+        )
 
 
 def _check_simple(v: np.ndarray, scale: float) -> None:
@@ -362,7 +361,7 @@ def _check_simple(v: np.ndarray, scale: float) -> None:
     n = len(v)
     if n < 4:
         return
-    a, b = v, np.roll(v, -1, axis=0)
+    a, b = v, v[np.r_[1:n, 0]]
     i, j = np.triu_indices(n, 2)
     keep = ~((i == 0) & (j == n - 1))  # edges n-1 and 0 are adjacent
     i, j = i[keep], j[keep]
@@ -425,11 +424,7 @@ def _hull_in_input_order(v: np.ndarray, scale: float) -> list[int]:
 
 
 def _strictly_inside_convex(hv: np.ndarray, p: np.ndarray, scale: float) -> bool:
-    m = len(hv)
-    for i in range(m):
-        a, b = hv[i], hv[(i + 1) % m]
-        d = b - a
-        cross = d[0] * (p - a)[1] - d[1] * (p - a)[0]
-        if cross <= GEOMETRY_TOL * scale * np.linalg.norm(d):
-            return False
-    return True
+    d = hv[np.r_[1 : len(hv), 0]] - hv
+    w = p - hv
+    cross = d[:, 0] * w[:, 1] - d[:, 1] * w[:, 0]
+    return bool(np.all(cross > GEOMETRY_TOL * scale * np.hypot(d[:, 0], d[:, 1])))
