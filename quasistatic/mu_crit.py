@@ -118,58 +118,67 @@ class MuCritDerivation:
 def _solve_linear(sp, eqs, unknowns):
     """Solve a linear system exactly (sympy's ``linsolve``) as a {symbol: expression} dict."""
     (solution,) = sp.linsolve(eqs, unknowns)
-    return dict(zip(unknowns, solution, strict=True))
+    return dict(zip(unknowns, (sp.cancel(e) for e in solution), strict=True))
+
+
+def _linear_root(sp, expr, x):
+    """The root of ``numerator(expr) = 0``, which must be of degree 1 in ``x``."""
+    poly = sp.Poly(sp.numer(sp.cancel(expr)), x)
+    assert poly.degree() == 1, poly
+    c1, c0 = poly.all_coeffs()
+    return sp.cancel(-c0 / c1)
 
 
 @functools.lru_cache(maxsize=1)
 def derive() -> MuCritDerivation:
-    """Derive mu_crit with sympy from the roll and slide conditions (module docstring)."""
+    """Derive mu_crit with sympy from the roll and slide conditions (module docstring).
+
+    The trigonometric functions of the tilt enter only the applied force, so the linear systems
+    are solved with S = sin(tau), C = cos(tau) as plain symbols (rational-function arithmetic,
+    fast), onsets are found with S = T C, T = tan(tau); sin/cos are put back for display.
+    """
     import sympy as sp
 
     w, wu, h, rho, mu, tau = sp.symbols("w w_u h rho mu tau", positive=True)
     omega, fx, fy, v, cd, cu, T = sp.symbols("omega f_x f_y v c_D c_U T", real=True)
-    g = sp.Matrix([-sp.sin(tau), -sp.cos(tau), 0])
+    S, C = sp.symbols("S C", positive=True)  # sin(tau), cos(tau) for 0 < tau < pi/2
+    g = sp.Matrix([-S, -C, 0])
+    trig = {S: sp.sin(tau), C: sp.cos(tau)}
 
     def wrench(px, py, f1, f2):  # configuration-space wrench about the CG, rho units
         return sp.Matrix([f1, f2, (px * f2 - py * f1) / rho])
 
+    def in_tan(expr):  # sin(tau) = T cos(tau)
+        return sp.cancel(expr.subs(S, T * C))
+
     # --- roll about D = (-w, -h), counterclockwise in this frame (towards downhill)
     twist_roll = omega * sp.Matrix([-h, w, rho])  # omega * z x (CG - D), third = rho * omega
-    eqs = list(twist_roll - g - wrench(-w, -h, fx, fy))
-    sol = _solve_linear(sp, eqs, [omega, fx, fy])
-    roll_rate = sp.cancel(sol[omega])
-    roll_force = (sp.cancel(sol[fx]), sp.cancel(sol[fy]))
-    C = sp.symbols("C", positive=True)  # cos(tau) > 0, sin(tau) = T C with T = tan(tau)
-
-    def in_tan(expr):
-        return sp.cancel(expr.subs({sp.sin(tau): T * C, sp.cos(tau): C}))
-
-    onset_tan = sp.solve(sp.Eq(in_tan(roll_rate), 0), T)[0]
-    ratio = in_tan(roll_force[0] / roll_force[1])
-    onset_friction = sp.cancel(ratio.subs(T, onset_tan))
+    sol = _solve_linear(sp, list(twist_roll - g - wrench(-w, -h, fx, fy)), [omega, fx, fy])
+    onset_tan = _linear_root(sp, in_tan(sol[omega]), T)
+    onset_friction = sp.cancel(in_tan(sol[fx] / sol[fy]).subs(T, onset_tan))
     # friction need while rolling: f_x <= mu f_y; its boundary in terms of T = tan(tau)
-    need = in_tan((sol[fx] - mu * sol[fy]) / sp.cos(tau))
-    roll_max = sp.solve(sp.Eq(need, 0), T)[0]
+    roll_max = _linear_root(sp, in_tan(sol[fx] - mu * sol[fy]), T)
+    roll_rate = sol[omega].subs(trig)
+    roll_force = (sol[fx].subs(trig), sol[fy].subs(trig))
 
     # --- slide downhill: both contacts on the friction edge n + mu t, twist (-v, 0, 0)
     e_plus = (mu, 1)
     contact = cd * wrench(-w, -h, *e_plus) + cu * wrench(wu, -h, *e_plus)
-    eqs = list(sp.Matrix([-v, 0, 0]) - g - contact)
-    sol = _solve_linear(sp, eqs, [v, cd, cu])
-    slide_speed = sp.cancel(sol[v])
-    slide_loads = (sp.cancel(sol[cd]), sp.cancel(sol[cu]))
-    slide_onset_tan = sp.solve(sp.Eq(in_tan(slide_speed), 0), T)[0]
-    slide_limit = sp.solve(sp.Eq(slide_loads[1], 0), mu)[0]
+    sol = _solve_linear(sp, list(sp.Matrix([-v, 0, 0]) - g - contact), [v, cd, cu])
+    slide_onset_tan = _linear_root(sp, in_tan(sol[v]), T)
+    slide_limit = _linear_root(sp, sol[cu], mu)
+    slide_speed = sol[v].subs(trig)
+    slide_loads = (sol[cd].subs(trig), sol[cu].subs(trig))
 
     # --- mu_crit: the friction coefficient at which the two onsets coincide
-    crit = sp.solve(sp.Eq(slide_onset_tan, onset_tan), mu)[0]
+    crit = _linear_root(sp, slide_onset_tan - onset_tan, mu)
     # the three characterizations agree (checked at derivation time)
     assert sp.cancel(crit - slide_limit) == 0
     assert sp.cancel(crit - onset_friction) == 0
     return MuCritDerivation(
         {"w": w, "w_u": wu, "h": h, "rho": rho, "mu": mu, "tau": tau, "T": T},
-        roll_rate, roll_force, onset_tan, onset_friction, sp.cancel(roll_max),
-        slide_speed, slide_loads, slide_onset_tan, slide_limit, sp.cancel(crit),
+        roll_rate, roll_force, onset_tan, onset_friction, roll_max,
+        slide_speed, slide_loads, slide_onset_tan, slide_limit, crit,
     )
 
 
