@@ -194,7 +194,11 @@ def mu_crit_function():
 
 @functools.lru_cache(maxsize=1)
 def roll_window_function():
-    """``f(w, h, rho, mu)`` = the largest tan(tilt) at which rolling about D is feasible."""
+    """``f(w, h, rho, mu)`` = the largest tan(tilt) at which rolling about D is feasible.
+
+    Valid for mu > mu_crit (rolling feasible for w/h < tan(tilt) <= f); a value <= 0 (the
+    denominator rho^2 + w^2 - mu h w <= 0) means no upper bound.
+    """
     import sympy as sp
 
     d = derive()
@@ -336,6 +340,8 @@ def mu_crit_table(part: Part, mus: Sequence[Any] = ()) -> MuCritTable:
     """
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic Part")
+    if isinstance(mus, (str, int, float)):  # one value given bare
+        mus = (mus,)
     parsed = [_mu_key(m) for m in mus]
     edges = part.edges
     foot = np.array([e.foot for e in edges])
