@@ -306,6 +306,75 @@ class EnvelopingGrasp:
                 contacts.append(Contact.trusted(i, p3, V, J, f"finger {i} link {k}"))
         return Hand((self.links,) * 3, tuple(contacts))
 
+    def _profile_batch(self, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Vectorized :meth:`AxisymmetricObject.profile`: (valid, rho, rho')."""
+        o = self.obj
+        if o.kind == "sphere":
+            valid = np.abs(eta) < o.R * (1.0 - POLE_TOL)
+            rho = np.sqrt(np.where(valid, o.R**2 - eta**2, 1.0))
+            return valid, rho, -eta / rho
+        k = (o.R - o.r) / o.half_length**2
+        return np.abs(eta) <= o.half_length, o.r + k * eta**2, 2.0 * k * eta
+
+    def configure_batch(self, cgs: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r""":meth:`configure` for many CGs at once, as stacked matrices.
+
+        Returns ``(ok, A, W)``: ``ok`` (P,) whether the CG is in :math:`U_G`; ``A`` (P, 3n, N)
+        the torque maps :math:`J^\top V` and ``W`` (P, 6, N) the wrench maps about each CG,
+        with the row and column order of :meth:`configure` (garbage where not ``ok``).
+        """
+        c = np.asarray(cgs, dtype=float).reshape(-1, 3)
+        if not np.all(np.isfinite(c)):
+            raise InputError("cg", "non-finite", "finite points (x, y, z)")
+        P, n, L = len(c), self.links, self.edges
+        N = 3 * n * L
+        A = np.zeros((P, 3 * n, N))
+        W = np.zeros((P, 6, N))
+        ok = np.ones(P, dtype=bool)
+        th = 2.0 * np.pi * np.arange(L) / L
+        ca, sa = np.cos(self.alpha), np.sin(self.alpha)
+        col = 0
+        for i, (y_i, sigma) in enumerate(self.fingers):
+            valid, rho, drho = self._profile_batch(y_i - c[:, 1])
+            C = np.stack([sigma * c[:, 0], c[:, 2]], axis=1)
+            Pj = np.tile([-self.base_offset, self.palm_height], (P, 1))
+            joints3, contacts3, dirs = [], [], []
+            for _ in range(n):
+                D = C - Pj
+                delta = np.hypot(D[:, 0], D[:, 1])
+                valid &= delta > rho * (1.0 + TANGENT_TOL)
+                ratio = np.clip(rho / np.where(delta > 0, delta, 1.0), -1.0, 1.0)
+                phi = np.arctan2(D[:, 1], D[:, 0]) - np.arcsin(ratio)
+                t = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+                dist = np.sqrt(np.maximum(delta**2 - rho**2, 0.0))
+                valid &= dist <= self.link_length
+                pt = Pj + dist[:, None] * t
+                joints3.append(np.stack([sigma * Pj[:, 0], np.full(P, y_i), Pj[:, 1]], axis=1))
+                contacts3.append(np.stack([sigma * pt[:, 0], np.full(P, y_i), pt[:, 1]], axis=1))
+                dirs.append(np.stack([sigma * t[:, 0], np.zeros(P), t[:, 1]], axis=1))
+                Pj = Pj + self.link_length * t
+            ok &= valid
+            axis = np.array([0.0, -float(sigma), 0.0])
+            C3 = np.stack([c[:, 0], np.full(P, y_i), c[:, 2]], axis=1)
+            for k in range(n):
+                p3 = contacts3[k]
+                n_out = (p3 - C3) / rho[:, None]
+                n_out[:, 1] -= drho
+                n_out /= np.linalg.norm(n_out, axis=1, keepdims=True)
+                n_in, t1 = -n_out, dirs[k]
+                t2 = np.cross(n_in, t1)
+                V = ca * n_in[:, :, None] + sa * (
+                    np.cos(th) * t1[:, :, None] + np.sin(th) * t2[:, :, None]
+                )  # P x 3 x L
+                cols = slice(col, col + L)
+                for q in range(k + 1):
+                    Jq = np.cross(axis[None, :], p3 - joints3[q])  # P x 3
+                    A[:, i * n + q, cols] = np.einsum("pd,pdl->pl", Jq, V)
+                W[:, :3, cols] = V
+                W[:, 3:, cols] = np.cross((p3 - c)[:, :, None], V, axis=1)
+                col += L
+        return ok, A, W
+
     def configurations(self, cg: Any) -> list[Hand]:
         """The configurations at ``cg`` over the object's orientations (one: axisymmetric)."""
         h = self.configure(cg)

@@ -39,7 +39,7 @@ from quasistatic.errors import InputError
 
 from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi
 from .grasp import wrench_dimension
-from .sliding import METHODS, bounds_many, combine_orientations, verdict_sign
+from .sliding import METHODS, bounds_many, bounds_stacked, combine_orientations, verdict_sign
 from .transition import TransitionResult, find_stable_pipe
 
 __all__ = [
@@ -149,6 +149,8 @@ def force_flow_model(
     P = np.asarray(positions, dtype=float).reshape(-1, 3)
     tau = np.asarray(model.torques, dtype=float).reshape(-1)
     g = np.asarray(model.gravity, dtype=float)
+    if hasattr(model, "configure_batch") and method != "cvxpy":
+        return _force_flow_batch(model, P, tau, g, method)
     probs, owner = [], []
     for s, pos in enumerate(P):
         for h in model.configurations(pos):
@@ -181,6 +183,33 @@ def force_flow_model(
             )
         )
     return out
+
+
+def _points(P: np.ndarray, lo: np.ndarray, hi: np.ndarray, scale: float) -> list[ForceFlowPoint]:
+    out = []
+    for s, pos in enumerate(P):
+        out.append(
+            ForceFlowPoint(
+                tuple(float(v) for v in pos),
+                {a: verdict_sign(lo[s, j], hi[s, j], scale) for j, a in enumerate(AXES)},
+                {a: float(lo[s, j]) for j, a in enumerate(AXES)},
+                {a: float(hi[s, j]) for j, a in enumerate(AXES)},
+            )
+        )
+    return out
+
+
+def _force_flow_batch(model: Any, P: np.ndarray, tau: np.ndarray, g: np.ndarray, method: str):
+    """The vectorized path for models with ``configure_batch`` (one configuration per CG)."""
+    ok, A, W = model.configure_batch(P)
+    U = np.hstack([np.eye(3), np.zeros((3, 3))])
+    g6 = np.concatenate([g, np.zeros(3)])
+    lo = np.full((len(P), 3), np.nan)
+    hi = lo.copy()
+    if ok.any():
+        mins, maxs, _ = bounds_stacked(A[ok], W[ok], tau, g6, U, method)
+        lo[ok], hi[ok] = mins, maxs
+    return _points(P, lo, hi, float(np.linalg.norm(g)))
 
 
 def force_flow(

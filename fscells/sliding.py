@@ -69,6 +69,7 @@ __all__ = [
     "resultant_wrench_space",
     "axis_directions",
     "bounds_many",
+    "bounds_stacked",
     "verdict_sign",
 ]
 
@@ -347,6 +348,51 @@ def bounds_many(
         obj = np.where(status == "unbounded", -np.inf, obj)
         np.add.at(mins, idx, obj[:, :D])
         np.add.at(maxs, idx, -obj[:, D:])
+    mins[~feasible] = np.nan
+    maxs[~feasible] = np.nan
+    return mins, maxs, feasible
+
+
+def bounds_stacked(
+    A: np.ndarray,
+    W: np.ndarray,
+    tau: np.ndarray,
+    g: np.ndarray,
+    directions: np.ndarray,
+    method: str = "exact",
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r""":func:`bounds_many` for ``P`` configurations stacked in arrays of one shape.
+
+    ``A`` (P, n_j, N), ``W`` (P, w, N), one command ``tau`` (n_j,) and gravity wrench ``g``
+    (w,). The blocks come from the union of the sparsity patterns (a coarser split is still
+    exact), so each block is one call of :func:`~quasistatic.cone.solve_lp_batch` for all
+    ``P`` at once. ``method="cvxpy"`` goes through :func:`bounds_many` problem by problem.
+    """
+    if method not in METHODS:
+        raise InputError("method", method, f"one of {METHODS}")
+    A = np.asarray(A, dtype=float)
+    W = np.asarray(W, dtype=float)
+    U = np.asarray(directions, dtype=float)
+    P, D = A.shape[0], U.shape[0]
+    if method != "exact" or P == 0:
+        return bounds_many([(A[k], W[k], tau, g) for k in range(P)], U, method)
+    mins = np.tile(U @ g, (P, 1))
+    maxs = mins.copy()
+    feasible = np.ones(P, dtype=bool)
+    for rows, cols in _components(np.any(A != 0, axis=0)):
+        if _zero_row_violation(rows, cols, tau):
+            feasible[:] = False
+            continue
+        if len(cols) == 0:
+            continue
+        Cc = np.einsum("pwn,dw->pdn", W[:, :, cols], U)  # P x D x n
+        Q = np.concatenate([Cc, -Cc], axis=1)
+        As = A[:, rows][:, :, cols]
+        res = solve_lp_batch(Q, As, np.broadcast_to(tau[rows], (P, len(rows))))
+        obj = np.where(res.status == "unbounded", -np.inf, res.objective)
+        feasible &= ~np.any(res.status == "infeasible", axis=1)
+        mins += obj[:, :D]
+        maxs -= obj[:, D:]
     mins[~feasible] = np.nan
     maxs[~feasible] = np.nan
     return mins, maxs, feasible

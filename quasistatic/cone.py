@@ -745,6 +745,49 @@ class BatchLPResult:
         }
 
 
+#: Angular margin (rad) beyond pi of the largest gap between the column directions of a
+#: 2-row matrix for its columns to lie in an open half-plane (a pointed cone, a bounded LP).
+#: Columns within 1e-9 rad of a half-plane's edge go to the dual-feasibility test instead.
+BATCH_GAP_TOL = 1e-9
+
+
+def _det_inv(AB: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Determinants and inverses of a stack of m x m matrices (closed form for m <= 2)."""
+    m = AB.shape[-1]
+    if m == 1:
+        det = AB[..., 0, 0]
+        safe = np.where(det != 0, det, 1.0)
+        return det, (1.0 / safe)[..., None, None]
+    if m == 2:
+        a, b_, c, d = AB[..., 0, 0], AB[..., 0, 1], AB[..., 1, 0], AB[..., 1, 1]
+        det = a * d - b_ * c
+        safe = np.where(det != 0, det, 1.0)
+        inv = np.stack([np.stack([d, -b_], -1), np.stack([-c, a], -1)], -2) / safe[..., None, None]
+        return det, inv
+    det = np.linalg.det(AB)
+    eye = np.eye(m)
+    sing = det == 0
+    return det, np.linalg.inv(np.where(sing[..., None, None], eye, AB))
+
+
+def _pointed(A: np.ndarray) -> np.ndarray:
+    """Whether {x >= 0 : A x = 0} = {0} for each (m, n) matrix (decided for m <= 2, else False).
+
+    m = 1: all columns non-zero of one sign; m = 2: the columns' directions leave a gap wider
+    than pi (they lie in an open half-plane). False means "not known to be bounded".
+    """
+    K, m, n = A.shape
+    if m == 1:
+        a = A[:, 0, :]
+        return np.all(a > 0, axis=1) | np.all(a < 0, axis=1)
+    if m != 2:
+        return np.zeros(K, dtype=bool)
+    nonzero = np.all(np.hypot(A[:, 0], A[:, 1]) > 0, axis=1)
+    ang = np.sort(np.arctan2(A[:, 1], A[:, 0]), axis=1)
+    gaps = np.diff(ang, axis=1, append=ang[:, :1] + 2 * np.pi)
+    return nonzero & (gaps.max(axis=1) > np.pi + BATCH_GAP_TOL)
+
+
 def solve_lp_batch(q: Any, A_eq: Any, b_eq: Any) -> BatchLPResult:
     r"""Solve ``K`` small LPs :math:`\min q_{kj}^\top x` s.t. :math:`A_k x = b_k`, :math:`x \ge 0`.
 
@@ -753,7 +796,10 @@ def solve_lp_batch(q: Any, A_eq: Any, b_eq: Any) -> BatchLPResult:
     :math:`y = A_B^{-\top} q_B` is dual feasible if :math:`q - A^\top y \ge 0`. When
     :math:`\operatorname{rank} A = m`, the LP is optimal iff some basis is both (its value
     :math:`q_B^\top x_B`), unbounded iff some basis is primal feasible but none is both, and
-    infeasible iff no basis is primal feasible. Cost :math:`\binom{n}{m}` bases per problem,
+    infeasible iff no basis is primal feasible. When the feasible set is known to be bounded
+    (:math:`m \le 2`: the columns lie in an open half-space), the optimum is simply the least
+    value over the primal-feasible bases (the polytope's vertices) and the dual test is
+    skipped. Cost :math:`\binom{n}{m}` bases per problem,
     so it is meant for ``m <= 3`` and ``n`` up to a few dozen; rank-deficient problems (and
     problems with more than :data:`BATCH_MAX_BASES` bases) go through :class:`PersistentLP`.
 
@@ -798,29 +844,40 @@ def solve_lp_batch(q: Any, A_eq: Any, b_eq: Any) -> BatchLPResult:
     else:
         combos = np.array(list(itertools.combinations(range(n), m)), dtype=np.int64)  # C x m
         C = len(combos)
-        chunk = max(1, int(4e6 // max(1, p * C * n)))
+        chunk = max(1, int(4e6 // max(1, C * (m * m + n))))
         eye = np.eye(m)
         for s in range(0, K, chunk):
             e = min(K, s + chunk)
             Ak, bk, Qk = A[s:e], b[s:e], Q[s:e]
             AB = np.transpose(Ak[:, :, combos], (0, 2, 1, 3))  # k x C x m(rows) x m(cols)
-            det = np.linalg.det(AB)
+            det, inv = _det_inv(AB)
             colnorm = np.prod(np.linalg.norm(AB, axis=2), axis=2)
             singular = np.abs(det) <= BATCH_SINGULAR_TOL * np.maximum(colnorm, 1e-300)
-            AB = np.where(singular[..., None, None], eye, AB)
-            inv = np.linalg.inv(AB)  # k x C x m x m (one inversion serves x_B and y)
+            inv = np.where(singular[..., None, None], eye, inv)
             xB = (inv @ bk[:, None, :, None])[..., 0]  # k x C x m
             xscale = np.maximum(1.0, np.abs(xB).max(axis=2))
             primal = ~singular & np.all(xB >= -BATCH_LP_TOL * xscale[..., None], axis=2)
-            QB = Qk[:, :, combos]  # k x p x C x m
-            y = (np.swapaxes(inv, 2, 3)[:, None] @ QB[..., None])[..., 0]  # y = A_B^{-T} q_B
-            red = Qk[:, :, None, :] - y @ Ak[:, None]  # k x p x C x n (reduced costs)
-            qscale = np.maximum(1.0, np.abs(Qk).max(axis=2))  # k x p
-            dual = np.all(red >= -BATCH_LP_TOL * qscale[..., None, None], axis=3)
-            both = dual & primal[:, None, :]
-            vals = np.sum(QB * xB[:, None], axis=3)
-            vals = np.where(both, vals, np.inf)
-            best = vals.min(axis=2)
+            best = np.full((e - s, p), np.inf)
+            # a bounded feasible set (no d >= 0, d != 0 with A d = 0) is a polytope whose
+            # vertices are the primal-feasible bases: the optimum is the least of them
+            bounded = _pointed(Ak)
+            if bounded.any():
+                QB = Qk[bounded][:, :, combos]  # kb x p x C x m
+                vals = np.sum(QB * xB[bounded][:, None], axis=3)
+                vals = np.where(primal[bounded][:, None, :], vals, np.inf)
+                best[bounded] = vals.min(axis=2)
+            # otherwise: dual feasibility of the primal-feasible bases
+            kk, cc = np.nonzero(primal & ~bounded[:, None])  # row-major: kk sorted
+            if len(kk):
+                QF = Qk[kk]  # F x p x n
+                QBF = np.take_along_axis(QF, combos[cc][:, None, :], axis=2)  # F x p x m
+                y = (np.swapaxes(inv[kk, cc], 1, 2)[:, None] @ QBF[..., None])[..., 0]
+                red = QF - y @ Ak[kk]  # F x p x n: reduced costs q - A^T y
+                qscale = np.maximum(1.0, np.abs(QF).max(axis=2))  # F x p
+                dual = np.all(red >= -BATCH_LP_TOL * qscale[..., None], axis=2)
+                vals = np.where(dual, np.sum(QBF * xB[kk, cc][:, None, :], axis=2), np.inf)
+                rows, starts = np.unique(kk, return_index=True)
+                best[rows] = np.minimum.reduceat(vals, starts, axis=0)
             any_primal = primal.any(axis=1)
             rank_ok = (~singular).any(axis=1)
             fallback_status = np.where(any_primal[:, None], "unbounded", "infeasible")
