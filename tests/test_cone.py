@@ -7,6 +7,7 @@ from quasistatic import (
     CONE_TOL,
     Cone,
     ConeLP,
+    InputError,
     contains,
     contains_batch,
     contains_lp,
@@ -103,3 +104,28 @@ def test_solve_lp_statuses_and_routes():
         assert a.objective == pytest.approx(c.objective, abs=1e-6)
     assert solve_lp([-1.0], A_ub=[[-1.0]], b_ub=[0.0]).status == "unbounded"
     assert solve_lp([1.0], A_eq=[[1.0]], b_eq=[-1.0], method="cvxpy").status == "infeasible"
+
+
+def test_cone_lp_hot_path_validation_and_boundary_fallback():
+    lp = ConeLP(3, 4)
+    M = np.array([[1.0, 0, 0, 1], [0, 1.0, 0, 1], [0, 0, 1.0, 1]])
+    with pytest.raises(InputError, match="shape"):
+        lp.contains(M[:, :3], [1, 1, 1])
+    with pytest.raises(InputError):
+        lp.contains(M, [1.0, float("nan"), 0.0])
+    # the solver's arrays are rewritten per call: alternating data keeps the right verdicts
+    for _ in range(3):
+        assert lp.contains(M, [1, 2, 3]).contained
+        assert not lp.contains(M, [-1, 2, 3]).contained
+        assert lp.contains(-M, [-1, -2, -3]).contained
+    # a hair inside the boundary (well within CONE_TOL): feasible by every route
+    x = np.array([1.0, 1.0, -0.1 * CONE_TOL])
+    assert lp.contains(M, x).contained == bool(Cone(M).contains(x)) is True
+    r = lp.contains(M, [2.0, 3.0, 4.0])
+    assert r.residual is not None and r.residual < 1e-6  # recomputed certificate
+
+
+def test_zero_vector_and_rank_zero_cone():
+    assert Cone(np.eye(3)).contains(np.zeros(3))
+    zero = Cone(np.zeros((3, 2)))
+    assert zero.rank == 0 and zero.contains(np.zeros(3)) and not zero.contains([1.0, 0, 0])

@@ -53,6 +53,16 @@ def test_table_4_3_rectangle():
     assert table.edges[2].mu_crit_right == pytest.approx(1.5)
 
 
+def test_builtin_regular_parts_hand_values():
+    """mu_crit = w/h: square 0.5/0.5, triangle 0.5/(sqrt(3)/6), hexagon 0.5/(sqrt(3)/2)."""
+    for name, expect in (("square", 1.0), ("triangle", math.sqrt(3)),
+                         ("hexagon", 1 / math.sqrt(3))):
+        part = builtin_part(name)
+        for e in part.edges:
+            for palm in ("left", "right"):
+                assert mu_crit(part, e.index, palm) == pytest.approx(expect)
+
+
 # Table 4.1 ("House", right palm) and Table 4.2 ("Pseudotriangle", left and right palm):
 # printed mu_crit and the outcomes observed at mu = 0.2 and mu = 0.9.
 TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
