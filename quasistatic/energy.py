@@ -68,6 +68,7 @@ __all__ = [
     "descend",
     "resting_node",
     "is_local_minimum",
+    "symbolic_weights",
 ]
 
 #: Relative slope tolerance (times the part's size): dU/dtheta is a sum of a few O(size) products,
@@ -456,3 +457,22 @@ def resting_node(part: Part, theta: float, phi: float, beta: float,
     if prefer is not None:
         check_palm(prefer, "prefer")
     return _resting(_Geometry(part), _cone(phi, beta), _theta(theta), prefer)
+
+
+def symbolic_weights() -> tuple[Any, Any, Any]:
+    r"""sympy derivation of :math:`c_L, c_R`: solve :math:`n_L\cdot c = s_L,\ n_R\cdot c = s_R`.
+
+    Returns ``(c_L, c_R, f)`` with the simplified sympy expressions in ``phi``, ``beta`` and the
+    lambdified ``f(phi, beta) -> (c_L, c_R)`` (compared with the closed form in the tests).
+    """
+    import sympy as sp
+
+    phi, beta, s_l, s_r, cx, cy = sp.symbols("phi beta s_L s_R c_x c_y", real=True)
+    psi_l = (sp.pi + phi) / 2 + beta
+    psi_r = (sp.pi - phi) / 2 + beta
+    sol = sp.solve([sp.sin(psi_l) * cx - sp.cos(psi_l) * cy - s_l,
+                    -sp.sin(psi_r) * cx + sp.cos(psi_r) * cy - s_r], [cx, cy], dict=True)[0]
+    height = sp.expand(sol[cy])
+    c_l = sp.simplify(sp.diff(height, s_l))
+    c_r = sp.simplify(sp.diff(height, s_r))
+    return c_l, c_r, sp.lambdify((phi, beta), (c_l, c_r), "math")

@@ -1,0 +1,228 @@
+"""Potential energy U(theta) in two-palm contact, equilibria, descent (Sec. 3.1, Appendix A)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from quasistatic import InputError, Part, builtin_part
+from quasistatic.energy import (
+    SLOPE_TOL,
+    _Cone,
+    breakpoints,
+    descend,
+    energy_pieces,
+    energy_slopes,
+    equilibria,
+    is_local_minimum,
+    potential_energy,
+    resting_node,
+    symbolic_weights,
+)
+from quasistatic.manipulator import beta_max, contact_pose, resting_orientation
+
+
+def random_part(rng: np.random.Generator, n: int) -> Part:
+    while True:
+        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
+        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
+        try:
+            p = Part.create(v)
+            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
+            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
+        except InputError:
+            continue
+
+
+def random_cone(rng: np.random.Generator) -> tuple[float, float]:
+    phi = float(rng.uniform(0.05, math.pi - 0.01))
+    return phi, float(rng.uniform(-1.0, 1.0) * beta_max(phi))
+
+
+def test_flat_floor_heights_hand_derived():
+    """phi = pi is a horizontal floor: the CG height of the 3x2 rectangle is 1 on edge 0
+    (theta = 0), 1.5 on edge 1 (theta = -pi/2), and |v - cg| = sqrt(1.5^2 + 1) standing on a
+    corner with the CG straight above it."""
+    rect = builtin_part("rectangle-3x2")
+    assert potential_energy(rect, 0.0, math.pi, 0.0) == pytest.approx(1.0)
+    assert potential_energy(rect, -math.pi / 2, math.pi, 0.0) == pytest.approx(1.5)
+    corner = -math.pi / 2 - math.atan2(-1.0, -1.5)  # rotate v0 - cg to straight down
+    assert potential_energy(rect, corner, math.pi, 0.0) == pytest.approx(math.hypot(1.5, 1.0))
+    eq = equilibria(rect, math.pi, 0.0)
+    assert np.allclose(sorted(eq.stable), [-math.pi / 2, 0.0, math.pi / 2, math.pi])
+    assert len(eq.unstable) == 4 and any(abs(t - corner) < 1e-9 for t in eq.unstable)
+
+
+def test_weights_symbolic_vs_closed_form():
+    """sympy solve of n_L.c = s_L, n_R.c = s_R (lambdified) against the closed-form weights."""
+    c_l, c_r, f = symbolic_weights()
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        phi, beta = random_cone(rng)
+        cone = _Cone(phi, beta)
+        assert f(phi, beta) == pytest.approx((cone.c_l, cone.c_r), rel=1e-12)
+    # left palm horizontal: U is the height above that palm alone (c_R = 0, c_L = 1)
+    assert f(1.0, beta_max(1.0)) == pytest.approx((1.0, 0.0), abs=1e-12)
+
+
+def test_energy_is_cone_frame_cg_projected_on_gravity():
+    """Sec. 3.1: U = CG_x sin(beta) + CG_y cos(beta) with the CG in the cone frame."""
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        part = random_part(rng, 5)
+        phi, beta = random_cone(rng)
+        theta = float(rng.uniform(-3, 3))
+        cg = np.array(contact_pose(part, theta, phi, beta).cg)
+        c, s = math.cos(beta), math.sin(beta)
+        cg_cone = np.array([c * cg[0] + s * cg[1], -s * cg[0] + c * cg[1]])
+        u = cg_cone[0] * math.sin(beta) + cg_cone[1] * math.cos(beta)
+        assert potential_energy(part, theta, phi, beta) == pytest.approx(u, abs=1e-9)
+
+
+def test_slopes_match_finite_differences():
+    rng = np.random.default_rng(2)
+    h = 1e-6
+    for _ in range(40):
+        part = random_part(rng, int(rng.integers(3, 8)))
+        phi, beta = random_cone(rng)
+        theta = float(rng.uniform(-3, 3))
+        if min(abs(math.remainder(theta - b[0], 2 * math.pi))
+               for b in breakpoints(part, phi, beta)) < 1e-4:
+            continue
+        fd = (potential_energy(part, theta + h, phi, beta)
+              - potential_energy(part, theta - h, phi, beta)) / (2 * h)
+        dl, dr = energy_slopes(part, theta, phi, beta)
+        assert dl == pytest.approx(dr, abs=1e-9)
+        assert dl == pytest.approx(fd, abs=1e-6)
+
+
+def test_square_wedged_in_a_right_angle():
+    """phi = pi/2, beta = 0: the square rests with one edge flat on each palm (diagonal vertical),
+    at theta = +-pi/4, +-3pi/4, CG at half the diagonal, sqrt(2)/2, above the hinge. At theta = 0,
+    +-pi/2, pi an edge is horizontal and its two ends touch the palms (the 45-degree palms are 1
+    apart at height 1/2): CG at 1/2 + 1/2 = 1, the maxima."""
+    sq = builtin_part("square")
+    eq = equilibria(sq, math.pi / 2, 0.0)
+    assert np.allclose(eq.stable, [-3 * math.pi / 4, -math.pi / 4, math.pi / 4, 3 * math.pi / 4])
+    assert np.allclose(eq.unstable, [-math.pi / 2, 0.0, math.pi / 2, math.pi])
+    # at the minimum both edges touch: CG at height sqrt(2)/2 (diagonal/2 above the hinge)
+    assert potential_energy(sq, math.pi / 4, math.pi / 2, 0.0) == pytest.approx(math.sqrt(0.5))
+    assert potential_energy(sq, 0.0, math.pi / 2, 0.0) == pytest.approx(1.0)
+    assert resting_node(sq, math.pi / 4, math.pi / 2, 0.0) is not None
+
+
+def _pieces_check(part: Part, phi: float, beta: float) -> None:
+    for piece in energy_pieces(part, phi, beta):
+        ts = np.linspace(piece.lo, piece.hi, 41)[1:-1]
+        u = potential_energy(part, ts, phi, beta)
+        # the piece is the sinusoid A cos + B sin (no constant term: palms through the hinge)
+        assert np.allclose(piece.value(ts), u, atol=1e-9)
+        # Appendix A (Thm. 17/19): monotone or a single interior maximum, never a minimum
+        du = np.diff(u)
+        tol = 1e-12 * part.size
+        signs = [int(np.sign(x)) for x in du if abs(x) > tol]
+        changes = [(a, b) for a, b in zip(signs[:-1], signs[1:], strict=True) if a != b]
+        assert len(changes) <= 1
+        assert all(a > 0 > b for a, b in changes)
+        for t in piece.critical_points():
+            assert piece.value(t) > 0  # U'' = -U < 0: a maximum
+
+
+@settings(deadline=None, max_examples=25)
+@given(seed=st.integers(0, 10_000), phi_frac=st.floats(0.02, 0.999),
+       beta_frac=st.floats(-1.0, 1.0))
+def test_appendix_a_each_contact_curve_monotone_or_single_max(seed, phi_frac, beta_frac):
+    rng = np.random.default_rng(seed)
+    part = random_part(rng, int(rng.integers(3, 9)))
+    phi = phi_frac * math.pi
+    _pieces_check(part, phi, beta_frac * beta_max(phi))
+
+
+def test_appendix_a_boundary_cones():
+    """Palm horizontal (beta = +-beta_max), the flat floor, and a very narrow cone."""
+    rng = np.random.default_rng(9)
+    part = random_part(rng, 6)
+    for phi, beta in ((1.0, beta_max(1.0)), (1.0, -beta_max(1.0)), (math.pi, 0.0), (0.02, 0.0)):
+        _pieces_check(part, phi, beta)
+
+
+def test_minima_only_at_breakpoints_and_descend_reaches_one():
+    """Grid descent (independent of the piecewise closed form) ends where descend ends."""
+    rng = np.random.default_rng(4)
+    grid = np.linspace(-math.pi, math.pi, 20000, endpoint=False)
+    for _ in range(12):
+        part = random_part(rng, int(rng.integers(3, 8)))
+        phi, beta = random_cone(rng)
+        u = potential_energy(part, grid, phi, beta)
+        bps = np.array([b[0] for b in breakpoints(part, phi, beta)])
+        eq = equilibria(part, phi, beta)
+        # every discrete local minimum of the sampled curve is near a breakpoint and a stable eq
+        um, up = np.roll(u, 1), np.roll(u, -1)
+        for t in grid[(u <= um) & (u <= up)]:
+            assert np.min(np.abs(np.remainder(bps - t + math.pi, 2 * math.pi) - math.pi)) < 1e-3
+            assert np.min(np.abs(np.remainder(np.array(eq.stable) - t + math.pi, 2 * math.pi)
+                                 - math.pi)) < 1e-3
+        for _ in range(5):
+            t0 = float(rng.uniform(-math.pi, math.pi))
+            t1 = descend(part, t0, phi, beta)
+            assert is_local_minimum(part, t1, phi, beta)
+            assert potential_energy(part, t1, phi, beta) <= potential_energy(
+                part, t0, phi, beta) + 1e-12
+            # walk the grid downhill from t0
+            i = int(np.argmin(np.abs(grid - t0)))
+            n = len(grid)
+            while True:
+                j = min(((i - 1) % n, (i + 1) % n), key=lambda k: u[k])
+                if u[j] >= u[i]:
+                    break
+                i = j
+            assert abs(math.remainder(grid[i] - t1, 2 * math.pi)) < 2e-3
+            assert resting_node(part, t1, phi, beta) is not None
+
+
+def test_mirror_symmetry_of_the_energy():
+    """Mirroring the world in the vertical swaps the palms: U(P', -theta, phi, -beta) = U."""
+    rng = np.random.default_rng(6)
+    for _ in range(10):
+        part = random_part(rng, 6)
+        mirror = part.mirrored()
+        phi, beta = random_cone(rng)
+        ts = rng.uniform(-3, 3, 7)
+        assert np.allclose(potential_energy(mirror, -ts, phi, -beta),
+                           potential_energy(part, ts, phi, beta))
+
+
+def test_resting_node_conventions():
+    rect = builtin_part("rectangle-3x2")
+    assert resting_node(rect, 0.0, math.pi, 0.0) == (0, "left")
+    assert resting_node(rect, 0.0, math.pi, 0.0, prefer="right") == (0, "right")
+    assert resting_node(rect, 0.3, math.pi, 0.0) is None
+    # four-point contact: left palm horizontal, right palm vertical -> the horizontal one
+    sq = builtin_part("square")
+    assert resting_node(sq, 0.0, math.pi / 2, math.pi / 4) == (0, "left")
+    assert resting_node(sq, -math.pi / 2, math.pi / 2, -math.pi / 4) == (1, "right")
+    th = resting_orientation(rect, 2, "right", 1.0, -0.2)
+    assert resting_node(rect, th, 1.0, -0.2) == (2, "right")
+
+
+def test_slope_tolerance_at_a_balanced_vertex():
+    """CG exactly above the contact: the rectangle on a corner on the floor is an equilibrium."""
+    rect = builtin_part("rectangle-3x2")
+    corner = -math.pi / 2 - math.atan2(-1.0, -1.5)
+    dl, dr = energy_slopes(rect, corner, math.pi, 0.0)
+    assert abs(dl) < 1e3 * SLOPE_TOL and abs(dr) < 1e3 * SLOPE_TOL
+    assert not is_local_minimum(rect, corner + 1e-3, math.pi, 0.0)
+
+
+def test_bad_input():
+    rect = builtin_part("rectangle-3x2")
+    with pytest.raises(InputError):
+        potential_energy(rect, float("nan"), 1.0, 0.0)
+    with pytest.raises(InputError):
+        equilibria(rect, 1.0, 2.0)
+    with pytest.raises(InputError):
+        resting_node(rect, 0.0, 1.0, 0.0, prefer="middle")
