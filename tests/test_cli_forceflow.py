@@ -31,6 +31,14 @@ def test_side_view_tsuzumi_and_python_equivalence(capsys):
     assert doc["view"] == "side" and doc["transition_stable"] is True
 
 
+def test_cone_and_command_options(capsys):
+    argv = ["forceflow", "--object", "tsuzumi", "--r", "0.2", "--grid", "3", "--edges", "4",
+            "--torques", "2", "2", "1", "1", "1", "1", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert all(p["flow"]["y"] == 0 for p in doc["points"])  # the cylinder stays critical
+
+
 def test_text_report(capsys):
     assert main(["forceflow", "--object", "tsuzumi", "--r", "0.1", "--grid", "3"]) == 0
     out = capsys.readouterr().out
@@ -59,6 +67,9 @@ def test_plot_file(tmp_path, capsys):
         ["--object", "sphere", "--grid", "many"],
         ["--object", "cube"],
         ["--object", "sphere", "--view", "front"],
+        ["--object", "sphere", "--edges", "2"],
+        ["--object", "sphere", "--torques", "1", "2", "3"],
+        ["--object", "sphere", "--alpha", "-0.1"],
         [],
     ],
 )

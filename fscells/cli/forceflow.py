@@ -23,10 +23,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--view", choices=("top", "side"), default="top")
     parser.add_argument("--extent", type=float, default=None, help="grid half-width (default R/2)")
     parser.add_argument("--method", choices=("exact", "clarabel", "cvxpy"), default="exact")
+    parser.add_argument("--edges", type=int, default=8, help="edges L of each friction cone (>= 3)")
+    parser.add_argument("--alpha", type=float, default=None, help="friction angle (rad; pi/18)")
+    parser.add_argument(
+        "--torques", type=float, nargs="+", default=None, metavar="TAU",
+        help="joint torques, finger by finger (thumb first; default 2 2 1 1 1 1 N m)",
+    )
     parser.add_argument("--plot", metavar="FILE", default=None, help="draw it (PNG/SVG/PDF)")
 
 
 def run(args: argparse.Namespace) -> ForceFlowDiagram:
+    hand: dict = {"edges": args.edges}
+    if args.alpha is not None:
+        hand["alpha"] = args.alpha
+    if args.torques is not None:
+        hand["torques"] = args.torques
     ff = force_flow(
         object=args.object,
         R=args.R,
@@ -35,6 +46,7 @@ def run(args: argparse.Namespace) -> ForceFlowDiagram:
         view=args.view,
         extent=args.extent,
         method=args.method,
+        hand=hand,
     )
     if args.plot:
         from ..plot_forceflow import plot_force_flow
