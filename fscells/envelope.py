@@ -55,6 +55,7 @@ __all__ = [
     "AxisymmetricObject",
     "EnvelopingGrasp",
     "sphere",
+    "symbolic_normal",
     "tsuzumi",
 ]
 
@@ -152,6 +153,29 @@ def tsuzumi(R: float = PAPER["R"], r: float | None = None, half_length: float | 
     R = _positive(R, "R")
     h = R if half_length is None else half_length
     return AxisymmetricObject("tsuzumi", R, R if r is None else r, h)
+
+
+def symbolic_normal(obj: AxisymmetricObject):
+    r"""The outward unit normal of ``obj``'s surface derived with sympy, lambdified.
+
+    The surface is :math:`F(x, y, z) = \sqrt{(x - x_G)^2 + (z - z_G)^2} - \rho(y - y_G) = 0`,
+    its outward normal :math:`\nabla F / \|\nabla F\|`. Returns ``f(p, cg) -> (3,)``; the
+    contact normals of :meth:`EnvelopingGrasp.configure` use the closed form
+    ``(radial, -rho')`` instead, and a test compares the two.
+    """
+    import sympy as sp
+
+    x, y, z, xg, yg, zg = sp.symbols("x y z x_G y_G z_G", real=True)
+    eta = y - yg
+    if obj.kind == "sphere":
+        rho = sp.sqrt(obj.R**2 - eta**2)
+    else:
+        rho = obj.r + (obj.R - obj.r) * (eta / obj.half_length) ** 2
+    F = sp.sqrt((x - xg) ** 2 + (z - zg) ** 2) - rho
+    grad = sp.Matrix([F.diff(v) for v in (x, y, z)])
+    unit = grad / sp.sqrt(grad.dot(grad))
+    f = sp.lambdify((x, y, z, xg, yg, zg), list(unit), "numpy")
+    return lambda p, cg: np.array(f(*p, *cg), dtype=float)
 
 
 def _tangent(P: np.ndarray, C: np.ndarray, rho: float) -> tuple[np.ndarray, float] | None:

@@ -5,7 +5,7 @@ import pytest
 
 from fscells import GraspContact as Contact
 from fscells import Hand, InputError, friction_cone, revolute_jacobian
-from fscells.envelope import EnvelopingGrasp, sphere, tsuzumi
+from fscells.envelope import EnvelopingGrasp, sphere, symbolic_normal, tsuzumi
 from fscells.grasp import MIN_CONE_EDGES
 
 
@@ -159,3 +159,21 @@ def test_outside_u_g_is_none():
         g.configure([0.0, 0.0])
     with pytest.raises(InputError, match="torques"):
         EnvelopingGrasp(sphere(), torques=[1.0, 2.0])
+
+
+@pytest.mark.parametrize("obj", [sphere(), tsuzumi(r=0.1), tsuzumi(r=0.3)])
+def test_contact_normals_match_the_sympy_gradient(obj):
+    normal = symbolic_normal(obj)
+    g = EnvelopingGrasp(obj)
+    rng = np.random.default_rng(8)
+    for _ in range(3):
+        cg = rng.uniform(-0.05, 0.05, size=3)
+        hand = g.configure(cg)
+        ok, A, W = g.configure_batch([cg])
+        assert ok[0] and hand is not None
+        # the vectorized route builds the same matrices as the per-contact one
+        assert A[0] == pytest.approx(hand.torque_map(), abs=1e-12)
+        assert W[0] == pytest.approx(hand.wrench_map(cg), abs=1e-12)
+        for c in hand.contacts:
+            axis = c.edges.mean(axis=1)
+            assert -axis / np.linalg.norm(axis) == pytest.approx(normal(c.position, cg), abs=1e-10)
