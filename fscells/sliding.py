@@ -363,20 +363,23 @@ def bounds_stacked(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r""":func:`bounds_many` for ``P`` configurations stacked in arrays of one shape.
 
-    ``A`` (P, n_j, N), ``W`` (P, w, N), one command ``tau`` (n_j,) and gravity wrench ``g``
-    (w,). The blocks come from the union of the sparsity patterns (a coarser split is still
-    exact), so each block is one call of :func:`~quasistatic.cone.solve_lp_batch` for all
+    ``A`` (P, n_j, N), ``W`` (P, w, N), one command ``tau`` (n_j,), gravity wrench ``g``
+    (w,) and ``directions`` (D, w) or (P, D, w). The blocks come from the union of the
+    sparsity patterns (a coarser split is still exact), so each block is one call of :func:`~quasistatic.cone.solve_lp_batch` for all
     ``P`` at once. ``method="cvxpy"`` goes through :func:`bounds_many` problem by problem.
     """
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
     A = np.asarray(A, dtype=float)
     W = np.asarray(W, dtype=float)
+    P = A.shape[0]
     U = np.asarray(directions, dtype=float)
-    P, D = A.shape[0], U.shape[0]
+    if U.ndim == 2:  # one set of axes for all, or (P, D, w): axes of their own
+        U = np.broadcast_to(U, (P,) + U.shape)
+    D = U.shape[1]
     if method != "exact" or P == 0:
         return bounds_many([(A[k], W[k], tau, g) for k in range(P)], U, method)
-    mins = np.tile(U @ g, (P, 1))
+    mins = U @ g
     maxs = mins.copy()
     feasible = np.ones(P, dtype=bool)
     for rows, cols in _components(np.any(A != 0, axis=0)):
@@ -385,7 +388,7 @@ def bounds_stacked(
             continue
         if len(cols) == 0:
             continue
-        Cc = np.einsum("pwn,dw->pdn", W[:, :, cols], U)  # P x D x n
+        Cc = np.einsum("pwn,pdw->pdn", W[:, :, cols], U)  # P x D x n
         Q = np.concatenate([Cc, -Cc], axis=1)
         As = A[:, rows][:, :, cols]
         res = solve_lp_batch(Q, As, np.broadcast_to(tau[rows], (P, len(rows))))

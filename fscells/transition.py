@@ -34,7 +34,7 @@ import numpy as np
 from quasistatic.errors import InputError
 
 from .grasp import Hand
-from .sliding import FORCE_TOL, METHODS, bounds_many, combine_orientations
+from .sliding import FORCE_TOL, METHODS, bounds_many, bounds_stacked, combine_orientations
 
 __all__ = [
     "GraspModel",
@@ -198,18 +198,29 @@ def transition_stability(
     samples = _samples(pipe, rings, angles, heights, sections)
     g6 = np.concatenate([np.asarray(model.gravity, dtype=float), np.zeros(3)])
     tau = np.asarray(model.torques, dtype=float).reshape(-1)
-    probs, dirs, owner = [], [], []
-    for s, (_, pos, u) in enumerate(samples):
-        for h in model.configurations(pos):
-            probs.append((h.torque_map(), h.wrench_map(pos), h.check_torques(tau), g6))
-            dirs.append(np.concatenate([u, np.zeros(3)])[None, :])
-            owner.append(s)
-    owner_a = np.array(owner, dtype=int)
-    if probs:
-        mins, maxs, feas = bounds_many(probs, np.array(dirs), method)
+    if hasattr(model, "configure_batch"):  # one configuration per CG, vectorized
+        pos = np.array([sm[1] for sm in samples])
+        dirs6 = np.array([np.concatenate([sm[2], np.zeros(3)])[None, :] for sm in samples])
+        ok, A, W = model.configure_batch(pos)
+        mins = np.full((len(samples), 1), np.nan)
+        maxs = mins.copy()
+        if ok.any():
+            mins[ok], maxs[ok], _ = bounds_stacked(A[ok], W[ok], tau, g6, dirs6[ok], method)
+        feas = ~np.isnan(mins[:, 0])
+        owner_a = np.arange(len(samples))
     else:
-        mins = maxs = np.zeros((0, 1))
-        feas = np.zeros(0, dtype=bool)
+        probs, dirs, owner = [], [], []
+        for s, (_, pos, u) in enumerate(samples):
+            for h in model.configurations(pos):
+                probs.append((h.torque_map(), h.wrench_map(pos), h.check_torques(tau), g6))
+                dirs.append(np.concatenate([u, np.zeros(3)])[None, :])
+                owner.append(s)
+        owner_a = np.array(owner, dtype=int)
+        if probs:
+            mins, maxs, feas = bounds_many(probs, np.array(dirs), method)
+        else:
+            mins = maxs = np.zeros((0, 1))
+            feas = np.zeros(0, dtype=bool)
     tol = FORCE_TOL * max(1.0, float(np.linalg.norm(g6)))
     values: dict[str, list[float]] = {"axial": [], "inward": []}
     ok = {"axial": True, "inward": True}
