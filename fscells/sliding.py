@@ -365,8 +365,9 @@ def bounds_stacked(
 
     ``A`` (P, n_j, N), ``W`` (P, w, N), one command ``tau`` (n_j,), gravity wrench ``g``
     (w,) and ``directions`` (D, w) or (P, D, w). The blocks come from the union of the
-    sparsity patterns (a coarser split is still exact), so each block is one call of :func:`~quasistatic.cone.solve_lp_batch` for all
-    ``P`` at once. ``method="cvxpy"`` goes through :func:`bounds_many` problem by problem.
+    sparsity patterns (a coarser split is still exact), so each block is one call of
+    :func:`~quasistatic.cone.solve_lp_batch` for all ``P`` at once. ``method="cvxpy"`` and
+    ``"clarabel"`` go through :func:`bounds_many` problem by problem.
     """
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
