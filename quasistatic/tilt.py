@@ -84,11 +84,13 @@ __all__ = [
     "tilt_intervals",
     "lemma9_outcome",
     "lemma9_intervals",
+    "model_intervals",
     "check_stable_edge",
     "EVENT_STEP",
     "FLAT_PHI_MARGIN",
     "BALANCE_PROBE",
     "INTERVAL_SAMPLES",
+    "MIN_INTERVAL_WIDTH",
 ]
 
 #: An opening within this (rad) of a critical opening phi*_k leaves the part balanced on vertex k
@@ -422,6 +424,12 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
         node, b = new, nb
         if b == b_end:
             break
+    if node is not None:  # relabel at the end: in a four-point contact the horizontal palm wins
+        cone = _Cone(phi, b_end)
+        final = _resting(geo, cone, cone.breakpoint(float(geo.alpha[node[0]]), node[1]), node[1])
+        if final is not None and final[0] != node[0]:
+            node = final
+            route.append(node)
     return _Tilt(node, crossed, tuple(route))
 
 
@@ -430,7 +438,8 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
 EVENT_STEP = 1e-8
 
 #: At phi = pi the tilt has zero length; its outcome is taken at pi - FLAT_PHI_MARGIN (the limit).
-FLAT_PHI_MARGIN = 1e-7
+#: It stays well above energy.REST_TOL so that the two palms remain distinguishable.
+FLAT_PHI_MARGIN = 1e-5
 
 #: Openings phi +- BALANCE_PROBE are compared to detect a critical opening (a knife-edge outcome).
 BALANCE_PROBE = 1e-7
@@ -440,6 +449,10 @@ BALANCE_PROBE = 1e-7
 INTERVAL_SAMPLES = 48
 
 _MAX_EVENTS_FACTOR = 8
+
+#: Runs of openings narrower than this (rad) are knife-edge slivers between two outcomes (found
+#: only by bisection to CRITICAL_TOL); no device holds an opening that precisely.
+MIN_INTERVAL_WIDTH = 1e-6
 
 
 def _outcome(part: Part, geo: _Geometry, e: int, p: str, phi: float, forbid: bool,
@@ -497,15 +510,34 @@ def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
 
 
 def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
-                   min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
+                   min_opening: Any = 0.0, method: str = "lemma9") -> tuple[TiltInterval, ...]:
     r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
 
-    Outcomes from the model (:func:`tilt_outcome`). Candidate ends: Lemma 9's openings
-    :math:`\phi^\star_k` (exact where Lemma 9 holds) and :data:`INTERVAL_SAMPLES` uniform
-    openings; a change of outcome between two samples that no :math:`\phi^\star_k` explains is
-    located by bisection to :data:`CRITICAL_TOL`. Intervals are open at their inner ends.
+    ``method="lemma9"`` (default; what the transition graph's arcs are labelled with, Sec. 3.3
+    step 2): the closed-form partition of Lemma 9 / Sec. 7.4 (:func:`lemma9_intervals`).
+    ``method="model"``: the partition of the model's own outcomes (:func:`tilt_outcome`),
+    slower; it differs from Lemma 9's where the thesis's argument has a gap
+    (``notes/cone-manipulator.md``; identical for the built-in parts).
     ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
-    "blocked"`` means the tilt leaves the part on its start palm: no arc of the graph.
+    "blocked"`` leaves the part on its start node: no arc of the graph.
+    """
+    if method == "lemma9":
+        return lemma9_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
+                                min_opening=min_opening)
+    if method != "model":
+        raise InputError("method", method, '"lemma9" or "model"')
+    return model_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
+                           min_opening=min_opening)
+
+
+def model_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
+                    min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
+    r"""The partition of :math:`[\phi_{min}, \pi]` by the model's outcomes (:func:`tilt_outcome`).
+
+    Candidate ends: Lemma 9's openings :math:`\phi^\star_k` (exact where Lemma 9 holds) and
+    :data:`INTERVAL_SAMPLES` uniform openings; a change of outcome between two samples that no
+    :math:`\phi^\star_k` explains is located by bisection to :data:`CRITICAL_TOL`. Changes closer
+    together than the sampling can be missed. Intervals are open at their inner ends.
     """
     e = check_stable_edge(part, edge)
     p = check_palm(palm)
@@ -552,7 +584,23 @@ def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool =
                 runs.append([c, None, kr])
         prev_x, prev_k = x, k
     runs[-1][1] = math.pi
-    out = []
+    # knife-edge slivers (a third outcome inside a bisection bracket) are not openings a device
+    # can hold: give their width to the neighbours
+    i = 0
+    while len(runs) > 1 and i < len(runs):
+        lo, hi, _ = runs[i]
+        if hi - lo < MIN_INTERVAL_WIDTH:
+            if i == 0:
+                runs[1][0] = lo
+            elif i == len(runs) - 1:
+                runs[i - 1][1] = hi
+            else:
+                runs[i - 1][1] = runs[i + 1][0] = 0.5 * (lo + hi)
+            del runs[i]
+            i = max(i - 1, 0)
+        else:
+            i += 1
+    out: list[TiltInterval] = []
     for lo, hi, (j, q, kind) in runs:
         if out and (out[-1].to_edge, out[-1].to_palm, out[-1].kind) == (j, q, kind):
             last = out[-1]
