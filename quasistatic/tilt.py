@@ -510,22 +510,22 @@ def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
 
 
 def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
-                   min_opening: Any = 0.0, method: str = "lemma9") -> tuple[TiltInterval, ...]:
+                   min_opening: Any = 0.0, method: str = "model") -> tuple[TiltInterval, ...]:
     r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
 
-    ``method="lemma9"`` (default; what the transition graph's arcs are labelled with, Sec. 3.3
-    step 2): the closed-form partition of Lemma 9 / Sec. 7.4 (:func:`lemma9_intervals`).
-    ``method="model"``: the partition of the model's own outcomes (:func:`tilt_outcome`),
-    slower; it differs from Lemma 9's where the thesis's argument has a gap
-    (``notes/cone-manipulator.md``; identical for the built-in parts).
-    ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
-    "blocked"`` leaves the part on its start node: no arc of the graph.
+    ``method="model"`` (default): the runs of equal :func:`tilt_outcome`, i.e. outcomes in the
+    project's frictionless energy model, the model plans are validated in
+    (:func:`model_intervals`). ``method="lemma9"``: the thesis's closed-form partition (Lemma 9
+    with C_P, Sec. 7.4; :func:`lemma9_intervals`), much faster; it differs from the model's where
+    the thesis's argument has a gap (``notes/cone-manipulator.md``; identical for the built-in
+    parts). ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
+    "blocked"`` leaves the part on its start palm: no arc of the graph.
     """
     if method == "lemma9":
         return lemma9_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
                                 min_opening=min_opening)
     if method != "model":
-        raise InputError("method", method, '"lemma9" or "model"')
+        raise InputError("method", method, '"model" or "lemma9"')
     return model_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
                            min_opening=min_opening)
 

@@ -223,7 +223,7 @@ def test_lemma9_gap_overshoot_counterexample():
     assert arrive[1] < leave  # edge 1 on the right palm is not yet stable when the part leaves
     assert simulate_tilt(part, 0, "left", phi).final == (2, "right")
     # the model's partition has a run to edge 2 inside Lemma 9's edge-1 interval
-    lem = [(iv.lo, iv.hi, iv.to_edge) for iv in tilt_intervals(part, 0, "left")]
+    lem = [(iv.lo, iv.hi, iv.to_edge) for iv in lemma9_intervals(part, 0, "left")]
     mod = [(iv.lo, iv.hi, iv.to_edge) for iv in tilt_intervals(part, 0, "left", method="model")]
     assert any(lo < phi < hi and j == 1 for lo, hi, j in lem)
     assert any(lo < phi < hi and j == 2 for lo, hi, j in mod)
