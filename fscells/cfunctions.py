@@ -109,13 +109,16 @@ def physical_cfunctions(system: SymbolicSystem, breaking: Sequence[str] = (),
     g_man_II = [system.g_man[k] for k in system.position_index]
     maintained = tuple(n for n in names if n not in breaking)
 
+    def column(entries: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
+        return sp.ImmutableMatrix(len(entries), 1, list(entries))
+
     def pick(which: Sequence[str]) -> sp.ImmutableMatrix:
-        return sp.ImmutableMatrix([inten.c_A[labels.index(f"{n}.n")] for n in which])
+        return column([inten.c_A[labels.index(f"{n}.n")] for n in which])
 
     f2 = [sp.simplify(t - g - q) if simplify == "simplify" else t - g - q
           for t, g, q in zip(tau_II, g_man_II, inten.Q_II * inten.c_A, strict=True)]
     return PhysicalCFunctions(h_phy=pick(maintained), f_phy1=pick(tuple(breaking)),
-                              f_phy2=sp.ImmutableMatrix(f2), det=inten.det,
+                              f_phy2=column(f2), det=inten.det,
                               maintained=maintained, breaking=tuple(breaking),
                               position_joints=tuple(pos), tau_II=tau_II)
 

@@ -443,8 +443,11 @@ def _jam_parts(system: SymbolicSystem) -> tuple[sp.Matrix, list[int], int]:
     jammed = [r for r, k in enumerate(pos) if S.planned[k] != 0]
     if Q_I.rows != Q_I.cols:
         raise InputError("effort_joints", S.effort_joints, "a square Q_I (see c_A)")
-    sol = Q_I.LUsolve(R_I) if Q_I.rows else R_I
-    full = R_II - Q_II * sol
+    if Q_I.rows:  # Q_I^{-1} R_I = Adj(Q_I) R_I / det Q_I: no pivoting on symbolic entries
+        det = Q_I.det(method="berkowitz")
+        full = (R_II * det - Q_II * (Q_I.adjugate(method="berkowitz") * R_I)) / det
+    else:
+        full = R_II - Q_II * R_I
     X = [sp.sign(S.planned[pos[r]]) for r in jammed]
     rows = [full[r, :] * X[n] for n, r in enumerate(jammed)]
     M = sp.Matrix.vstack(*rows) if rows else sp.zeros(0, R_I.cols)
@@ -513,7 +516,7 @@ def with_sliding_from_velocity(system: SymbolicSystem, theta_dot: Sequence[Any],
     symbolically (its value at ``at`` must be non-zero). A zero relative velocity at ``at``
     (the contact does not slide) raises InputError.
     """
-    vel = sliding_velocities(system, theta_dot)
+    vel = sliding_velocities(system, theta_dot, simplify="none")  # only evaluated at ``at``
     contacts = []
     for c in system.contacts:
         if c.name not in vel:
