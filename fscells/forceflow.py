@@ -64,7 +64,7 @@ def _finite_or_none(v: float) -> float | None:
 class ForceFlowPoint:
     """The force flow at one CG: ``flow[axis]`` in {-1, 0, +1}, and the bounds it came from."""
 
-    position: tuple[float, float, float]
+    position: tuple[float, ...]
     flow: dict[str, int]
     minimum: dict[str, float]
     maximum: dict[str, float]

@@ -330,9 +330,10 @@ def friction_cone(
     if (alpha is None) == (mu is None):
         raise InputError("alpha/mu", (alpha, mu), "exactly one of the friction angle or mu")
     if alpha is None:
-        if not np.isfinite(mu) or mu < 0:
+        mu_v = float(mu) if mu is not None else np.nan
+        if not np.isfinite(mu_v) or mu_v < 0:
             raise InputError("mu", mu, "a finite coefficient of friction >= 0")
-        alpha = float(np.arctan(mu))
+        alpha = float(np.arctan(mu_v))
     if not np.isfinite(alpha) or not 0 <= alpha < np.pi / 2:
         raise InputError("alpha", alpha, "a friction angle in [0, pi/2)")
     if isinstance(edges, bool) or int(edges) != edges or edges < MIN_CONE_EDGES:

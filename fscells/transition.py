@@ -46,7 +46,8 @@ __all__ = [
 
 
 class _Model(Protocol):
-    torques: Any
+    @property
+    def torques(self) -> Any: ...
 
     def configurations(self, cg: Any) -> list[Hand]: ...
 
@@ -118,7 +119,7 @@ class TransitionResult:
     inside: bool
     axial_margin: float
     inward_margin: float
-    failures: tuple[tuple[str, tuple[float, float, float]], ...]
+    failures: tuple[tuple[str, tuple[float, ...]], ...]
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -225,7 +226,7 @@ def transition_stability(
     values: dict[str, list[float]] = {"axial": [], "inward": []}
     ok = {"axial": True, "inward": True}
     inside = True
-    failures: list[tuple[str, tuple[float, float, float]]] = []
+    failures: list[tuple[str, tuple[float, ...]]] = []
     for s, (cond, pos, _) in enumerate(samples):
         sel = owner_a == s
         lo, _ = combine_orientations(mins[sel], maxs[sel], feas[sel])
