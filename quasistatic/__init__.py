@@ -28,6 +28,17 @@ from .energy import (
     resting_node,
 )
 from .errors import InputError, QuasistaticError, SolverError
+from .graph import (
+    GraphArc,
+    GraphNode,
+    Node,
+    TransitionGraph,
+    corollary13_premise,
+    theorem12_premise,
+    theorem14_premise,
+    theorem15_premise,
+    transition_graph,
+)
 from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
 from .motions import MotionsResult, feasible_motions
 from .mu_crit import (
@@ -39,6 +50,7 @@ from .mu_crit import (
     mu_crit_table,
 )
 from .part import BUILTIN_PARTS, GEOMETRY_TOL, Edge, Part, builtin_part, load_part, part_from_dict
+from .plan import Plan, PlanStep, plan
 from .regions import MotionStep, RegionShadow, decompose, equivalence_regions, in_region, tilt_range
 from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
 from .simulate import ExecutionResult, execute
@@ -132,4 +144,17 @@ __all__ = [
     "contains_lp",
     "contains_batch",
     "solve_lp",
+    # transition graph and plans (issue 4)
+    "Node",
+    "GraphNode",
+    "GraphArc",
+    "TransitionGraph",
+    "transition_graph",
+    "theorem12_premise",
+    "corollary13_premise",
+    "theorem14_premise",
+    "theorem15_premise",
+    "Plan",
+    "PlanStep",
+    "plan",
 ]

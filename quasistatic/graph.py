@@ -60,7 +60,9 @@ from .part import GEOMETRY_TOL, Part
 
 __all__ = [
     "PALMS",
+    "METHODS",
     "OPENING_MERGE_TOL",
+    "MIN_INTERVAL_WIDTH",
     "THEOREM_ANGLE_TOL",
     "Node",
     "GraphNode",
@@ -82,11 +84,20 @@ __all__ = [
 
 PALMS = ("left", "right")
 
+#: Sources of tilt outcomes for the graph (see :func:`transition_graph`).
+METHODS = ("lemma9", "model")
+
 #: Two opening intervals of one partition (from ``tilt_intervals``) are "adjacent" when the end of
 #: one and the start of the next differ by at most this much: both are the same critical opening
 #: phi*_k computed twice from O(1) coordinates, so they agree to round-off (~1e-15), and any real
 #: gap between outcomes is a whole interval, far wider than 1e-9 rad.
 OPENING_MERGE_TOL = 1e-9
+
+#: Opening intervals narrower than this (rad) are not arcs: they are the knife edges around a
+#: critical opening that a bisection to ~1e-9 (quasistatic.tilt.CRITICAL_TOL) leaves behind, far
+#: below the executor's resolution (quasistatic.simulate.STEP = 0.01) and any device's accuracy,
+#: so no plan could ever use them.
+MIN_INTERVAL_WIDTH = 1e-6
 
 #: Slack on relative angles compared with pi in Thm. 12 (condition 2): atan2 of edge directions
 #: built from O(1) coordinates is exact to ~1e-15; a rectangle's opposite edges (alpha = pi
@@ -181,6 +192,7 @@ class TransitionGraph:
     components: tuple[tuple[Node, ...], ...]
     orientable: bool
     digraph: Any = field(repr=False, compare=False)
+    method: str = "lemma9"
 
     @property
     def states(self) -> tuple[Node, ...]:
@@ -233,12 +245,17 @@ def check_mu(value: Any) -> float | None:
 
 # ---------------------------------------------------------------------------------- mechanics
 def _tilt_intervals(part: Part, edge: int, palm: str, sliding_transfer: bool,
-                    min_opening: float) -> Sequence[Any]:
-    """Lemma 9's opening partition from the mechanics module (imported on first use)."""
+                    min_opening: float, method: str = "lemma9") -> Sequence[Any]:
+    """The opening partition of one state from the mechanics module (imported on first use).
+
+    ``"model"``: outcomes computed in the frictionless energy model, the same model that
+    validates plans (:func:`quasistatic.tilt.model_intervals`); ``"lemma9"``: the thesis's
+    closed form, Lemma 9 with C_P (:func:`quasistatic.tilt.lemma9_intervals`).
+    """
     from .tilt import tilt_intervals
 
     return tilt_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
-                          min_opening=min_opening)
+                          min_opening=min_opening, method=method)
 
 
 def _mu_annotation(part: Part, edge: int, palm: str, mu: float | None
@@ -271,7 +288,7 @@ def merge_intervals(intervals: Iterable[tuple[float, float]],
 
 # ---------------------------------------------------------------------------------- graph
 def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0,
-                     mu: float | None = None) -> TransitionGraph:
+                     mu: float | None = None, method: str = "lemma9") -> TransitionGraph:
     r"""Build the transition graph G of ``part`` (Sec. 3.3, steps 1-3).
 
     .. math::
@@ -289,9 +306,17 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         The smallest cone opening :math:`\phi_{min} \in [0, \pi]` the device reaches (radians).
     mu:
         If given (>= 0), each node is flagged frictionally unstable or not (Def. 4.1).
+    method:
+        Where the tilt outcomes come from: ``"lemma9"`` (default, Sec. 3.3 step 2) -- the
+        thesis's closed-form Lemma 9 / C_P partition (:func:`quasistatic.tilt.lemma9_intervals`);
+        ``"model"`` -- the partition of the project's frictionless energy model
+        (:func:`quasistatic.tilt.model_intervals`), the model plans are validated in, about
+        100-300 times slower. They differ only where the thesis's argument has a gap
+        (``notes/graph-and-plans.md``; identical for the built-in parts).
 
-    Returns a frozen :class:`TransitionGraph`. Arc targets that are not stable states (a tilt
-    outcome on an unstable edge, which the mechanics module should never report) are dropped.
+    Returns a frozen :class:`TransitionGraph`. Dropped from the mechanics' partition: targets
+    that are not stable states (never reported), "blocked" runs (the part stays put), sliding
+    transfers on a device without them, and intervals narrower than :data:`MIN_INTERVAL_WIDTH`.
 
     >>> from quasistatic.part import builtin_part
     >>> g = transition_graph(builtin_part("triangle"), sliding_transfer=False)  # doctest: +SKIP
@@ -305,6 +330,8 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     mu_f = check_mu(mu)
     sliding = bool(sliding_transfer)
+    if method not in METHODS:
+        raise InputError("method", method, " or ".join(repr(m) for m in METHODS))
 
     states = [Node(i, p) for i in part.stable_edges for p in PALMS]
     state_set = set(states)
@@ -319,18 +346,19 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     for s in states if phi_min < math.pi else ():  # at phi_min = pi no opening is left
         by_target: dict[Node, list[tuple[float, float]]] = {}
         slide_of: dict[Node, bool] = {}
-        for iv in _tilt_intervals(part, s.edge, s.palm, sliding, phi_min):
+        for iv in _tilt_intervals(part, s.edge, s.palm, sliding, phi_min, method):
             if iv.to_edge is None:
                 continue
             target = Node(int(iv.to_edge), str(iv.to_palm))
             if target not in state_set or target == s:
                 continue
             if bool(iv.sliding_transfer) and not sliding:
-                continue  # defensive: the partition should not contain it
+                continue  # defensive: such a device reports these openings as "blocked"
             by_target.setdefault(target, []).append((float(iv.lo), float(iv.hi)))
             slide_of[target] = slide_of.get(target, False) or bool(iv.sliding_transfer)
         for target in sorted(by_target):
-            openings = merge_intervals(by_target[target])
+            openings = tuple(iv for iv in merge_intervals(by_target[target])
+                             if iv[1] - iv[0] >= MIN_INTERVAL_WIDTH)
             if not openings:
                 continue
             arc = GraphArc(s, target, "cw" if s.palm == "left" else "ccw", openings,
@@ -342,7 +370,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     comps.sort(key=lambda c: (-len(c), c[0]))
     orientable = len(states) > 0 and len(comps) == 1
     return TransitionGraph(part.name, sliding, phi_min, mu_f, tuple(nodes), tuple(arcs),
-                           tuple(comps), orientable, dg)
+                           tuple(comps), orientable, dg, method)
 
 
 # ---------------------------------------------------------------------------------- theorems

@@ -41,13 +41,13 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import InputError
 from .graph import PALMS, GraphArc, Node, TransitionGraph, check_opening, transition_graph
+from .manipulator import baseline_tilt, beta_max
 from .part import Part
 
 __all__ = [
@@ -174,15 +174,9 @@ def parse_state(spec: Any, field_name: str, *, allow_any: bool = False) -> tuple
     return int(edge), (None if palm == "any" else palm)
 
 
-def beta_max(phi: float) -> float:
-    r""":math:`\beta_{max}(\phi) = (\pi - \phi)/2`: the tilt putting the left palm horizontal."""
-    return (math.pi - phi) / 2.0
-
-
 def _baseline(phi: float, palm: str) -> tuple[float, float]:
-    """The cone configuration with ``palm`` horizontal at opening ``phi``."""
-    b = beta_max(phi)
-    return (phi, b if palm == "left" else -b)
+    """The cone with ``palm`` horizontal at opening ``phi`` (its region's baseline)."""
+    return (phi, baseline_tilt(palm, phi))
 
 
 def candidate_openings(arc: GraphArc, previous: float | None = None) -> list[float]:
@@ -345,7 +339,8 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
 
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
-         min_opening: float = 0.0, graph: TransitionGraph | None = None) -> Plan:
+         min_opening: float = 0.0, graph: TransitionGraph | None = None,
+         method: str = "lemma9") -> Plan:
     r"""A validated reorientation plan from ``start`` to ``goal`` (Sec. 3.3, Thm. 8).
 
     Parameters
@@ -362,6 +357,10 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         (:math:`\phi_{min} \in [0, \pi]`).
     graph:
         A transition graph of ``part`` built with the same options, to save rebuilding it.
+    method:
+        Tilt outcomes of the graph searched: ``"lemma9"`` (default) or ``"model"`` (see
+        :func:`quasistatic.graph.transition_graph`); plans are validated in the model either
+        way, so a Lemma 9 arc the model does not follow is never part of a returned plan.
 
     Returns a frozen :class:`Plan`; ``found=False`` with a reason when the goal is unreachable or
     no path survives re-execution. Bad input raises :class:`~quasistatic.errors.InputError`: an
@@ -398,10 +397,11 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         return Plan(True, (src,), (), None, **common)
 
     if graph is None:
-        graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min)
-    elif graph.sliding_transfer != sliding or abs(graph.min_opening - phi_min) > 0:
+        graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min,
+                                 method=method)
+    elif (graph.sliding_transfer, graph.min_opening, graph.method) != (sliding, phi_min, method):
         raise InputError("graph", "options differ", "a graph built with the same "
-                         "sliding_transfer and min_opening")
+                         "sliding_transfer, min_opening and method")
 
     tried = 0
     failure = ""

@@ -69,27 +69,14 @@ def palm_directions(phi: float, beta: float) -> tuple[np.ndarray, np.ndarray]:
 def resting_pose(part: Part, node: Node, phi: float, beta: float) -> np.ndarray:
     """Hull vertices (world frame) of the part resting on ``node`` at cone ``(phi, beta)``.
 
-    The edge lies flush on its palm (the edge's inward normal along the palm's normal into the
-    cone) and the part is slid along that palm towards the hinge until it touches the other
-    palm: the two-palm contact pose of Sec. 3.1 in the region of ``node``. (Drawing only: the
-    mechanics of which pose is reached is :mod:`quasistatic.simulate`'s business.)
+    The edge lies flat on its palm and the part touches the other palm: the two-palm contact
+    pose of Sec. 3.1 (:func:`quasistatic.manipulator.contact_pose` at the edge's resting
+    orientation).
     """
-    u_l, u_r = palm_directions(phi, beta)
-    n_l = np.array([u_l[1], -u_l[0]])   # left palm's normal into the cone (cw of u_l)
-    n_r = np.array([-u_r[1], u_r[0]])   # right palm's normal into the cone (ccw of u_r)
-    u, n, n_other = (u_l, n_l, n_r) if node.palm == "left" else (u_r, n_r, n_l)
-    e = part.edges[node.edge]
-    ne = e.inward_normal
-    ang = math.atan2(n[1], n[0]) - math.atan2(ne[1], ne[0])
-    c, s = math.cos(ang), math.sin(ang)
-    rot = np.array([[c, -s], [s, c]])
-    hv = (part.hull_vertices - e.start) @ rot.T  # the edge's first vertex at the hinge
-    denom = float(n_other @ u)
-    if denom > 1e-12:
-        shift = float(np.max(-(hv @ n_other) / denom))
-    else:  # flat cone (phi = pi): the other palm is the same line; start at the hinge
-        shift = float(np.max(-(hv @ u)))
-    return hv + shift * u
+    from .manipulator import contact_pose, resting_orientation
+
+    theta = resting_orientation(part, node.edge, node.palm, phi, beta)
+    return np.asarray(contact_pose(part, theta, phi, beta).vertices, dtype=float)
 
 
 # ---------------------------------------------------------------------------------- U(theta)
@@ -123,32 +110,34 @@ def plot_region_shadows(part: Part, path: str, *, resolution: int = 120,
                         states: Sequence[Node] | None = None) -> str:
     r"""Shadows of the stable equivalence regions in the :math:`(\phi, \beta)` plane (Fig. 3.6).
 
-    A grid over :math:`\phi \in (0, \pi]`, :math:`|\beta| \le (\pi - \phi)/2` (the region of
-    eq. 3.4) is tested with :func:`quasistatic.regions.contains`; each state gets a colour.
+    Per opening the region's tilt interval comes from :func:`quasistatic.regions.region_shadow`
+    (``resolution`` openings in :math:`(0, \pi]`); each state is a translucent band, drawn inside
+    the valid cones :math:`|\beta| \le (\pi - \phi)/2` (eq. 3.4, dashed).
     """
-    from .regions import contains
+    from .regions import region_shadow
 
     if states is None:
         states = [Node(i, p) for i in part.stable_edges for p in ("left", "right")]
-    phis = np.linspace(math.pi / resolution, math.pi, resolution)
-    betas = np.linspace(-math.pi / 2, math.pi / 2, resolution)
     fig = _figure(6.5, 5.0)
     ax = fig.add_subplot(1, 1, 1)
-    cmap = _colours(len(states))
+    cols = _colours(len(states))
     for k, s in enumerate(states):
-        pts = [(ph, be) for ph in phis for be in betas
-               if abs(be) <= (math.pi - ph) / 2 and contains(part, s.edge, s.palm, ph, be)]
-        if pts:
-            arr = np.array(pts)
-            ax.scatter(arr[:, 0], arr[:, 1], s=4, color=cmap[k], alpha=0.35, label=str(s),
-                       linewidths=0)
+        sh = region_shadow(part, s.edge, s.palm, samples=resolution)
+        phi = np.array(sh.openings)
+        ok = np.array([lo is not None and hi is not None for lo, hi in zip(sh.lo, sh.hi,
+                                                                             strict=True)])
+        lo = np.array([np.nan if v is None else v for v in sh.lo], dtype=float)
+        hi = np.array([np.nan if v is None else v for v in sh.hi], dtype=float)
+        ax.fill_between(phi, lo, hi, where=ok, color=cols[k], alpha=0.3, lw=0, label=str(s))
+        ax.plot(phi, lo, color=cols[k], lw=0.6)
+        ax.plot(phi, hi, color=cols[k], lw=0.6)
     edge_phi = np.linspace(0, math.pi, 50)
     ax.plot(edge_phi, (math.pi - edge_phi) / 2, "k--", lw=0.8)
     ax.plot(edge_phi, -(math.pi - edge_phi) / 2, "k--", lw=0.8)
     ax.set_xlabel(r"cone opening $\phi$ (rad)")
     ax.set_ylabel(r"cone tilt $\beta$ (rad)")
     ax.set_title(f"{part.name}: equivalence region shadows")
-    ax.legend(loc="upper right", fontsize=7, markerscale=3, ncol=2)
+    ax.legend(loc="upper right", fontsize=7, ncol=2)
     return _save(fig, path)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 from collections import namedtuple
@@ -11,7 +12,6 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-import quasistatic.graph as G
 from quasistatic.errors import InputError
 from quasistatic.graph import (
     Node,
@@ -27,6 +27,7 @@ from quasistatic.graph import (
 )
 from quasistatic.part import Part, builtin_part
 
+G = importlib.import_module("quasistatic.graph")
 TI = namedtuple("TI", "lo hi to_edge to_palm sliding_transfer")
 
 #: The reference below and the mechanics module compute the same critical openings phi*_k from
@@ -133,7 +134,7 @@ def test_graph_logic_with_fake_intervals(monkeypatch):
     """Adjacent intervals with one target merge; unstable targets are dropped; SCCs by nx."""
     square = builtin_part("square")
 
-    def fake(part, edge, palm, sliding, min_opening):
+    def fake(part, edge, palm, sliding, min_opening, method="model"):
         other = "right" if palm == "left" else "left"
         step = 1 if palm == "left" else -1
         return (TI(0.1, 0.5, (edge + step) % 4, other, False),
@@ -179,11 +180,13 @@ def test_fig_7_7_triangle_strongly_connected_with_sliding_transfers():
 
 
 # ---------------------------------------------------------------------------------- Lemma 9 arcs
+@pytest.mark.parametrize("method", ["lemma9", "model"])
 @pytest.mark.parametrize("name", ["square", "rectangle-3x2", "hexagon", "triangle"])
-def test_builtin_arcs_match_lemma9_reference(name):
+def test_builtin_arcs_match_lemma9_reference(name, method):
+    """Symmetric built-ins: the thesis's Lemma 9 and the energy model agree with our reference."""
     part = builtin_part(name)
     for sliding in (True, False):
-        g = transition_graph(part, sliding_transfer=sliding)
+        g = transition_graph(part, sliding_transfer=sliding, method=method)
         want: dict = {}
         for s in g.states:
             for iv in lemma9_reference(part, s.edge, s.palm, sliding):
@@ -214,6 +217,7 @@ def test_rectangle_hand_derived_openings():
 
 
 def test_random_all_stable_polygons_match_lemma9_reference():
+    """Two derivations of Lemma 9 (ours above, the mechanics module's C_P ray test) agree."""
     rng = np.random.default_rng(7)
     checked = 0
     while checked < 6:
@@ -221,12 +225,59 @@ def test_random_all_stable_polygons_match_lemma9_reference():
         if not all(e.stable for e in part.edges):
             continue
         checked += 1
-        g = transition_graph(part, sliding_transfer=False)
+        g = transition_graph(part, sliding_transfer=False, method="lemma9")
         got = arcs_of(g)
         for s in g.states:
             targets = {Node(iv.to_edge, iv.to_palm)
                        for iv in lemma9_reference(part, s.edge, s.palm, False)}
             assert {t for (a, t) in got if a == s} == targets
+
+
+def _executor_disagreements(part, sliding):
+    """Arcs of the model graph whose tilt, at the midpoint of the arc's widest interval, ends
+    elsewhere in the step-by-step executor (an independent code path)."""
+    from quasistatic.plan import beta_max
+    from quasistatic.simulate import execute
+
+    bad = []
+    g = transition_graph(part, sliding_transfer=sliding, method="model")
+    for a in g.arcs:
+        lo, hi = max(a.openings, key=lambda iv: iv[1] - iv[0])
+        if hi - lo < 0.05:
+            continue  # too narrow for the executor's 0.01 rad increments
+        phi = 0.5 * (lo + hi)
+        b = beta_max(phi) * (1 if a.source.palm == "left" else -1)
+        res = execute(part, a.source.edge, a.source.palm, [(phi, b), (phi, -b)],
+                      sliding_transfer=sliding)
+        if tuple(res.final) != (a.target.edge, a.target.palm):
+            bad.append((a, phi, res.visited))
+    return bad
+
+
+@pytest.mark.parametrize("name", ["square", "rectangle-3x2", "triangle"])
+def test_model_arcs_agree_with_the_executor_builtin(name):
+    for sliding in (True, False):
+        assert _executor_disagreements(builtin_part(name), sliding) == []
+
+
+@pytest.mark.xfail(reason="mechanics bug reported: model_intervals labels some intervals with "
+                          "an outcome that tilt_outcome/execute do not give (random polygons)",
+                   strict=False)
+def test_model_arcs_agree_with_the_executor_random():
+    rng = np.random.default_rng(21)
+    bad = []
+    for k in range(2):
+        part = random_polygon(rng, int(rng.integers(4, 7)), cg_jitter=0.2 * (k % 2))
+        for sliding in (True, False):
+            bad += _executor_disagreements(part, sliding)
+    assert bad == []
+
+
+def test_no_sliding_transfer_arcs_or_slivers_without_sliding_transfers():
+    for part in _random_parts(seed=8, count=2):
+        g = transition_graph(part, sliding_transfer=False, method="model")
+        assert all(not a.sliding_transfer for a in g.arcs)
+        assert all(hi - lo >= G.MIN_INTERVAL_WIDTH for a in g.arcs for lo, hi in a.openings)
 
 
 # ---------------------------------------------------------------------------------- theorems
@@ -272,12 +323,11 @@ def _random_parts(seed: int, count: int):
         yield random_polygon(rng, n, cg_jitter=0.0 if k % 2 == 0 else 0.25)
 
 
-def test_orientability_theorems_on_random_polygons():
-    """Where a premise of Thm. 12, 14, 15 or Cor. 13 holds, G must be strongly connected."""
+def _check_theorems(parts, method: str) -> dict[str, int]:
     held = {"12": 0, "13": 0, "14": 0, "15": 0}
-    for part in _random_parts(seed=12, count=40):
+    for part in parts:
         for sliding in (True, False):
-            g = transition_graph(part, sliding_transfer=sliding)
+            g = transition_graph(part, sliding_transfer=sliding, method=method)
             assert g.orientable == strongly_connected(g)
             checks = {
                 "12": theorem12_premise(part, sliding_transfer=sliding),
@@ -289,14 +339,28 @@ def test_orientability_theorems_on_random_polygons():
                 if ok:
                     held[name] += 1
                     assert g.orientable, (name, part.vertices.tolist(), part.cg.tolist(), sliding)
-    # the test is not vacuous: every premise held on some of the polygons
+    return held
+
+
+def test_orientability_theorems_on_random_polygons_lemma9():
+    """Where a premise of Thm. 12, 14, 15 or Cor. 13 holds, G (Lemma 9 outcomes) must be
+    strongly connected: 40 seeded polygons, half with a displaced CG (unstable edges)."""
+    held = _check_theorems(_random_parts(seed=12, count=40), "lemma9")
+    # the test is not vacuous: every premise held on several polygons
     assert all(v >= 3 for v in held.values()), held
+
+
+def test_orientability_theorems_on_random_polygons_model():
+    """The same with the energy model's outcomes (fewer polygons: the model route is slower;
+    notes/graph-and-plans.md reports 20 more, no violation)."""
+    held = _check_theorems(_random_parts(seed=13, count=3), "model")
+    assert held["14"] == 3 and sum(held.values()) >= 5, held
 
 
 def test_theorem12_path_length_bound():
     """Thm. 12/14: with sliding transfers, shortest plans have at most N (all stable) arcs."""
     for part in _random_parts(seed=3, count=10):
-        g = transition_graph(part, sliding_transfer=True)
+        g = transition_graph(part, sliding_transfer=True, method="lemma9")
         lengths = dict(nx.all_pairs_shortest_path_length(g.digraph))
         longest = max(max(d.values()) for d in lengths.values())
         if all(e.stable for e in part.edges):
@@ -307,13 +371,16 @@ def test_theorem12_path_length_bound():
 # ---------------------------------------------------------------------------------- symmetry
 def test_mirror_image_graph():
     """Mirroring swaps the palms and the tilt senses and keeps every opening interval."""
-    for part in list(_random_parts(seed=5, count=6)) + [builtin_part("rectangle-3x2")]:
+    cases = [(p, "lemma9") for p in _random_parts(seed=5, count=6)]
+    cases += [(next(iter(_random_parts(seed=6, count=1))), "model"),
+              (builtin_part("rectangle-3x2"), "model")]
+    for part, method in cases:
         mir = part.mirrored()
         mp = mirror_map(part, mir)
         swap = {"left": "right", "right": "left"}
         for sliding in (True, False):
-            g, h = transition_graph(part, sliding_transfer=sliding), \
-                transition_graph(mir, sliding_transfer=sliding)
+            g = transition_graph(part, sliding_transfer=sliding, method=method)
+            h = transition_graph(mir, sliding_transfer=sliding, method=method)
             ga = arcs_of(g)
             ha = arcs_of(h)
             assert len(ga) == len(ha)

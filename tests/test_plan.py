@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 from types import SimpleNamespace
@@ -11,7 +12,6 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-import quasistatic.plan as P
 from quasistatic.errors import InputError
 from quasistatic.graph import Node, transition_graph
 from quasistatic.part import Part, builtin_part
@@ -24,6 +24,9 @@ from quasistatic.plan import (
     plan,
 )
 from quasistatic.simulate import execute
+
+# the module (the package attribute ``quasistatic.plan`` is the function of that name)
+P = importlib.import_module("quasistatic.plan")
 
 #: Control points are computed from phi by one subtraction and a halving; a step is a pure tilt
 #: or a fixed-theta squeeze if its slope matches to round-off.

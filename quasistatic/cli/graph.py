@@ -24,6 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="smallest cone opening the device reaches (rad, default 0)")
     parser.add_argument("--mu", type=float, default=None, metavar="MU",
                         help="friction coefficient: flag frictionally unstable states")
+    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
+                        help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
+                             "model's own (slower)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw the graph into FILE (needs matplotlib)")
 
@@ -31,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> TransitionGraph:
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
-                         min_opening=args.min_opening, mu=args.mu)
+                         min_opening=args.min_opening, mu=args.mu, method=args.method)
     if args.plot:
         from ..plot import plot_graph
 
@@ -44,7 +47,8 @@ def _fmt_mu(x: float | None) -> str:
 
 
 def format_text(g: TransitionGraph) -> str:
-    opts = [("sliding transfers" if g.sliding_transfer else "no sliding transfers")]
+    opts = [("sliding transfers" if g.sliding_transfer else "no sliding transfers"),
+            f"tilt outcomes: {g.method}"]
     if g.min_opening > 0:
         opts.append(f"min opening {g.min_opening:.4g} rad")
     if g.mu is not None:

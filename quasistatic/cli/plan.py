@@ -27,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the device cannot slide the part over the hinge")
     parser.add_argument("--min-opening", type=float, default=0.0, metavar="PHI",
                         help="smallest cone opening the device reaches (rad, default 0)")
+    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
+                        help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
+                             "model's own (slower)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw the plan as a strip of snapshots into FILE (needs matplotlib)")
 
@@ -34,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> Plan:
     part = load_part(args.part)
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
-             min_opening=args.min_opening)
+             min_opening=args.min_opening, method=args.method)
     if args.plot and p.found:
         from ..plot import plot_plan
 
