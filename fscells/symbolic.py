@@ -48,7 +48,9 @@ plane ``c_y = 0`` by definition and only the ``Z`` block is kept.
 
 Jamming is possible iff :math:`M_J [c_y; c_z] > 0` (strictly, row-wise) with :math:`c_z \ge 0` is
 feasible (Thm. 2). The system is homogeneous, so the strict inequality is handled exactly by
-asking for :math:`M_J c \ge 1` instead (any strict solution scaled up is one).
+asking for :math:`M_J c \ge 1` instead (any strict solution scaled up is one). Without jammed
+joints (no rows) (39) is vacuous, hence feasible (nothing opposes a conversion to rolling), as in
+:mod:`fscells.jamming`; without sliding contacts (no columns) nothing can convert.
 """
 
 from __future__ import annotations
@@ -559,7 +561,8 @@ def _vectorized(exprs: Sequence[sp.Expr], args: Sequence[sp.Symbol]
 class FSCellClassification:
     """Vectorized FS-cell verdicts (arrays broadcast over the arguments).
 
-    ``rank_ok``: Q_I nonsingular (eq. (30)-(31)); ``forces_ok``: c_A > 0 (eq. (26); rolling
+    ``rank_ok``: P_I nonsingular (eq. (23)-(24)) and Q_I nonsingular (eq. (30)-(31)), both for
+    the given effort-controlled joints (E_P = E_Q); ``forces_ok``: c_A > 0 (eq. (26); rolling
     contacts also need (25), checked on their (n, t, o) components); ``jamming_possible``:
     (39)-(40) feasible; ``first_order_stable``: all of it (Thm. 3, with the joints' control modes
     as given, i.e. E_P = E_Q).
@@ -589,8 +592,10 @@ def jamming_feasible(M: Any, n_free: int = 0) -> bool:
     A = np.asarray(M, dtype=float)
     if A.ndim != 2:
         raise InputError("jamming_matrix", A.shape, "a 2-D matrix")
+    if A.shape[1] == 0:
+        return False  # no sliding contact: nothing can convert to rolling
     if A.shape[0] == 0:
-        return False  # no jammed joint: nothing can jam
+        return True  # no jammed joint: (39) is vacuous, nothing opposes the conversion
     scale = float(np.max(np.abs(A))) if A.size else 0.0
     if scale == 0.0:
         return False
@@ -642,6 +647,17 @@ class LambdifiedFSCell:
         return _vectorized([self.intensities.det, had], self.arguments)
 
     @cached_property
+    def _f_detP(self) -> Callable[..., np.ndarray]:
+        W_A, J_A = applicable_kinematics(self.system)
+        P = sp.Matrix.hstack(sp.Matrix(W_A.T), *[-J_A[:, k] for k in self.system.effort_index])
+        if P.rows != P.cols:
+            return _vectorized([sp.Integer(0), sp.Integer(1)], self.arguments)
+        had = sp.Integer(1)
+        for j in range(P.cols):
+            had *= sp.sqrt(sum(P[i, j] ** 2 for i in range(P.rows)))
+        return _vectorized([P.det(method="berkowitz"), had], self.arguments)
+
+    @cached_property
     def _f_jam(self) -> Callable[..., np.ndarray]:
         return _vectorized(list(self.jamming), self.arguments)
 
@@ -670,7 +686,9 @@ class LambdifiedFSCell:
     def classify(self, *args: Any) -> FSCellClassification:
         """Thm. 3 verdicts at every (broadcast) argument point, vectorized."""
         dh = self._f_det(*args)
-        rank_ok = np.abs(dh[..., 0]) > SINGULAR_TOL * dh[..., 1]
+        dp = self._f_detP(*args)
+        rank_ok = (np.abs(dh[..., 0]) > SINGULAR_TOL * dh[..., 1]) & (
+            np.abs(dp[..., 0]) > SINGULAR_TOL * dp[..., 1])
         c = self._f_c(*args)
         cmax = np.max(np.abs(c), axis=-1, initial=0.0)
         forces_ok = rank_ok & _forces_positive(self, c, cmax, args)
@@ -707,8 +725,8 @@ def _jamming_vectorized(J: np.ndarray, n_free: int) -> np.ndarray:
     """(39)-(40) feasibility at every point: closed form for one row, else Cor. 2 then LPs."""
     rows, cols = J.shape[-2], J.shape[-1]
     shape = J.shape[:-2]
-    if rows == 0 or cols == 0:
-        return np.zeros(shape, dtype=bool)
+    if rows == 0 or cols == 0:  # vacuous (39) is feasible; no sliding contact is not
+        return np.full(shape, rows == 0 and cols > 0, dtype=bool)
     scale = np.max(np.abs(J), axis=(-2, -1))
     tol = (JAM_TOL * scale)[..., None, None]
     if n_free == 0:

@@ -9,6 +9,7 @@ symbolic route's world origin), and vs the numeric teammate's ``analyze``.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import math
 
@@ -43,6 +44,7 @@ from fscells.symbolic import (
     SymbolicContact,
     SymbolicSystem,
     applicable_intensities,
+    friction_matrices,
     jamming_feasible,
     lambdify_fscell,
     sliding_velocities,
@@ -442,14 +444,22 @@ def _spatial_system(seed=0):
     dirs = [(R(3, 5), R(4, 5)), (R(-4, 5), R(3, 5)), (1, 0), (0, -1), (R(-3, 5), R(-4, 5)),
             (R(4, 5), R(-3, 5))]  # unit sliding directions (s_t, s_o)
     contacts = tuple(SymbolicContact(f"c{i}", "sliding", R(1, 2), d) for i, d in enumerate(dirs))
-    g = ints((6, 1))
-    return SymbolicSystem(3, W["n"], W["t"], J["n"], J["t"], g, contacts, ("j0", "j1"), (s,),
-                          W_o=W["o"], J_o=J["o"], planned=(1, -1)), rng
+    # g_obj chosen so that c_A(s = 1/10) = (1, 2, 1, 2, 1, 2) > 0: both verdicts occur
+    S0 = SymbolicSystem(3, W["n"], W["t"], J["n"], J["t"], sp.zeros(6, 1), contacts,
+                        ("j0", "j1"), (s,), W_o=W["o"], J_o=J["o"], planned=(1, -1))
+    W_Amu = friction_matrices(S0).W_Amu.subs(s, sp.Rational(1, 10))
+    g = -W_Amu * sp.Matrix([1, 2, 1, 2, 1, 2])
+    return SymbolicSystem(**{**S0.__dict__, "g_obj": g}), rng
+
+
+@functools.lru_cache(maxsize=1)
+def _spatial():
+    S, _ = _spatial_system()
+    return S, lambdify_fscell(S, simplify="cancel")
 
 
 def test_spatial_lambdified_vs_numpy_formulas():
-    S, _ = _spatial_system()
-    lf = lambdify_fscell(S, simplify="cancel")
+    S, lf = _spatial()
     assert lf.jamming.shape == (2, 12) and lf.n_free == 6
     for sv in (-0.7, 0.1, 1.3):
         sub = {S.parameters[0]: sv}
@@ -532,3 +542,39 @@ def test_bad_input_raises_input_error():
     with pytest.raises(InputError, match="slide"):
         applicable_intensities(SymbolicSystem(**{**S.__dict__, "contacts": tuple(
             SymbolicContact(c.name, "sliding", c.mu) for c in S.contacts)}))
+
+
+def test_spatial_symbolic_vs_numeric_analyze():
+    """The 3D system above as explicit matrices in the numeric model: same c_A, jamming
+    matrix (columns [c_y, c_z]) and verdicts."""
+    analyze, _ = _numeric_api()
+    system_mod = pytest.importorskip("fscells.system")
+    S, lf = _spatial()
+    verdicts = set()
+    for sv in (-0.7, 0.1, 0.2, 1.3):
+        sub = {S.parameters[0]: sv}
+
+        def num(m, sub=sub):
+            return np.array(sp.Matrix(m).subs(sub), dtype=float)
+
+        contacts = [system_mod.Contact(c.name, 0.5, "sliding",
+                                       sliding=(float(c.slide[0]), float(c.slide[1])))
+                    for c in S.contacts]
+        joints = [system_mod.Joint("j0", "position", velocity=1.0),
+                  system_mod.Joint("j1", "position", velocity=-1.0)]
+        cs = system_mod.ContactSystem(3, tuple(contacts), tuple(joints), W_n=num(S.W_n),
+                                      W_t=num(S.W_t), W_o=num(S.W_o), J_n=num(S.J_n),
+                                      J_t=num(S.J_t), J_o=num(S.J_o),
+                                      g_obj=num(S.g_obj).ravel())
+        rep = _report_dict(analyze(cs))
+        np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(sv), rtol=1e-7,
+                                   atol=1e-9)
+        np.testing.assert_allclose(np.asarray(rep["jamming_matrix"], dtype=float),
+                                   lf.jamming_matrix(sv), rtol=1e-7, atol=1e-9)
+        v = lf.classify(sv)
+        assert rep["rank_ok"] == bool(v.rank_ok)
+        assert rep["forces_ok"] == bool(v.forces_ok)
+        assert rep["jamming_possible"] == bool(v.jamming_possible)
+        assert rep["first_order_stable"] == bool(v.first_order_stable)
+        verdicts.add((bool(v.forces_ok), bool(v.jamming_possible)))
+    assert {f for f, _ in verdicts} == {True, False}  # c_A > 0 at s = 0.1 only
