@@ -6,9 +6,12 @@ executor steps along each segment in increments of at most ``step`` (rad, max-no
 re-settles the part after every increment:
 
 1. while the part rests with one edge flat on a palm it moves with that palm: its orientation is
-   set to that edge's breakpoint in the new cone (eqs. (3.1)-(3.3) of the thesis);
-2. it then descends the potential :math:`U(\theta)` of the new cone to the local minimum of its
-   basin (:func:`quasistatic.energy.descend`; frictionless, quasistatic, no kinetic energy).
+   set to that edge's breakpoint in the new cone (eqs. (3.1)-(3.3) of the thesis), as long as
+   that breakpoint is a minimum of :math:`U`;
+2. if it stops being one inside the increment, the place is located by bisection on the
+   increment and the part descends the potential :math:`U(\theta)` of that cone to the local
+   minimum of its basin (:func:`quasistatic.energy.descend`; frictionless, quasistatic, no kinetic
+   energy); then the increment is continued from there.
 
 In a four-point contact (two edges flat) step 1 is skipped and the part descends from where it
 was. The executor knows nothing of Lemma 9, regions or the transition graph: it is the
@@ -59,6 +62,12 @@ __all__ = ["STEP", "ExecutionResult", "execute"]
 STEP = 0.01
 
 _REST_TRACK_TOL = 1e-9  # orientation within this of a breakpoint: the part rests on that edge
+
+#: Bisections locating, inside one increment, where the resting node stops being a minimum:
+#: 2^-40 of an increment (~1e-14 rad), so the part re-settles right at the event and a short-lived
+#: intermediate state is not skipped.
+_EVENT_BISECTIONS = 40
+_MAX_EVENTS_PER_STEP = 16
 
 
 @dataclass(frozen=True)
@@ -181,28 +190,60 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     visited: list[tuple[int, str] | None] = [node]
     traj = [(cone.phi, cone.beta, theta)]
     multi = _multi(geo, cone, theta)
+    held = False  # resting on a node that is not a minimum (pressed into the hinge)
+
+    def settle(c: _Cone, start: float) -> None:
+        nonlocal theta, node, multi, crossings, held, cone
+        cone = c
+        theta, crossed = _descend(geo, cone, start, forbid)
+        crossings += int(crossed)
+        prefer = node[1] if node is not None else None
+        new_node = _resting(geo, cone, theta, prefer)
+        held = new_node is not None and not _is_min(geo, cone, theta)
+        node = new_node
+        multi = _multi(geo, cone, theta)
+        if node != visited[-1]:
+            visited.append(node)
+
     for (pa, ba), (pb, bb) in zip(pts[:-1], pts[1:], strict=True):
         n = max(1, math.ceil(max(abs(pb - pa), abs(bb - ba)) / step))
+
+        def at(t: float, pa: float = pa, ba: float = ba, pb: float = pb, bb: float = bb
+               ) -> _Cone:
+            return _Cone(pa + t * (pb - pa), ba + t * (bb - ba))
+
+        t_now = 0.0
         for k in range(1, n + 1):
-            t = k / n
-            new = _Cone(pa + t * (pb - pa), ba + t * (bb - ba))
-            if node is not None and not multi:
-                start = new.breakpoint(float(geo.alpha[node[0]]), node[1])
-                cone = new
-                if _still_resting(geo, cone, node, start):
-                    theta = start  # the part moved with its palm (fast path, same test as _is_min)
-                    traj.append((cone.phi, cone.beta, theta))
-                    continue
-            else:
-                start = theta
-                cone = new
-            theta, crossed = _descend(geo, cone, start, forbid)
-            crossings += int(crossed)
-            prefer = node[1] if node is not None else None
-            node = _resting(geo, cone, theta, prefer)
-            multi = _multi(geo, cone, theta)
-            if node != visited[-1]:
-                visited.append(node)
+            t_end = k / n
+            for _ in range(_MAX_EVENTS_PER_STEP):
+                if node is None or multi or held:
+                    settle(at(t_end), theta if (node is None or multi) else
+                           at(t_end).breakpoint(float(geo.alpha[node[0]]), node[1]))
+                    t_now = t_end
+                    break
+                c_end = at(t_end)
+                b_end = c_end.breakpoint(float(geo.alpha[node[0]]), node[1])
+                if _still_resting(geo, c_end, node, b_end):
+                    cone, theta, t_now = c_end, b_end, t_end  # moved with its palm (fast path)
+                    break
+                # the node stops being a minimum inside (t_now, t_end]: locate the event
+                lo, hi = t_now, t_end
+                for _ in range(_EVENT_BISECTIONS):
+                    mid = 0.5 * (lo + hi)
+                    c_mid = at(mid)
+                    if _still_resting(geo, c_mid, node, c_mid.breakpoint(
+                            float(geo.alpha[node[0]]), node[1])):
+                        lo = mid
+                    else:
+                        hi = mid
+                c_hi = at(hi)
+                before = node
+                settle(c_hi, c_hi.breakpoint(float(geo.alpha[node[0]]), node[1]))
+                t_now = hi
+                if node == before and held:
+                    continue  # pressed into the hinge: carried on by the held branch above
+                if t_now >= t_end:
+                    break
             traj.append((cone.phi, cone.beta, theta))
     return ExecutionResult((e0, p0), tuple(pts), tuple(visited), node, theta, start_stable,
                            bool(sliding_transfer), crossings, tuple(traj))

@@ -449,6 +449,7 @@ BALANCE_PROBE = 1e-7
 INTERVAL_SAMPLES = 48
 
 _MAX_EVENTS_FACTOR = 8
+_CUT_ROUNDS = 4  # rounds of adding the Lemma 9 openings of nodes met on the sampled routes
 
 #: Runs of openings narrower than this (rad) are knife-edge slivers between two outcomes (found
 #: only by bisection to CRITICAL_TOL); no device holds an opening that precisely.
@@ -465,7 +466,7 @@ def _outcome(part: Part, geo: _Geometry, e: int, p: str, phi: float, forbid: boo
         if any(f != others[0] for f in others) or (len(others) == 2 and t.final != others[0]):
             j, _, vertex = _hit(part, e, p, phi)
             return TiltOutcome(e, p, phi, sense, None, None, False, "balanced", j, vertex)
-    lemma_edge = _hit(part, e, p, phi)[0]
+    lemma_edge = _hit(part, e, p, phi)[0] if probe else None
     if t.final is None:  # pragma: no cover
         return TiltOutcome(e, p, phi, sense, None, None, False, "balanced", lemma_edge)
     j, q = t.final
@@ -534,29 +535,56 @@ def model_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool 
                     min_opening: Any = 0.0) -> tuple[TiltInterval, ...]:
     r"""The partition of :math:`[\phi_{min}, \pi]` by the model's outcomes (:func:`tilt_outcome`).
 
-    Candidate ends: Lemma 9's openings :math:`\phi^\star_k` (exact where Lemma 9 holds) and
-    :data:`INTERVAL_SAMPLES` uniform openings; a change of outcome between two samples that no
-    :math:`\phi^\star_k` explains is located by bisection to :data:`CRITICAL_TOL`. Changes closer
-    together than the sampling can be missed. Intervals are open at their inner ends.
+    Candidate ends: Lemma 9's openings :math:`\phi^\star_k` of the start node and of every node
+    on the tilting palm that the sampled tilts pass through (the part may come to rest on another
+    edge of that palm first), and :data:`INTERVAL_SAMPLES` uniform openings; a change of outcome
+    between two samples that no :math:`\phi^\star_k` explains is located by bisection to
+    :data:`CRITICAL_TOL`. Changes closer together than the sampling can still be missed (the
+    executor that validates plans is the backstop). Intervals are open at their inner ends.
     """
     e = check_stable_edge(part, edge)
     p = check_palm(palm)
     lo_lim = _min_opening(min_opening)
     forbid = not sliding_transfer
     geo = _Geometry(part)
-    cuts = sorted({c.opening for c in lemma9_openings(part, e, p) if c.opening > lo_lim})
-    grid = np.linspace(lo_lim, math.pi, INTERVAL_SAMPLES + 1)
-    pts = sorted({*grid.tolist(), *cuts})
     cache: dict[float, tuple] = {}
+    seen: set[tuple[int, str]] = set()
 
     def key(x: float) -> tuple:
         if x not in cache:
-            o = _outcome(part, geo, e, p, x, forbid, False)
-            cache[x] = (o.to_edge, o.to_palm, o.kind)
+            t = _model_tilt(geo, e, p, x, forbid)
+            seen.update(n for n in t.route if n is not None)
+            if t.final is None:  # pragma: no cover
+                cache[x] = (None, None, "balanced")
+            else:
+                q = t.final[1]
+                kind = "blocked" if q == p else ("sliding-transfer" if t.crossed else "transfer")
+                cache[x] = (t.final[0], q, kind)
         return cache[x]
 
-    mids = [0.5 * (a + b) for a, b in zip(pts[:-1], pts[1:], strict=True)
-            if b - a > 4.0 * CRITICAL_TOL]
+    def openings_of(nodes: set[tuple[int, str]]) -> set[float]:
+        out: set[float] = set()
+        for j, q in nodes:
+            if q == p:  # nodes on the tilting palm: their own Lemma 9 openings
+                out.update(c.opening for c in lemma9_openings(part, j, q) if c.opening > lo_lim)
+        return out
+
+    grid = np.linspace(lo_lim, math.pi, INTERVAL_SAMPLES + 1)
+    cuts_set = openings_of({(e, p)})
+    done: set[tuple[int, str]] = set()
+    for _ in range(_CUT_ROUNDS):
+        pts = sorted({*grid.tolist(), *cuts_set})
+        mids = [0.5 * (a + b) for a, b in zip(pts[:-1], pts[1:], strict=True)
+                if b - a > 4.0 * CRITICAL_TOL]
+        for x in mids:
+            key(x)
+        new = seen - done
+        done |= seen
+        more = openings_of(new) - cuts_set
+        if not more:
+            break
+        cuts_set |= more
+    cuts = sorted(cuts_set)
     runs: list[list[Any]] = []  # [lo, hi, key]
 
     def boundary(a: float, b: float, ka: tuple, kb: tuple) -> list[tuple[float, tuple]]:

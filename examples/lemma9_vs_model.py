@@ -1,0 +1,89 @@
+"""Lemma 9 (the thesis's closed form) against the frictionless energy model, and timings.
+
+Run: ``.venv/bin/python examples/lemma9_vs_model.py [--polygons N] [--seed S]``
+
+For seeded random convex polygons (uniform density, and with the CG moved toward a random hull
+point, which creates unstable edges) and random openings, it compares three routes to the outcome
+of a pure tilt from every stable (edge, palm):
+
+* ``lemma9``: :func:`quasistatic.tilt.lemma9_outcome` (ray test on C_P, Sec. 7.4);
+* ``model``: :func:`quasistatic.tilt.tilt_outcome` (event-driven tilt in the energy model);
+* ``execute``: :func:`quasistatic.simulate.execute` (fine steps of 0.01 rad, energy descent).
+
+It prints the disagreement rates and the time per call of each route (baseline = execute).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from quasistatic import InputError, Part
+from quasistatic.manipulator import beta_max
+from quasistatic.simulate import execute
+from quasistatic.tilt import lemma9_outcome, tilt_outcome
+
+
+def random_part(rng: np.random.Generator, n: int, uniform: bool) -> Part:
+    while True:
+        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
+        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
+        try:
+            p = Part.create(v)
+            if uniform:
+                return p
+            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
+            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
+        except InputError:
+            continue
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--polygons", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=2026)
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    times = {"lemma9": 0.0, "model": 0.0, "execute": 0.0}
+    for uniform in (True, False):
+        for sliding in (True, False):
+            n = lem_vs_model = model_vs_exec = lem_vs_exec = 0
+            for _ in range(args.polygons):
+                part = random_part(rng, int(rng.integers(3, 9)), uniform)
+                for e in part.stable_edges:
+                    for palm in ("left", "right"):
+                        phi = float(rng.uniform(0.05, 3.1))
+                        t0 = time.perf_counter()
+                        lem = lemma9_outcome(part, e, palm, phi, sliding)
+                        t1 = time.perf_counter()
+                        mod = tilt_outcome(part, e, palm, phi, sliding)
+                        t2 = time.perf_counter()
+                        s = 1.0 if palm == "left" else -1.0
+                        b = beta_max(phi)
+                        ex = execute(part, e, palm, [(phi, s * b), (phi, -s * b)],
+                                     sliding_transfer=sliding)
+                        t3 = time.perf_counter()
+                        times["lemma9"] += t1 - t0
+                        times["model"] += t2 - t1
+                        times["execute"] += t3 - t2
+                        if mod.kind == "balanced" or lem.kind == "balanced":
+                            continue
+                        n += 1
+                        lem_vs_model += lem.to != mod.to
+                        model_vs_exec += mod.to != ex.final
+                        lem_vs_exec += lem.to != ex.final
+            label = ("uniform density" if uniform else "CG moved (unstable edges)") + (
+                ", sliding transfers" if sliding else ", no sliding transfer")
+            print(f"{label:55s} tilts {n:5d}  lemma9 != model {lem_vs_model / n:6.1%}  "
+                  f"model != execute {model_vs_exec / n:6.1%}  lemma9 != execute "
+                  f"{lem_vs_exec / n:6.1%}")
+    base = times["execute"]
+    print("time per route (baseline execute = 1): " + ", ".join(
+        f"{k} {v / base:.3f}" for k, v in times.items()))
+
+
+if __name__ == "__main__":
+    main()
