@@ -101,7 +101,7 @@ def block_finger_system(
     gamma = math.hypot(x, alpha)
     finger = RevoluteChain(("finger",), (0.0, 0.0), (math.atan2(alpha, x),), (gamma + beta,))
     palm = ((0.0, 0.0), (0.0, 1.0))
-    contacts = [
+    contacts: list[SurfaceContact | LinkEdgeContact] = [
         SurfaceContact("palm-left", 0, palm[0], palm[1], mu),
         SurfaceContact("palm-right", 1, palm[0], palm[1], mu),
         LinkEdgeContact("finger", 0, 0, 3, mu),

@@ -92,7 +92,7 @@ def joint_indices(system: ContactSystem, names: Any) -> tuple[int, ...]:
 
 def constraint_rows(system: ContactSystem) -> tuple[ConstraintRow, ...]:
     """The rows of eq. (4): every component of a rolling contact, the normal of a sliding one."""
-    rows = []
+    rows: list[ConstraintRow] = []
     for i, c in enumerate(system.contacts):
         if c.interaction == "rolling":
             rows.extend(ConstraintRow(i, comp) for comp in system.components)

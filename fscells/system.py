@@ -510,7 +510,8 @@ class ContactSystem:
             bad = sorted(set(jd) - {"name", "mode", "velocity", "effort"})
             if bad:
                 raise InputError(f"joints[{k}]", bad, "only name, mode, velocity, effort")
-            joints.append(Joint(jd.get("name"), jd.get("mode", "position"), jd.get("velocity"),
+            jname: Any = jd.get("name")  # validated by Joint
+            joints.append(Joint(jname, jd.get("mode", "position"), jd.get("velocity"),
                                 jd.get("effort")))
         names = [j.name for j in joints]
         _unique(names, "joints")
@@ -531,7 +532,8 @@ class ContactSystem:
                 raise InputError(f"contacts[{k}]", bad, f"only the keys {sorted(allowed)}")
             if "mu" not in cd:
                 raise InputError(f"contacts[{k}].mu", None, "a friction coefficient >= 0")
-            c = Contact(cd.get("name"), cd["mu"], cd.get("interaction", "sliding"),
+            cname: Any = cd.get("name")  # validated by Contact
+            c = Contact(cname, cd["mu"], cd.get("interaction", "sliding"),
                         cd.get("point"), cd.get("n"), cd.get("t"), cd.get("o"), cd.get("sliding"))
             contacts.append(c)
             for comp in comps:
@@ -553,7 +555,7 @@ class ContactSystem:
                 kw[f"W_{comp}"] = np.column_stack(cols)
             kw[f"J_{comp}"] = np.array(jrows[comp], dtype=float).reshape(len(contacts), len(names))
         g_man = doc.get("g_man")
-        gm = _joint_row(g_man, names, "g_man") if not isinstance(g_man, list) else g_man
+        gm: Any = _joint_row(g_man, names, "g_man") if not isinstance(g_man, list) else g_man
         if "g_obj" not in doc:
             raise InputError("g_obj", None, "the external wrench on the object")
         return cls(dim, tuple(contacts), tuple(joints), g_obj=doc["g_obj"], g_man=gm, **kw)
