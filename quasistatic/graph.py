@@ -288,7 +288,8 @@ def merge_intervals(intervals: Iterable[tuple[float, float]],
 
 # ---------------------------------------------------------------------------------- graph
 def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0,
-                     mu: float | None = None, method: str = "lemma9") -> TransitionGraph:
+                     mu: float | None = None, method: str = "lemma9",
+                     annotate: bool = True) -> TransitionGraph:
     r"""Build the transition graph G of ``part`` (Sec. 3.3, steps 1-3).
 
     .. math::
@@ -313,6 +314,9 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         (:func:`quasistatic.tilt.model_intervals`), the model plans are validated in, about
         100-300 times slower. They differ only where the thesis's argument has a gap
         (``notes/graph-and-plans.md``; identical for the built-in parts).
+    annotate:
+        False skips the mu_crit annotations (``mu_crit`` and ``frictionally_unstable`` None):
+        planning needs only the arcs.
 
     Returns a frozen :class:`TransitionGraph`. Dropped from the mechanics' partition: targets
     that are not stable states (never reported), "blocked" runs (the part stays put), sliding
@@ -338,7 +342,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     dg = nx.DiGraph()
     nodes = []
     for s in states:
-        crit, flag = _mu_annotation(part, s.edge, s.palm, mu_f)
+        crit, flag = _mu_annotation(part, s.edge, s.palm, mu_f) if annotate else (None, None)
         nodes.append(GraphNode(s, crit, flag))
         dg.add_node(s)
 

@@ -304,16 +304,32 @@ def _first_deviation(path: Sequence[Node], visited: Sequence[Node]) -> int:
     return len(path) - 2  # the path was followed but the part moved on: blame the last tilt
 
 
+def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings: Sequence[float],
+             k: int, phi: float) -> bool:
+    """Whether arc ``k`` of ``path`` tilted at ``phi`` (after the squeeze from the previous tilt's
+    end) takes the part from ``path[k]`` to ``path[k + 1]`` in the model, alone."""
+    src, dst = path[k], path[k + 1]
+    t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
+    if k == 0:
+        controls = [t0, t1]
+    else:
+        here = _baseline(openings[k - 1], src.palm)
+        controls = [here] + [s.end for s in _decompose(part, src, here, t0)] + [t1]
+    final, visited = _execute(part, src, controls, graph.sliding_transfer)
+    return final == dst and _dedup(visited) == (src, dst)
+
+
 def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
                ) -> tuple[list[PlanStep], list[float]] | str:
     """Steps and openings for ``path`` that the model executes exactly, or why there are none.
 
     The plan with every arc's first candidate opening is executed as a whole
     (:func:`quasistatic.simulate.execute` re-settles the part after every small increment and
-    reports the visited states); where the visited states leave the path, that arc's next
-    candidate opening is tried and the whole plan executed again. Executions are Markov in the
-    state at a baseline (the part lies flat on the palm), so an arc that failed is the only one
-    to change.
+    reports the visited states). Where the visited states leave the path, that arc's next
+    candidate openings are tried on that step alone (the part rests flat on its palm at the
+    step's start, so the step's outcome depends only on its own controls) until one follows the
+    path; then the whole plan is executed again. Only a plan whose whole execution visits exactly
+    the path is returned.
     """
     arcs = [graph.arc(path[k], path[k + 1]) for k in range(len(path) - 1)]
     cands: list[list[float]] = []
@@ -321,9 +337,8 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
         assert arc is not None
         cands.append(candidate_openings(arc, cands[-1][0] if cands else None))
     choice = [0] * len(arcs)
-    failure = ""
-    while True:
-        openings = [cands[k][choice[k]] for k in range(len(arcs))]
+    openings = [c[0] for c in cands]
+    for _ in range(sum(len(c) for c in cands) + 1):
         steps = _build(part, path, openings)
         controls = [steps[0].start] + [s.end for s in steps]
         final, visited = _execute(part, path[0], controls, graph.sliding_transfer)
@@ -333,9 +348,14 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
         k = _first_deviation(path, seen)
         failure = (f"the tilt {path[k]} -> {path[k + 1]} at opening {openings[k]:.6g} "
                    f"visited {[str(n) for n in seen]} in the model")
-        choice[k] += 1
-        if choice[k] >= len(cands[k]):
-            return failure
+        while True:
+            choice[k] += 1
+            if choice[k] >= len(cands[k]):
+                return failure + "; no other candidate opening of that arc works"
+            if _step_ok(part, graph, path, openings, k, cands[k][choice[k]]):
+                openings[k] = cands[k][choice[k]]
+                break
+    return "validation did not converge"  # pragma: no cover - bounded by the candidates
 
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
@@ -398,7 +418,7 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
 
     if graph is None:
         graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min,
-                                 method=method)
+                                 method=method, annotate=False)
     elif (graph.sliding_transfer, graph.min_opening, graph.method) != (sliding, phi_min, method):
         raise InputError("graph", "options differ", "a graph built with the same "
                          "sliding_transfer, min_opening and method")
