@@ -17,6 +17,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fscells.analysis import analyze
 from fscells.example import block_finger_system
@@ -435,3 +437,67 @@ def test_every_effort_subset_of_generic_system_is_listed():
     W, J = rng.normal(size=(6, 8)), rng.normal(size=(8, 4))
     sel = admissible_selections(W, J)
     assert set(sel) == set(itertools.combinations(range(4), 2))
+
+
+# ---------------------------------------------------------------------------- symmetries
+
+
+def _shift_reference(s, r):
+    """The same system with moments about r instead of the world origin (a change of basis of
+    q_dot: m' = m - r x f)."""
+    T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [r[1], -r[0], 1.0]])
+    return ContactSystem(2, s.contacts, s.joints, T @ s.W_n, T @ s.W_t, None, s.J_n, s.J_t,
+                         None, T @ s.g_obj, s.g_man)
+
+
+@pytest.mark.parametrize("x", [0.3, 0.6, 1.2])
+def test_verdict_independent_of_the_moment_reference(x):
+    s = block_finger_system(x=x)
+    a = analyze(s)
+    b = analyze(_shift_reference(s, (1.7, -0.4)))
+    np.testing.assert_allclose(b.contact_forces, a.contact_forces, rtol=1e-10)
+    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=1e-10)
+    assert b.first_order_stable == a.first_order_stable
+    # the twist transforms contragrediently (W'^T q' = W^T q); a translation is unchanged
+    T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-0.4, -1.7, 1.0]])
+    np.testing.assert_allclose(b.object_velocity, np.linalg.solve(T.T, a.object_velocity),
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize("k", [0.5, 3.0])
+def test_forces_scale_with_the_load(k):
+    a = analyze(block_finger_system(x=0.4))
+    b = analyze(block_finger_system(x=0.4, mg=k))
+    np.testing.assert_allclose(b.contact_forces, k * np.array(a.contact_forces), rtol=1e-12)
+    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=1e-12)
+
+
+@settings(deadline=None, max_examples=25)
+@given(st.integers(0, 100_000))
+def test_random_systems_give_consistent_reports(seed):
+    """analyze never fails on a valid system, and 'stable' means every condition holds."""
+    rng = np.random.default_rng(seed)
+    dim = int(rng.choice([2, 3]))
+    d = 3 if dim == 2 else 6
+    nc, nj = int(rng.integers(1, 6)), int(rng.integers(0, 3))
+    contacts = []
+    for i in range(nc):
+        inter = str(rng.choice(["rolling", "sliding", "breaking"]))
+        mu = float(rng.choice([0.0, 0.3, 0.8])) if inter != "rolling" else 0.5
+        contacts.append(Contact(f"c{i}", mu, inter))
+    joints = [Joint(f"j{k}", "effort", effort=float(rng.normal())) if rng.random() < 0.4
+              else Joint(f"j{k}", velocity=float(rng.normal())) for k in range(nj)]
+    kw = dict(W_n=rng.normal(size=(d, nc)), W_t=rng.normal(size=(d, nc)),
+              J_n=rng.normal(size=(nc, nj)), J_t=rng.normal(size=(nc, nj)),
+              g_obj=rng.normal(size=d))
+    if dim == 3:
+        kw.update(W_o=rng.normal(size=(d, nc)), J_o=rng.normal(size=(nc, nj)))
+    r = analyze(ContactSystem(dim, tuple(contacts), tuple(joints), **kw))
+    doc = r.to_dict()
+    assert doc["dimension"] == dim and len(doc["contacts"]) == nc
+    if r.first_order_stable:
+        assert r.rank_ok and r.forces_ok and r.jamming_possible is False and r.reasons == ()
+        assert all(c > 0 for c, lab in zip(r.contact_forces, r.contact_force_labels,
+                                           strict=True) if lab.endswith(":n"))
+    else:
+        assert r.reasons
