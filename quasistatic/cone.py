@@ -546,7 +546,7 @@ def _facet_normals_in_subspace(G: np.ndarray) -> np.ndarray:
     if len(normals) == 0:
         return np.zeros((0, r))
     # de-duplicate (parallel generator pairs produce the same facet): keep the first of each
-    same = np.tril(normals @ normals.T > 1.0 - 1e-12, -1)
+    same = np.tril(normals @ normals.T > 1.0 - PARALLEL_TOL, -1)  # unit normals, same facet
     return normals[~np.any(same, axis=1)]
 
 

@@ -21,6 +21,10 @@ RECT = builtin_part("rectangle-3x2")
 #: Distance (rad) kept from a hand-derived threshold tilt: far above the LP's MOTION_TOL.
 STEP = 1e-3
 
+#: Facet margin below which a postulated twist is on the cone's boundary, where the LP and the
+#: containment routes may legitimately differ (both work at ~1e-8).
+BOUNDARY_MARGIN = 1e-6
+
 
 def random_polygon(rng, n=6):
     ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
@@ -128,7 +132,7 @@ def test_lp_route_agrees_with_cone_containment():
             for tilt in rng.uniform(-1.2, 1.2, 3):
                 mu = float(rng.uniform(0.0, 1.5))
                 for key, lp_ok, cone_ok, margin in _point_class_routes(part, e, tilt, mu):
-                    if abs(margin) < 1e-6:
+                    if abs(margin) < BOUNDARY_MARGIN:
                         continue  # on the boundary: either verdict is legitimate
                     assert lp_ok == cone_ok, (key, tilt, mu, margin)
                     agree += 1
