@@ -450,9 +450,10 @@ def _shift_reference(s, r):
                          None, T @ s.g_obj, s.g_man)
 
 
-@pytest.mark.parametrize("x", [0.3, 0.6, 1.2])
-def test_verdict_independent_of_the_moment_reference(x):
-    s = block_finger_system(x=x)
+@pytest.mark.parametrize("make", [lambda: block_finger_system(x=0.3),
+                                  lambda: block_finger_system(x=1.2), lambda: tipping_system()])
+def test_verdict_independent_of_the_moment_reference(make):
+    s = make()
     a = analyze(s)
     b = analyze(_shift_reference(s, (1.7, -0.4)))
     np.testing.assert_allclose(b.contact_forces, a.contact_forces, rtol=1e-10)
