@@ -61,7 +61,6 @@ __all__ = [
     "PaperComparison",
     "compare_with_paper",
     "cone_coefficients",
-    "cones_see_each_other",
 ]
 
 X, ALPHA, BETA, MU, MG = sp.symbols("x alpha beta mu mg", positive=True)
@@ -134,28 +133,11 @@ def block_finger_lambdified() -> LambdifiedFSCell:
 
 def cone_coefficients(d: Any, e1: Any, e2: Any) -> tuple[sp.Expr, sp.Expr]:
     """``(a, b)`` with ``d = a e1 + b e2`` (planar, sympy); d is strictly inside the cone spanned
-    by the edges e1, e2 iff a > 0 and b > 0."""
+    by the edges e1, e2 iff a > 0 and b > 0. (The numeric predicate of Nguyen's test is
+    :func:`fscells.closure.cones_see_each_other`.)"""
     a, b = sp.symbols("_a _b")
     sol = sp.solve([a * e1[0] + b * e2[0] - d[0], a * e1[1] + b * e2[1] - d[1]], [a, b], dict=True)
     return sp.simplify(sol[0][a]), sp.simplify(sol[0][b])
-
-
-def cones_see_each_other(p1: Any, cone1: Any, p2: Any, cone2: Any) -> bool:
-    """Numeric test (Nguyen's two-contact frictional form closure): do the cones at p1 and p2,
-    or their negatives, see each other? ``cone = (edge1, edge2)``; strict (open cones)."""
-    d = (float(p2[0]) - float(p1[0]), float(p2[1]) - float(p1[1]))
-    nd = (-d[0], -d[1])
-
-    def inside(v: tuple[float, float], cone: Any) -> bool:
-        (e1x, e1y), (e2x, e2y) = [(float(u), float(w)) for u, w in cone]
-        det = e1x * e2y - e1y * e2x
-        if det == 0.0:
-            return False
-        a = (v[0] * e2y - v[1] * e2x) / det
-        b = (e1x * v[1] - e1y * v[0]) / det
-        return a > 0 and b > 0
-
-    return (inside(d, cone1) and inside(nd, cone2)) or (inside(nd, cone1) and inside(d, cone2))
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,6 @@ from fscells.block_finger_symbolic import (
     block_finger_lambdified,
     block_finger_symbolic_system,
     compare_with_paper,
-    cones_see_each_other,
     derive_block_finger,
     paper_equations,
 )
@@ -170,34 +169,38 @@ def test_active_cone_edges_parallel_exactly_at_singularity():
 
 
 def test_cones_see_each_other_thresholds_by_direct_sweep():
-    """Nguyen's test evaluated numerically on a sweep (independent of the sympy threshold)."""
+    """Nguyen's test evaluated numerically on a sweep with the numeric teammate's predicate
+    (fscells.closure), against the sympy thresholds alpha/mu and Omata's x."""
+    closure = pytest.importorskip("fscells.closure")
+    see = closure.cones_see_each_other
     mu, alpha, beta = 0.5, 1.0, 2.0
     xs = np.arange(0.005, 4.0, 0.01)  # grid points never on a threshold
     first_pair, first_omata = None, None
+    up = np.array([0.0, 1.0])
     for x in xs:
         th = math.atan2(alpha, x)
         n3 = np.array([math.sin(th), -math.cos(th)])
-        t3 = np.array([n3[1], -n3[0]])
-        finger = (n3 + mu * t3, n3 - mu * t3)
-        palm = ((mu, 1.0), (-mu, 1.0))
         p1, p2, p3 = (x, 0.0), (x + beta, 0.0), (x, alpha)
-        # palm-right/finger and palm/palm never see each other
-        assert not cones_see_each_other(p2, palm, p3, finger)
-        assert not cones_see_each_other(p1, palm, p2, palm)
-        if first_pair is None and cones_see_each_other(p1, palm, p3, finger):
+        for sign in (1.0, -1.0):  # the cones and the negative cones
+            # palm-right/finger and palm/palm never see each other
+            assert not see(p2, sign * up, mu, p3, sign * n3, mu)
+            assert not see(p1, sign * up, mu, p2, sign * up, mu)
+        assert not see(p1, -up, mu, p3, -n3, mu)
+        if first_pair is None and see(p1, up, mu, p3, n3, mu):
             first_pair = x
         # Omata: apex where the outer edges (-mu, 1) at p1 and (mu, 1) at p2 meet
         A = np.array([[-mu, -mu], [1.0, -1.0]])
         s = np.linalg.solve(A, np.array(p2) - np.array(p1))
         apex = np.array(p1) + s[0] * np.array([-mu, 1.0])
+        np.testing.assert_allclose(apex, closure.omata_apex(p1, p2, up, mu), atol=1e-12)
         assert apex[0] == pytest.approx(x + beta / 2) and apex[1] == pytest.approx(-2.0)
-        if first_omata is None and cones_see_each_other(apex, palm, p3, finger):
+        if first_omata is None and see(apex, up, mu, p3, n3, mu):
             first_omata = x
     assert first_pair == pytest.approx(2.005, abs=1e-9)  # first grid point beyond 2.0
     assert first_omata == pytest.approx(1.005, abs=1e-9)
-    # and at the singular x = 3/4 no pair sees each other
     D = derive_block_finger()
     assert D.see_each_other_x == ALPHA / MU
+    assert sp.simplify(D.omata_x.subs({MU: sp.Rational(1, 2), ALPHA: 1, BETA: 2})) == 1
 
 
 def test_compare_with_paper_records_every_item():
@@ -578,3 +581,11 @@ def test_spatial_symbolic_vs_numeric_analyze():
         assert rep["first_order_stable"] == bool(v.first_order_stable)
         verdicts.add((bool(v.forces_ok), bool(v.jamming_possible)))
     assert {f for f, _ in verdicts} == {True, False}  # c_A > 0 at s = 0.1 only
+
+
+def test_palm_right_force_vanishes_where_omata_cone_sees_finger():
+    """Derived identity (not in the paper): c_A[palm-right] = 0 exactly at Omata's threshold,
+    for all alpha, beta, mu (the finger's active edge then passes through Omata's apex)."""
+    D = derive_block_finger()
+    roots = sp.solve(sp.numer(sp.together(D.c_A[1])), X)
+    assert len(roots) == 1 and sp.simplify(roots[0] - D.omata_x) == 0
