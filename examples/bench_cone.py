@@ -102,14 +102,20 @@ def main() -> None:
     derive()
     t_derive = time.perf_counter() - t0
     mu_crit_table(Part.create([[0, 0], [1, 0], [0, 1]]))  # lambdify once
-    t0 = time.perf_counter()
-    parts = [Part.create(random_polygon(rng), name=f"poly{k}") for k in range(1000)]
-    t_parts = time.perf_counter() - t0
+    polys = [random_polygon(rng) for _ in range(1000)]
+    t0, c0 = time.perf_counter(), time.process_time()
+    parts = [Part.create(v, name=f"poly{k}") for k, v in enumerate(polys)]
+    t_parts, c_parts = time.perf_counter() - t0, time.process_time() - c0
     t_table = _timed(lambda: [mu_crit_table(p, mus=("0.2", "0.9")) for p in parts], 3)
+    c0 = time.process_time()
+    for p in parts:
+        mu_crit_table(p, mus=("0.2", "0.9"))
+    c_table = time.process_time() - c0
     stable = sum(len(p.stable_edges) for p in parts)
     print(f"mu_crit table of 1,000 random 8-gons ({stable} stable edges, mus 0.2 and 0.9): "
-          f"{t_table:.3f} s (target < 1 s); building the parts {t_parts:.3f} s; "
-          f"one-off sympy derivation {t_derive:.2f} s")
+          f"{t_table:.3f} s wall, {c_table:.3f} s CPU (target < 1 s)")
+    print(f"  building the 1,000 parts: {t_parts:.3f} s wall, {c_parts:.3f} s CPU; "
+          f"parts + table {c_parts + c_table:.3f} s CPU; one-off sympy derivation {t_derive:.2f} s")
 
 
 if __name__ == "__main__":
