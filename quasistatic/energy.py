@@ -314,7 +314,10 @@ def equilibria(part: Part, phi: float, beta: float) -> Equilibria:
     cone = _cone(phi, beta)
     geo = _Geometry(part)
     pieces = _pieces(geo, cone)
-    stable = sorted({round(p.lo, 12) for p in pieces if _is_min(geo, cone, p.lo)})
+    stable: list[float] = []
+    for p in pieces:
+        if _is_min(geo, cone, p.lo) and all(abs(wrap_angle(p.lo - t)) > ANGLE_TOL for t in stable):
+            stable.append(p.lo)
     unstable = []
     for p in pieces:
         for t in p.critical_points():

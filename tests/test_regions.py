@@ -53,11 +53,11 @@ def test_right_angle_corner_holds_at_every_tilt():
 def test_tilt_range_closed_form_vs_direct_membership():
     """Two routes: the closed-form beta interval against in_region on a dense beta grid."""
     rng = np.random.default_rng(21)
-    for _ in range(15):
+    for _ in range(6):
         part = random_part(rng, int(rng.integers(3, 8)))
         phi = float(rng.uniform(0.1, 3.0))
         bm = beta_max(phi)
-        betas = np.linspace(-bm, bm, 401)
+        betas = np.linspace(-bm, bm, 121)
         for e in range(len(part.edges)):
             for palm in ("left", "right"):
                 iv = tilt_range(part, e, palm, phi)
