@@ -7,6 +7,22 @@ from quasistatic.errors import InputError, QuasistaticError, SolverError
 
 # issue 3 (numeric FS-cells and jamming)
 from .analysis import FSCellReport, analyze
+
+# issue 3 (symbolic route: sympy derivations, lambdified)
+from .block_finger_symbolic import (
+    block_finger_lambdified,
+    block_finger_symbolic_system,
+    compare_with_paper,
+    derive_block_finger,
+)
+from .cfunctions import (
+    PassiveSets,
+    PhysicalCFunctions,
+    passive_sets,
+    physical_cfunctions,
+    polynomial_sign_form,
+    tan_half_angle,
+)
 from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi  # issue 5
 from .example import block_finger_system
 from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
@@ -23,6 +39,18 @@ from .sliding import (
     resultant_wrench_space,
     sliding_condition,
 )
+from .symbolic import (
+    FSCellClassification,
+    LambdifiedFSCell,
+    SymbolicContact,
+    SymbolicSystem,
+    applicable_intensities,
+    lambdify_fscell,
+    sliding_velocities,
+    symbolic_jamming_matrix,
+    with_sliding_from_velocity,
+)
+from .symbolic_planar import PlanarContact, PlanarJoint, planar_symbolic_system
 from .system import Contact, ContactSystem, Joint
 from .transition import (
     GraspModel,
@@ -38,6 +66,13 @@ __all__ = ["InputError", "QuasistaticError", "SolverError",
     "LinkEdgeContact", "planar_system", "block_finger_system", "velocity_constraints",
     "solve_velocities", "admissible_selections", "adjugate", "frictionless_fs_cell",
     "jamming_lp", "corollary2_no_jam", "FSCellReport", "analyze",
+    # issue 3 (symbolic route)
+    "SymbolicContact", "SymbolicSystem", "applicable_intensities", "symbolic_jamming_matrix",
+    "sliding_velocities", "with_sliding_from_velocity", "lambdify_fscell", "LambdifiedFSCell",
+    "FSCellClassification", "PlanarContact", "PlanarJoint", "planar_symbolic_system",
+    "physical_cfunctions", "PhysicalCFunctions", "passive_sets", "PassiveSets", "tan_half_angle",
+    "polynomial_sign_form", "block_finger_symbolic_system", "block_finger_lambdified",
+    "derive_block_finger", "compare_with_paper",
     # issue 5 (enveloping grasps, sliding condition, transition stability, force-flow diagrams)
     "GraspContact", "Hand", "friction_cone", "revolute_jacobian", "AxisBound", "SlidingResult",
     "ResultantWrenchSpace", "sliding_condition", "resultant_wrench_space", "GraspModel",

@@ -63,7 +63,6 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from quasistatic.cone import solve_lp
 from quasistatic.errors import InputError
 
 __all__ = [
@@ -583,8 +582,9 @@ def jamming_feasible(M: Any, n_free: int = 0) -> bool:
 
     Strictness: the system is a cone, so it is feasible iff :math:`M c \ge 1` is (scale any
     strict solution). A row with every ``c_z`` entry <= 0 and no ``c_y`` entry makes it
-    infeasible at once (Cor. 2, with the sign its proof needs: *nonpositive*); otherwise an LP
-    of :func:`quasistatic.cone.solve_lp` decides, ``c_y = c_y^+ - c_y^-``.
+    infeasible at once (Cor. 2, with the sign its proof needs: *nonpositive*); one row without
+    ``c_y`` and a positive entry is feasible; otherwise :func:`fscells.jamming.jamming_lp` (the
+    normalized LP on :func:`quasistatic.cone.solve_lp`) decides.
 
     >>> jamming_feasible([[-1.0, -2.0]]), jamming_feasible([[-1.0, 2.0]])
     (False, True)
@@ -605,10 +605,9 @@ def jamming_feasible(M: Any, n_free: int = 0) -> bool:
         return False
     if A.shape[0] == 1 and n_free == 0:
         return True
-    Ay = A[:, :n_free]
-    G = np.hstack([Ay, -Ay, Az]) / scale
-    res = solve_lp(np.zeros(G.shape[1]), A_ub=-G, b_ub=-np.ones(G.shape[0]))
-    return res.status == "optimal"
+    from .jamming import jamming_lp  # the project's Theorem-2 LP (on quasistatic.cone)
+
+    return jamming_lp(A, n_free).feasible
 
 
 @dataclass(frozen=True)
