@@ -228,3 +228,26 @@ def test_cones_see_each_other_thresholds():
         left, right, omata, apex = _cones(x)
         assert left is want_left and omata is want_omata and right is False
         np.testing.assert_allclose(apex, [x + 1.0, -2.0], atol=1e-12)
+
+
+# ---------------------------------------------------------------------------- modes beyond 3/4
+
+
+def test_contact_modes_consistent_with_the_plan():
+    """Sec. 5: beyond x = 3/4 no contact mode is consistent with the finger following its plan;
+    only the jam (three rolling contacts, finger stopped) is statically possible. Below 3/4 the
+    intended mode is the only one, in agreement with c_A > 0 from (29)."""
+    from fscells.modes import check_mode, consistent_modes
+
+    intended = ("sliding+", "sliding+", "sliding-")
+    for x in (0.3, 0.7):
+        s = block_finger_system(x=x)
+        assert [m.mode for m in consistent_modes(s)] == [intended]
+        assert analyze(s).forces_ok
+    for x in (0.8, 1.5, 2.5):
+        s = block_finger_system(x=x)
+        assert consistent_modes(s) == ()
+        assert [m.mode for m in consistent_modes(s, allow_stop=True)] == [("rolling",) * 3]
+        # the intended mode fails on statics exactly where (29) gives a negative c_n
+        mc = check_mode(s, intended)
+        assert mc.kinematic and not mc.static and not analyze(s).forces_ok
