@@ -257,7 +257,7 @@ class EnergyPiece:
 
 
 def _pieces(geo: _Geometry, cone: _Cone) -> list[EnergyPiece]:
-    b = np.unique(np.round(np.sort(_breakpoints(geo, cone)), 12))
+    b = np.sort(_breakpoints(geo, cone))
     # merge coincident breakpoints
     pts: list[float] = []
     for x in b:

@@ -57,6 +57,7 @@ from .energy import (
 from .errors import InputError
 from .manipulator import (
     BETA_TOL,
+    CONTACT_TOL,
     FLAT_TOL,
     baseline_tilt,
     beta_max,
@@ -246,7 +247,7 @@ def other_palm_contacts(part: Part, edge: int, palm: str, phi: float) -> tuple[i
     c, s = math.cos(th), math.sin(th)
     mx, my = c * n[0] + s * n[1], -s * n[0] + c * n[1]
     g = -(geo.r[:, 0] * mx + geo.r[:, 1] * my)
-    return tuple(int(k) for k in np.flatnonzero(g >= g.max() - 1e-9 * geo.size))
+    return tuple(int(k) for k in np.flatnonzero(g >= g.max() - CONTACT_TOL * geo.size))
 
 
 def vertex_equivalent(part: Part, edge: int, palm: str, a: Any, b: Any) -> bool:
@@ -345,7 +346,7 @@ def decompose(part: Part, edge: int, palm: str, start: Any, end: Any) -> tuple[M
         bb = (b[0], baseline_tilt(pm, b[0]))
         return _steps(("tilt", a, ba), ("squeeze", ba, bb), ("tilt", bb, b))
     # unstable edge: short paths checked directly
-    candidates = []
+    candidates: list[tuple[tuple[str, tuple[float, float], tuple[float, float]], ...]] = []
     if is_fixed_theta_squeeze(pm, a, b):
         candidates.append((("squeeze", a, b),))
     mid1 = (b[0], squeeze_tilt(pm, a, b[0]))   # squeeze first, then tilt
