@@ -648,9 +648,46 @@ def contains(M: Any, x: Any, method: str = "facets") -> ContainmentResult:
     if method == "facets":
         if Mm.shape[0] > 3:
             return ConeLP(*Mm.shape).contains(Mm, xv)
-        ok = bool(Cone(Mm).contains(xv))
+        quick = _facet_test_3d(Mm, xv) if Mm.shape[0] == 3 else None
+        ok = bool(Cone(Mm).contains(xv)) if quick is None else quick
         return ContainmentResult(ok, "feasible" if ok else "infeasible", "facets")
     raise InputError("method", method, '"facets", "clarabel" or "cvxpy"')
+
+
+_PAIR_INDEX: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _facet_test_3d(M: np.ndarray, x: np.ndarray) -> bool | None:
+    """The facet test for one full-rank 3 x N cone without building a :class:`Cone`.
+
+    Candidate facet normals are the unit cross products of all generator pairs; a candidate is a
+    facet when every generator lies on one side (within CONE_TOL). Rank 3 shows as some generator
+    off some pair's plane (|f . g| > RANK_TOL for unit f, g). Returns ``None`` (the caller uses
+    :class:`Cone`) for a rank-deficient cone or zero generators.
+    """
+    N = M.shape[1]
+    if N < 3:
+        return None
+    norms = np.sqrt(np.einsum("ij,ij->j", M, M))
+    if not np.all(norms > 0):
+        return None
+    G = M / norms
+    pairs = _PAIR_INDEX.get(N)
+    if pairs is None:
+        pairs = _PAIR_INDEX[N] = np.triu_indices(N, 1)
+    A, B = G[:, pairs[0]], G[:, pairs[1]]  # 3 x P; the cross products by components
+    C = np.array([A[1] * B[2] - A[2] * B[1], A[2] * B[0] - A[0] * B[2], A[0] * B[1] - A[1] * B[0]])
+    cn = np.sqrt(np.einsum("ij,ij->j", C, C))
+    usable = cn > PARALLEL_TOL
+    Cu = (C[:, usable] / cn[usable]).T
+    D = Cu @ G
+    if D.size == 0 or float(np.abs(D).max()) <= RANK_TOL:
+        return None
+    facet_pos = (D >= -CONE_TOL).all(axis=1)
+    facet_neg = (D <= CONE_TOL).all(axis=1)
+    xd = Cu @ x
+    tol = CONE_TOL * float(np.sqrt(x @ x))
+    return not bool(np.any((facet_pos & (xd < -tol)) | (facet_neg & (xd > tol))))
 
 
 def contains_batch(Ms: Any, X: Any) -> np.ndarray:

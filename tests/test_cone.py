@@ -129,3 +129,18 @@ def test_zero_vector_and_rank_zero_cone():
     assert Cone(np.eye(3)).contains(np.zeros(3))
     zero = Cone(np.zeros((3, 2)))
     assert zero.rank == 0 and zero.contains(np.zeros(3)) and not zero.contains([1.0, 0, 0])
+
+
+def test_single_query_facet_route_matches_cone():
+    """contains(..., "facets") (no Cone object for full-rank 3-D cones) agrees with Cone."""
+    rng = np.random.default_rng(99)
+    for _ in range(300):
+        n = int(rng.integers(3, 8))
+        M, x = rng.normal(size=(3, n)), rng.normal(size=3)
+        assert contains(M, x).contained == bool(Cone(M).contains(x))
+    planar = np.array([[1.0, 0, 1, 2], [0, 1.0, 1, 1], [0, 0, 0, 0]])  # rank 2: Cone's route
+    for x, ok in (([1, 1, 0], True), ([1, 1, 1e-3], False), ([-1, 1, 0], False)):
+        assert contains(planar, x).contained is ok
+    with_zero = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0]])
+    assert contains(with_zero, [1, 2, 3]).contained
+    assert not contains(with_zero, [-1, 2, 3]).contained
