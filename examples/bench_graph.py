@@ -1,6 +1,7 @@
 """Benchmark: transition graph construction and reorientation planning for random N-gons.
 
 Run:  PYTHONPATH=. .venv/bin/python examples/bench_graph.py [--seed 0] [--parts 5] [--plans 20]
+      PYTHONPATH=. .venv/bin/python examples/bench_graph.py --theorems 40 [--method model]
 
 For N = 5, 10, ..., 40 (N random points on an ellipse, CG displaced, so every polygon has N edges,
 some of them unstable):
@@ -70,6 +71,46 @@ def sampled_arcs(part: Part, samples: int) -> set[tuple[Node, Node]]:
     return arcs
 
 
+def theorem_check(count: int, method: str, seed: int) -> None:
+    """Premises of Thm. 12, 14, 15, Cor. 13 vs strong connectivity on ``count`` seeded polygons
+    (3-9 random points near a circle, every other one with its CG displaced), both device modes.
+    """
+    from quasistatic.errors import InputError
+    from quasistatic.graph import (
+        corollary13_premise,
+        theorem12_premise,
+        theorem14_premise,
+        theorem15_premise,
+    )
+
+    rng = np.random.default_rng(seed)
+    held = {"12": 0, "13": 0, "14": 0, "15": 0}
+    violated = {k: 0 for k in held}
+    orientable = [0, 0]
+    for k in range(count):
+        n = int(rng.integers(3, 10))
+        ang = np.sort(rng.uniform(0.0, 2 * np.pi, n))
+        r = rng.uniform(0.6, 1.4, n)
+        pts = np.c_[r * np.cos(ang), r * np.sin(ang)]
+        part = Part.create(pts)
+        if k % 2:
+            try:
+                part = Part.create(pts, cg=part.cg + rng.normal(scale=0.25, size=2))
+            except InputError:
+                pass
+        for sliding in (True, False):
+            g = transition_graph(part, sliding_transfer=sliding, method=method, annotate=False)
+            orientable[sliding] += g.orientable
+            for name, f in (("12", theorem12_premise), ("13", corollary13_premise),
+                            ("14", theorem14_premise), ("15", theorem15_premise)):
+                if f(part, sliding_transfer=sliding):
+                    held[name] += 1
+                    violated[name] += not g.orientable
+    print(f"{count} polygons, outcomes {method!r}: premise held {held}, "
+          f"held but not strongly connected {violated}; orientable with sliding transfers "
+          f"{orientable[1]}/{count}, without {orientable[0]}/{count}")
+
+
 def _ms(fn) -> tuple[float, object]:
     t0 = time.perf_counter()
     res = fn()
@@ -86,7 +127,14 @@ def main() -> None:
                     help="largest N for the sampled baseline")
     ap.add_argument("--model-max-n", type=int, default=10,
                     help="largest N for the (slow) model-route graph")
+    ap.add_argument("--theorems", type=int, default=0, metavar="COUNT",
+                    help="instead of timing: check the orientability theorems on COUNT polygons")
+    ap.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
+                    help="tilt outcomes for --theorems")
     a = ap.parse_args()
+    if a.theorems:
+        theorem_check(a.theorems, a.method, a.seed)
+        return
     rng = np.random.default_rng(a.seed)
     plan_mod = importlib.import_module("quasistatic.plan")
 

@@ -4,8 +4,9 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 ``(edge, any palm)``:
 
 1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.graph`) gives a
-   shortest path of states; ties and alternatives come from
-   :func:`networkx.shortest_simple_paths`, shortest first.
+   shortest path of states (to the nearer palm for an "any" goal). If the model refuses an arc
+   at every candidate opening (step 3), that arc is removed and the search repeated, at most
+   :data:`MAX_PATHS` times.
 2. **Instantiation**: each arc is a pure tilt at one opening :math:`\phi_k` chosen inside the
    arc's opening intervals, at least :data:`OPENING_MARGIN` from their ends (less only for
    intervals narrower than ``2 * OPENING_MARGIN``, see :func:`candidate_openings`). A tilt from
@@ -41,7 +42,7 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -72,8 +73,9 @@ OPENING_MARGIN = 0.05
 #: interval is still usable, just with less slack; the midpoint is then the first candidate).
 NARROW_MARGIN_FRACTION = 0.25
 
-#: How many graph paths (shortest first) are tried before the planner gives up on validation.
-MAX_PATHS = 12
+#: How many graph paths are tried (each search drops the arcs the model refused) before the
+#: planner gives up on validation.
+MAX_PATHS = 16
 
 #: Two cone configurations closer than this (rad) are the same control point: a squeeze of zero
 #: length is left out of the plan (openings are chosen to ~1e-15; 1e-12 is far below any margin).
@@ -266,20 +268,21 @@ def _dedup(seq: Sequence[Node]) -> tuple[Node, ...]:
 
 
 # ---------------------------------------------------------------------------------- planner
-def _paths(graph: TransitionGraph, start: Node, targets: Sequence[Node]) -> Iterator[list[Node]]:
-    """Simple paths from ``start`` to any target, shortest first (BFS order for the first)."""
+def _shortest_path(graph: TransitionGraph, start: Node, targets: Sequence[Node],
+                   bad: set[tuple[Node, Node]]) -> list[Node] | None:
+    """A BFS shortest path from ``start`` to the nearest target avoiding the arcs in ``bad``."""
     import networkx as nx
 
-    gens = []
+    view = nx.subgraph_view(graph.digraph, filter_edge=lambda u, v: (u, v) not in bad)
+    best: list[Node] | None = None
     for t in targets:
-        if nx.has_path(graph.digraph, start, t):
-            gens.append(nx.shortest_simple_paths(graph.digraph, start, t))
-    heads: list[list[Node] | None] = [next(g, None) for g in gens]
-    while any(h is not None for h in heads):
-        k = min((i for i, h in enumerate(heads) if h is not None),
-                key=lambda i: (len(heads[i]), heads[i]))  # type: ignore[arg-type]
-        yield heads[k]  # type: ignore[misc]
-        heads[k] = next(gens[k], None)
+        try:
+            p = nx.shortest_path(view, start, t)
+        except nx.NetworkXNoPath:
+            continue
+        if best is None or (len(p), p) < (len(best), best):
+            best = p
+    return best
 
 
 def _build(part: Part, path: Sequence[Node], openings: Sequence[float]) -> list[PlanStep]:
@@ -320,7 +323,7 @@ def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings:
 
 
 def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
-               ) -> tuple[list[PlanStep], list[float]] | str:
+               ) -> tuple[list[PlanStep], list[float]] | tuple[int, str]:
     """Steps and openings for ``path`` that the model executes exactly, or why there are none.
 
     The plan with every arc's first candidate opening is executed as a whole
@@ -351,11 +354,11 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
         while True:
             choice[k] += 1
             if choice[k] >= len(cands[k]):
-                return failure + "; no other candidate opening of that arc works"
+                return k, failure + "; no other candidate opening of that arc works"
             if _step_ok(part, graph, path, openings, k, cands[k][choice[k]]):
                 openings[k] = cands[k][choice[k]]
                 break
-    return "validation did not converge"  # pragma: no cover - bounded by the candidates
+    return 0, "validation did not converge"  # pragma: no cover - bounded by the candidates
 
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
@@ -425,15 +428,18 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
 
     tried = 0
     failure = ""
-    for path in _paths(graph, src, targets):
-        if tried >= MAX_PATHS:
+    bad: set[tuple[Node, Node]] = set()  # arcs the model follows at none of their candidates
+    while tried < MAX_PATHS:
+        path = _shortest_path(graph, src, targets, bad)
+        if path is None:
             break
         tried += 1
         res = _validated(part, graph, path)
-        if isinstance(res, str):
-            failure = res
+        if isinstance(res[0], int):
+            k, failure = res  # type: ignore[misc]
+            bad.add((path[k], path[k + 1]))
             continue
-        steps, openings = res
+        steps, openings = res  # type: ignore[misc]
         return Plan(True, tuple(path), tuple(steps), None, openings=tuple(openings),
                     paths_tried=tried, **common)
     if tried == 0:

@@ -110,34 +110,41 @@ def plot_region_shadows(part: Part, path: str, *, resolution: int = 120,
                         states: Sequence[Node] | None = None) -> str:
     r"""Shadows of the stable equivalence regions in the :math:`(\phi, \beta)` plane (Fig. 3.6).
 
-    Per opening the region's tilt interval comes from :func:`quasistatic.regions.region_shadow`
-    (``resolution`` openings in :math:`(0, \pi]`); each state is a translucent band, drawn inside
-    the valid cones :math:`|\beta| \le (\pi - \phi)/2` (eq. 3.4, dashed).
+    One panel per state (rows: left palm, right palm; columns: stable edges). Per opening the
+    region's tilt interval comes from :func:`quasistatic.regions.region_shadow` (``resolution``
+    openings in :math:`(0, \pi]`); the triangle of valid cones :math:`|\beta| \le (\pi -
+    \phi)/2` (eq. 3.4) is dashed, the region's baseline (its palm horizontal) is the dotted side.
     """
     from .regions import region_shadow
 
     if states is None:
         states = [Node(i, p) for i in part.stable_edges for p in ("left", "right")]
-    fig = _figure(6.5, 5.0)
-    ax = fig.add_subplot(1, 1, 1)
-    cols = _colours(len(states))
-    for k, s in enumerate(states):
+    edges = sorted({s.edge for s in states})
+    cols = len(edges)
+    fig = _figure(2.2 * cols + 0.6, 4.4)
+    colours = {"left": "tab:blue", "right": "tab:orange"}
+    edge_phi = np.linspace(0, math.pi, 50)
+    for s in states:
+        r, c = (0 if s.palm == "left" else 1), edges.index(s.edge)
+        ax = fig.add_subplot(2, cols, r * cols + c + 1)
         sh = region_shadow(part, s.edge, s.palm, samples=resolution)
         phi = np.array(sh.openings)
-        ok = np.array([lo is not None and hi is not None for lo, hi in zip(sh.lo, sh.hi,
-                                                                             strict=True)])
+        ok = np.array([lo is not None and hi is not None
+                       for lo, hi in zip(sh.lo, sh.hi, strict=True)])
         lo = np.array([np.nan if v is None else v for v in sh.lo], dtype=float)
         hi = np.array([np.nan if v is None else v for v in sh.hi], dtype=float)
-        ax.fill_between(phi, lo, hi, where=ok, color=cols[k], alpha=0.3, lw=0, label=str(s))
-        ax.plot(phi, lo, color=cols[k], lw=0.6)
-        ax.plot(phi, hi, color=cols[k], lw=0.6)
-    edge_phi = np.linspace(0, math.pi, 50)
-    ax.plot(edge_phi, (math.pi - edge_phi) / 2, "k--", lw=0.8)
-    ax.plot(edge_phi, -(math.pi - edge_phi) / 2, "k--", lw=0.8)
-    ax.set_xlabel(r"cone opening $\phi$ (rad)")
-    ax.set_ylabel(r"cone tilt $\beta$ (rad)")
-    ax.set_title(f"{part.name}: equivalence region shadows")
-    ax.legend(loc="upper right", fontsize=7, ncol=2)
+        ax.fill_between(phi, lo, hi, where=ok, color=colours[s.palm], alpha=0.45, lw=0)
+        ax.plot(edge_phi, (math.pi - edge_phi) / 2, "k--", lw=0.6)
+        ax.plot(edge_phi, -(math.pi - edge_phi) / 2, "k--", lw=0.6)
+        ax.set_title(f"edge {s.edge}, {s.palm} palm", fontsize=7)
+        ax.set_xlim(0, math.pi)
+        ax.set_ylim(-math.pi / 2, math.pi / 2)
+        ax.tick_params(labelsize=6)
+        if r == 1:
+            ax.set_xlabel(r"opening $\phi$", fontsize=7)
+        if c == 0:
+            ax.set_ylabel(r"tilt $\beta$", fontsize=7)
+    fig.suptitle(f"{part.name}: equivalence region shadows", fontsize=9)
     return _save(fig, path)
 
 
