@@ -209,9 +209,9 @@ def test_interval_outcomes_match_pointwise_outcomes():
 
 def test_lemma9_gap_overshoot_counterexample():
     """A pentagon (all edges stable) where Lemma 9 predicts edge 1 on the right palm at
-    phi = 2.5 but the part overshoots to edge 2: when it leaves edge 0 (beta ~ -0.111) the right
+    phi = 2.5 but the part overshoots to edge 2: when it leaves edge 0 (beta ~ -0.088) the right
     palm is still sloped, and with the left palm touching, edge 1 is stable there only for
-    beta <= -0.192 (tilt_range). The executor agrees with the model."""
+    beta <= -0.187 (tilt_range). The executor agrees with the model."""
     part = Part.create([[1.17, 0.625], [0.841, 0.993], [0.329, 0.765], [-0.231, -0.808],
                         [0.002, -0.945]], cg=[0.551, 0.364])
     phi = 2.5
