@@ -24,8 +24,8 @@ geometry by :func:`fscells.symbolic_planar.planar_symbolic_system` (nothing is t
 eq. (41)); the sliding directions come from eq. (4) with the planned velocity
 :math:`\dot\theta = -\omega`, :math:`\omega > 0`.
 
-``python -m fscells.block_finger_symbolic`` prints the derivation and the comparison with the
-paper (the numbers of notes/fscells-block-finger.md).
+``.venv/bin/python -c "from fscells.block_finger_symbolic import main; main()"`` prints the
+derivation and the comparison with the paper (the numbers of notes/fscells-block-finger.md).
 """
 
 from __future__ import annotations
@@ -370,11 +370,24 @@ def compare_with_paper() -> tuple[PaperComparison, ...]:
 
 def main() -> int:  # pragma: no cover - the notes' regeneration command
     D = derive_block_finger()
-    print("# derivation (python -m fscells.block_finger_symbolic)")
+    print("# derivation (fscells.block_finger_symbolic.main)")
     print(json.dumps(D.to_dict(), indent=1))
     print("# comparison with the paper")
     for c in compare_with_paper():
         print(json.dumps(c.to_dict()))
+    print("# C-functions in (x, theta), paper's mu, alpha, beta; u = tan(theta/2)")
+    from .cfunctions import physical_cfunctions, polynomial_sign_form
+
+    S = block_finger_configuration_system().subs(PAPER_VALUES)
+    cf = physical_cfunctions(S)
+    u = sp.Symbol("u", real=True)
+    rows = {"f_geo": X * sp.sin(THETA) - ALPHA * sp.cos(THETA), "det Q_I": cf.det}
+    rows.update({f"h_phy[{n}]": e for n, e in zip(cf.maintained, cf.h_phy, strict=True)})
+    rows.update({f"f_phy2[{n}]": e for n, e in zip(cf.position_joints, cf.f_phy2, strict=True)})
+    for name, e in rows.items():
+        poly = polynomial_sign_form(e.subs(ALPHA, 1), [THETA], [u])[0]
+        print(json.dumps({"function": name, "trig": str(e),
+                          "sign polynomial": str(sp.factor(poly))}))
     return 0
 
 
