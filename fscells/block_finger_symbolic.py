@@ -375,6 +375,21 @@ def main() -> int:  # pragma: no cover - the notes' regeneration command
     print("# comparison with the paper")
     for c in compare_with_paper():
         print(json.dumps(c.to_dict()))
+    print("# lambdified route vs eq. (43)-(44) (mu=0.5, alpha=1, beta=2, mg=1)")
+    lf = block_finger_lambdified()
+    P = paper_equations()
+    f43 = sp.lambdify(X, list(P["c_A"].subs(MG, 1)), "math")
+    f44 = sp.lambdify(X, list(P["jamming"]), "math")
+    for xv in (0.25, 0.5, 0.7, 1.0, 1.5, 2.5):
+        v = lf.classify(xv, 1.0, 2.0, 0.5, 1.0)
+        print(json.dumps({
+            "x": xv,
+            "c_A": [round(float(c), 6) for c in lf.contact_forces(xv, 1.0, 2.0, 0.5, 1.0)],
+            "c_A (43)": [round(c, 6) for c in f43(xv)],
+            "M": [round(float(m), 6) for m in lf.jamming_matrix(xv, 1.0, 2.0, 0.5, 1.0)[0]],
+            "M (44)": [round(m, 6) for m in f44(xv)],
+            "first_order_stable": bool(v.first_order_stable),
+            "jamming_possible": bool(v.jamming_possible)}))
     print("# C-functions in (x, theta), paper's mu, alpha, beta; u = tan(theta/2)")
     from .cfunctions import physical_cfunctions, polynomial_sign_form
 
