@@ -3,6 +3,7 @@ r"""The whole FS-cell verdict of a contact system: :func:`analyze` -> :class:`FS
 Theorem 3 of the FS-cell paper (Theorem 1 when every :math:`\mu_i = 0`): the contact mode is
 first-order stable when
 
+0. the configuration is in the contact-formation cell (eq. (1): no ``geometry_violations``);
 1. Cor. 1/3: :math:`\text{dof} \le m \le \text{dof} + n_\theta` (:math:`m = 3n_R + n_S`;
    planar :math:`2 n_R + n_S`, dof 3);
 2. ``rank_ok``: (23) :math:`\text{rank}\,W_A = \text{dof}`, (24) :math:`P_I` nonsingular,
@@ -90,6 +91,7 @@ class FSCellReport:
     first_order_stable: bool
     passive: bool
     frictionless: bool
+    geometry_ok: bool
     theorem: str
     reasons: tuple[str, ...]
 
@@ -122,6 +124,7 @@ class FSCellReport:
             "first_order_stable": self.first_order_stable,
             "passive": self.passive,
             "frictionless": self.frictionless,
+            "geometry_ok": self.geometry_ok,
             "theorem": self.theorem,
             "reasons": list(self.reasons),
         }
@@ -134,7 +137,8 @@ def analyze(system: ContactSystem) -> FSCellReport:
     W, J = constraint_matrices(system)
     m = W.shape[1]
     effort = tuple(k for k, j in enumerate(system.joints) if j.mode == "effort")
-    reasons: list[str] = []
+    reasons: list[str] = [f"(1) outside the contact-formation cell: {v}"
+                          for v in system.geometry_violations]
 
     # --- Cor. 1/3 and the kinematic conditions (23)-(24)
     count_ok = contact_count_ok(system)
@@ -242,7 +246,7 @@ def analyze(system: ContactSystem) -> FSCellReport:
         cor2 = corollary2_no_jam(M)
 
     stable = bool(count_ok and rank_ok and forces_ok and jam_possible is False and not any(
-        r.startswith(("(5)", "(27)")) for r in reasons))
+        r.startswith(("(1)", "(5)", "(27)")) for r in reasons))
     if stable:
         reasons = []
     return FSCellReport(
@@ -272,6 +276,7 @@ def analyze(system: ContactSystem) -> FSCellReport:
         first_order_stable=stable,
         passive=m == d,
         frictionless=system.frictionless,
+        geometry_ok=not system.geometry_violations,
         theorem="1" if system.frictionless else "3",
         reasons=tuple(reasons),
     )

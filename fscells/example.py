@@ -74,6 +74,18 @@ def _number(name: str, value: float, positive: bool = True) -> float:
     return v
 
 
+def _finite(name: str, value: float) -> float:
+    if isinstance(value, bool):
+        raise InputError(name, value, "a finite number")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a finite number") from None
+    if not math.isfinite(v):
+        raise InputError(name, value, "a finite number")
+    return v
+
+
 def block_finger_system(
     x: float = 0.5,
     mu: float = 0.5,
@@ -83,12 +95,15 @@ def block_finger_system(
 ) -> ContactSystem:
     r"""The block-finger system of Fig. 4 at the block position ``x`` (its left edge).
 
-    Arguments: ``x > 0`` (the block's left edge right of the finger joint; at :math:`x \le 0` the
-    block would overlap the joint), ``mu >= 0`` at all three contacts, block height ``alpha > 0``
-    (the finger touches the corner at that height), width ``beta > 0``, weight ``mg > 0``.
+    Arguments: ``x`` the block's left edge (finite), ``mu >= 0`` at all three contacts, block
+    height ``alpha > 0`` (the finger touches the corner at that height), width ``beta > 0``,
+    weight ``mg > 0``. For :math:`x \le 0` the system is still built, but the configuration is
+    outside the contact-formation cell (at :math:`x = 0` the finger lies along the block's left
+    edge, for :math:`x < 0` it passes through the block): ``geometry_violations`` says so and
+    :func:`fscells.analysis.analyze` reports it as not first-order stable.
     Contacts in order: palm under the left corner, palm under the right corner, finger.
     """
-    x = _number("x", x)
+    x = _finite("x", x)
     mu = _number("mu", mu, positive=False)
     alpha = _number("alpha", alpha)
     beta = _number("beta", beta)
@@ -107,7 +122,13 @@ def block_finger_system(
         LinkEdgeContact("finger", 0, 0, 3, mu),
     ]
     joints = [Joint("finger", "position", velocity=FINGER_SPEED)]
-    return planar_system(block, mg, [finger], contacts, joints)
+    system = planar_system(block, mg, [finger], contacts, joints)
+    if x <= 0.0:
+        why = ("x = 0: the finger lies along the block's left edge (an edge-edge contact, not "
+               "this point-contact formation)" if x == 0.0 else
+               f"x = {x:g} < 0: the finger passes through the block (h_geo < 0)")
+        system = system._replace(geometry_violations=(why,))
+    return system
 
 
 #: Largest number of points of one sweep (a guard against a typo such as STEP = 1e-9).

@@ -57,6 +57,8 @@ joint is a zero entry)::
      "g_obj": [0.0, -1.0, -1.5], "g_man": {"finger": 0.0}}
 
 ``w_*`` may be omitted when ``point`` and the frame are given (they are then computed as above).
+An optional ``"geometry_violations": ["..."]`` lists failed geometric C-functions (the
+configuration is then outside the contact-formation cell, eq. (1)).
 """
 
 from __future__ import annotations
@@ -261,7 +263,11 @@ class Joint:
 
 @dataclass(frozen=True, eq=False)
 class ContactSystem:
-    """A validated whole-arm contact system (see the module docstring for all conventions).
+    r"""A validated whole-arm contact system (see the module docstring for all conventions).
+
+    ``geometry_violations`` lists the geometric C-functions :math:`h_{geo} \ge 0` of eq. (1) that
+    fail (e.g. overlapping bodies): a non-empty list puts the configuration outside the
+    contact-formation cell, so it cannot be in an FS-cell (the mechanics is still evaluated).
 
     ``W_n, W_t`` (and ``W_o`` in 3D) may be ``None``: they are then computed from each contact's
     point and frame. ``J_*`` may be ``None`` only for a system without joints or when every contact
@@ -279,6 +285,7 @@ class ContactSystem:
     J_o: np.ndarray | None = field(default=None, repr=False)
     g_obj: np.ndarray | None = field(default=None, repr=False)
     g_man: np.ndarray | None = field(default=None, repr=False)
+    geometry_violations: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.dimension not in (2, 3) or isinstance(self.dimension, bool):
@@ -324,6 +331,10 @@ class ContactSystem:
         object.__setattr__(self, "g_obj", _readonly(_finite_vector(self.g_obj, "g_obj", d)))
         gm = np.zeros(nj) if self.g_man is None else _finite_vector(self.g_man, "g_man", nj)
         object.__setattr__(self, "g_man", _readonly(gm))
+        gv = self.geometry_violations
+        if isinstance(gv, str) or not all(isinstance(v, str) and v for v in gv):
+            raise InputError("geometry_violations", gv, "a list of non-empty strings")
+        object.__setattr__(self, "geometry_violations", tuple(gv))
         ncomp = 2 if spatial else 1
         for c in contacts:
             if c.sliding is not None and len(c.sliding) != ncomp:
@@ -458,7 +469,8 @@ class ContactSystem:
 
     def _replace(self, **changes: Any) -> ContactSystem:
         kw = {k: getattr(self, k) for k in ("dimension", "contacts", "joints", "W_n", "W_t",
-                                             "W_o", "J_n", "J_t", "J_o", "g_obj", "g_man")}
+                                             "W_o", "J_n", "J_t", "J_o", "g_obj", "g_man",
+                                             "geometry_violations")}
         kw.update(changes)
         return ContactSystem(**kw)
 
@@ -482,14 +494,16 @@ class ContactSystem:
             "contacts": contacts,
             "g_obj": self.g_obj.tolist(),  # type: ignore[union-attr]
             "g_man": {n: float(self.g_man[k]) for k, n in enumerate(names)},  # type: ignore[index]
-        }
+        } | ({"geometry_violations": list(self.geometry_violations)}
+             if self.geometry_violations else {})
 
     @classmethod
     def from_dict(cls, doc: Any) -> ContactSystem:
         """Parse and validate a system-file document (InputError names the bad field)."""
         if not isinstance(doc, Mapping):
             raise InputError("system", type(doc).__name__, "a JSON object")
-        known = {"format", "version", "dimension", "joints", "contacts", "g_obj", "g_man"}
+        known = {"format", "version", "dimension", "joints", "contacts", "g_obj", "g_man",
+                 "geometry_violations"}
         extra = sorted(set(doc) - known)
         if extra:
             raise InputError("system", extra, f"only the keys {sorted(known)}")
@@ -558,7 +572,11 @@ class ContactSystem:
         gm: Any = _joint_row(g_man, names, "g_man") if not isinstance(g_man, list) else g_man
         if "g_obj" not in doc:
             raise InputError("g_obj", None, "the external wrench on the object")
-        return cls(dim, tuple(contacts), tuple(joints), g_obj=doc["g_obj"], g_man=gm, **kw)
+        gv = doc.get("geometry_violations", [])
+        if not isinstance(gv, list):
+            raise InputError("geometry_violations", gv, "a list of non-empty strings")
+        return cls(dim, tuple(contacts), tuple(joints), g_obj=doc["g_obj"], g_man=gm,
+                   geometry_violations=tuple(gv), **kw)
 
 
 def _joint_row(value: Any, names: Sequence[str], field_name: str) -> list[float]:

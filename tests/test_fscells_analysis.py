@@ -82,6 +82,14 @@ def test_block_finger_fs_cell_is_the_open_interval_to_three_quarters(x, stable):
     assert r.jamming_possible is (not stable)
 
 
+@pytest.mark.parametrize("x", [-0.5, 0.0])
+def test_block_finger_outside_the_cell_is_not_stable(x):
+    r = analyze(block_finger_system(x=x))
+    assert not r.first_order_stable and not r.geometry_ok
+    assert r.reasons[0].startswith("(1) outside the contact-formation cell")
+    assert analyze(block_finger_system(x=0.5)).geometry_ok
+
+
 def test_block_finger_singular_at_three_quarters():
     r = analyze(block_finger_system(x=0.75))
     assert not r.rank_ok and not r.first_order_stable

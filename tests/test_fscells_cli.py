@@ -100,6 +100,14 @@ def test_sweep_json_list(capsys):
         assert KEYS <= set(d)
 
 
+def test_sweep_from_zero_reports_the_cell_boundary(capsys):
+    code, out, _ = run(capsys, "example", "block-finger", "--sweep", "x=0:1:0.25", "--json")
+    docs = json.loads(out)
+    assert code == 0 and len(docs) == 5
+    assert docs[0]["first_order_stable"] is False and docs[0]["geometry_ok"] is False
+    assert [d["first_order_stable"] for d in docs[1:]] == [True, True, False, False]
+
+
 def test_sweep_other_parameters(capsys):
     code, out, _ = run(capsys, "example", "block-finger", "--sweep", "mu=0:0.6:0.3", "--x",
                        "0.5", "--json")
@@ -123,7 +131,7 @@ def test_malformed_sweep(capsys, spec):
 
 @pytest.mark.parametrize("argv,field", [
     (["--mu", "-0.5"], "mu"),
-    (["--x", "0"], "x"),
+    (["--x", "nan"], "x"),
     (["--x", "abc"], "--x"),
     (["--alpha", "-1"], "alpha"),
 ])

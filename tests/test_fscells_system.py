@@ -49,12 +49,24 @@ def test_block_finger_matrices_match_hand_derivation(x, alpha, beta, mg):
     assert [j.mode for j in s.joints] == ["position"] and s.joints[0].velocity < 0
 
 
-@pytest.mark.parametrize("kw", [{"x": 0.0}, {"x": -1.0}, {"mu": -0.1}, {"alpha": 0.0},
-                                {"beta": -2.0}, {"mg": 0.0}, {"x": float("nan")}])
+@pytest.mark.parametrize("kw", [{"mu": -0.1}, {"alpha": 0.0}, {"beta": -2.0}, {"mg": 0.0},
+                                {"x": float("nan")}, {"x": "left"}])
 def test_block_finger_bad_parameters(kw):
     with pytest.raises(InputError) as err:
         block_finger_system(**kw)
     assert list(kw)[0] in str(err.value)
+
+
+@pytest.mark.parametrize("x", [0.0, -0.5])
+def test_block_finger_outside_the_contact_formation_cell(x):
+    s = block_finger_system(x=x)
+    assert len(s.geometry_violations) == 1
+    doc = json.loads(json.dumps(s.to_dict()))
+    assert ContactSystem.from_dict(doc).geometry_violations == s.geometry_violations
+    assert block_finger_system(x=0.5).geometry_violations == ()
+    assert "geometry_violations" not in block_finger_system(x=0.5).to_dict()
+    with pytest.raises(InputError, match="geometry_violations"):
+        ContactSystem.from_dict({**doc, "geometry_violations": "overlap"})
 
 
 # ---------------------------------------------------------------------------- finite differences
