@@ -173,6 +173,18 @@ def test_frictionally_unstable_and_critical_band():
     assert downhill_vertex(RECT, 0, "left") == 1 and downhill_vertex(RECT, 0, "right") == 0
 
 
+def test_exactly_critical_slides_and_does_not_roll():
+    """Square, mu = mu_crit = 1: past tan(tilt) = 1 sliding is feasible (uphill vertex unloaded)
+    and rolling is not (empty roll window), as the derivation says."""
+    square = builtin_part("square")
+    assert mu_crit(square, 0, "right") == pytest.approx(1.0)
+    for tilt in (math.atan(1.0) + 0.01, math.atan(1.0) + 0.2):
+        r = feasible_motions(square, 0, tilt, 1.0)
+        assert r.has("slide", "ll") and not r.has("roll")
+    assert behavior(1.0, 1.0) == "critical"
+    assert frictionally_unstable(square, 0, "right", 1.0) is False
+
+
 def test_unstable_edge_and_cg_vertical():
     part = Part.create([[0, 0], [1, 0], [3, 1]])  # edge 0 unstable (centroid beyond vertex 1)
     assert mu_crit(part, 0, "left") is None and frictionally_unstable(part, 0, "left", 0.5) is None
