@@ -1,6 +1,6 @@
 """Lemma 9 (the thesis's closed form) against the frictionless energy model, and timings.
 
-Run: ``.venv/bin/python examples/lemma9_vs_model.py [--polygons N] [--seed S]``
+Run: ``PYTHONPATH=. .venv/bin/python examples/lemma9_vs_model.py [--polygons N] [--seed S]``
 
 For seeded random convex polygons (uniform density, and with the CG moved toward a random hull
 point, which creates unstable edges) and random openings, it compares three routes to the outcome
@@ -24,7 +24,7 @@ import numpy as np
 from quasistatic import InputError, Part
 from quasistatic.manipulator import beta_max
 from quasistatic.simulate import execute
-from quasistatic.tilt import lemma9_outcome, tilt_outcome
+from quasistatic.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
 
 
 def random_part(rng: np.random.Generator, n: int, uniform: bool) -> Part:
@@ -83,6 +83,18 @@ def main() -> None:
     base = times["execute"]
     print("time per route (baseline execute = 1): " + ", ".join(
         f"{k} {v / base:.3f}" for k, v in times.items()))
+    # opening partitions of one node: the model's (default) against Lemma 9's closed form
+    for n in (5, 10, 20):
+        a = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False) + rng.uniform(0.0, 0.2, n)
+        part = Part.create(np.c_[np.cos(a), np.sin(a)] * rng.uniform(0.8, 1.2, (n, 1)))
+        e = part.stable_edges[0]
+        t0 = time.perf_counter()
+        tilt_intervals(part, e, "left", method="model")
+        t1 = time.perf_counter()
+        tilt_intervals(part, e, "left", method="lemma9")
+        t2 = time.perf_counter()
+        print(f"tilt_intervals of one node, {n:2d}-gon: model {1e3 * (t1 - t0):7.1f} ms, "
+              f"lemma9 {1e3 * (t2 - t1):6.2f} ms, ratio {(t1 - t0) / (t2 - t1):6.1f}")
 
 
 if __name__ == "__main__":
