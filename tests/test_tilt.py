@@ -280,3 +280,24 @@ def test_sec_7_4_item_3_sliding_above_first_arc_end():
             for method in ("lemma9", "model"):
                 ivs = tilt_intervals(part, e, "left", method=method)
                 assert ivs[-1].kind == "sliding-transfer" and ivs[-1].lo == pytest.approx(p1)
+
+
+def test_executor_edge_cases():
+    rect = builtin_part("rectangle-3x2")
+    one = execute(rect, 0, "left", [(1.0, 0.3)])
+    assert one.visited == ((0, "left"),) and one.final == (0, "left") and one.start_stable
+    # through the flat floor and back: the part keeps its palm (the executor's history decides)
+    res = execute(rect, 0, "left", [(2.0, beta_max(2.0)), (math.pi, 0.0), (2.0, beta_max(2.0))])
+    assert res.final == (0, "left")
+    # an unstable start pose settles at once: edge 1 on the left palm with the right palm far away
+    part = Part.create([[0, 0], [1, 0], [2, 2]], cg=[1.2, 0.6])
+    bad = next(e.index for e in part.edges if not e.stable)
+    r = execute(part, bad, "left", [(math.pi, 0.0)])
+    assert not r.start_stable and r.final is not None and r.final[0] != bad
+    d = r.to_dict()
+    assert set(d) >= {"start", "controls", "visited", "final", "hinge_crossings"}
+    for controls in ([], [(1.0, 2.0)], [(0.0, 0.0)], [(1.0,)], 5):
+        with pytest.raises(InputError):
+            execute(rect, 0, "left", controls)
+    with pytest.raises(InputError):
+        execute(rect, 0, "left", [(1.0, 0.0)], step=0.0)
