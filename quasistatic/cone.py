@@ -612,13 +612,15 @@ class Cone:
         else:
             # f . x >= -CONE_TOL |x| for every facet, |e . x| <= CONE_TOL |x| off the span: the
             # angular test on x / |x| without dividing (x = 0 passes both)
+            # (k, K) products reduced along the first axis: numpy's reductions over a short
+            # trailing axis are ~10x slower than element-wise minima across rows
             tol = CONE_TOL * np.sqrt(np.einsum("ij,ij->i", X2, X2))
             if len(self.inequalities):
-                ok = (X2 @ self._ineq_t).min(axis=1) >= -tol
+                ok = (self.inequalities @ X2.T).min(axis=0) >= -tol
             else:
                 ok = np.ones(len(X2), dtype=bool)
             if len(self.equalities):
-                ok &= np.abs(X2 @ self.equalities.T).max(axis=1) <= tol
+                ok &= np.abs(self.equalities @ X2.T).max(axis=0) <= tol
             out = ok
         return bool(out[0]) if single else out
 
@@ -690,6 +692,13 @@ def _facet_test_3d(M: np.ndarray, x: np.ndarray) -> bool | None:
     return not bool(np.any((facet_pos & (xd < -tol)) | (facet_neg & (xd > tol))))
 
 
+#: contains_batch sends a cone through the single-cone route (:class:`Cone`, exact rank by SVD)
+#: when no generator is farther than this (unit vectors: the sine of the angle) from the plane of
+#: any generator pair. Far above RANK_TOL on purpose: every nearly planar cone gets Cone's exact
+#: rank-deficient treatment, and only clearly full-rank cones take the vectorized facet test.
+BATCH_RANK_GUARD = 1e-6
+
+
 def contains_batch(Ms: Any, X: Any) -> np.ndarray:
     r"""Vectorized facet test: ``X[k] in cone(Ms[k])`` for K cones of shape ``(3, N)``.
 
@@ -710,30 +719,35 @@ def contains_batch(Ms: Any, X: Any) -> np.ndarray:
     if V.shape != (G.shape[0], 3):
         raise InputError("X", V.shape, f"shape ({G.shape[0]}, 3)")
     K, _, N = G.shape
-    gn = np.linalg.norm(G, axis=1, keepdims=True)
-    Gu = G / np.where(gn > 0, gn, 1.0)
-    vn = np.linalg.norm(V, axis=1, keepdims=True)
-    Vu = V / np.where(vn > 0, vn, 1.0)
-    if N >= 3:
-        s = np.linalg.svd(Gu, compute_uv=False)
-        degenerate = s[:, 2] <= RANK_TOL * np.maximum(1.0, s[:, 0])
-    else:  # fewer than 3 generators never span R^3
-        degenerate = np.ones(K, dtype=bool)
+    # cone index k last: every step is element-wise over K, reductions run across rows
+    Gt = np.ascontiguousarray(G.transpose(1, 2, 0))  # 3 x N x K
+    gn = np.sqrt((Gt * Gt).sum(axis=0))  # N x K
+    Gt = Gt / np.where(gn > 0, gn, 1.0)
+    Vt = np.ascontiguousarray(V.T)  # 3 x K
+    vn = np.sqrt((Vt * Vt).sum(axis=0))  # K
+    Vt = Vt / np.where(vn > 0, vn, 1.0)
+    degenerate = np.ones(K, dtype=bool)  # fewer than 3 generators never span R^3
     if N >= 2:
         ii, jj = np.triu_indices(N, 1)
-        C = np.cross(Gu[:, :, ii].transpose(0, 2, 1), Gu[:, :, jj].transpose(0, 2, 1))  # K x P x 3
-        cn = np.linalg.norm(C, axis=2, keepdims=True)
-        usable = cn[..., 0] > PARALLEL_TOL
+        A, B = Gt[:, ii, :], Gt[:, jj, :]  # 3 x P x K
+        C = np.array([A[1] * B[2] - A[2] * B[1], A[2] * B[0] - A[0] * B[2],
+                      A[0] * B[1] - A[1] * B[0]])  # 3 x P x K
+        cn = np.sqrt((C * C).sum(axis=0))  # P x K
+        usable = cn > PARALLEL_TOL
         Cu = C / np.where(cn > 0, cn, 1.0)
-        D = np.einsum("kpd,kdn->kpn", Cu, Gu)
-        pos_valid = usable & np.all(D >= -CONE_TOL, axis=2)
-        neg_valid = usable & np.all(D <= CONE_TOL, axis=2)
-        xd = np.einsum("kpd,kd->kp", Cu, Vu)
+        D = (Cu[0][:, None, :] * Gt[0][None] + Cu[1][:, None, :] * Gt[1][None]
+             + Cu[2][:, None, :] * Gt[2][None])  # P x N x K
+        if N >= 3:  # rank 3 iff some generator is off some pair's plane (|f . g| > 0)
+            off_plane = np.where(usable[:, None, :], np.abs(D), 0.0).max(axis=(0, 1))
+            degenerate = off_plane <= BATCH_RANK_GUARD
+        pos_valid = usable & (D >= -CONE_TOL).all(axis=1)
+        neg_valid = usable & (D <= CONE_TOL).all(axis=1)
+        xd = Cu[0] * Vt[0] + Cu[1] * Vt[1] + Cu[2] * Vt[2]  # P x K
         violated = (pos_valid & (xd < -CONE_TOL)) | (neg_valid & (xd > CONE_TOL))
-        out = ~np.any(violated, axis=1)
+        out = ~violated.any(axis=0)
     else:
         out = np.zeros(K, dtype=bool)
-    out |= vn[:, 0] == 0
+    out |= vn == 0
     for k in np.flatnonzero(degenerate):
         out[k] = bool(Cone(G[k]).contains(V[k]))
     return out
