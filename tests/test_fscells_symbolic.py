@@ -589,3 +589,51 @@ def test_palm_right_force_vanishes_where_omata_cone_sees_finger():
     D = derive_block_finger()
     roots = sp.solve(sp.numer(sp.together(D.c_A[1])), X)
     assert len(roots) == 1 and sp.simplify(roots[0] - D.omata_x) == 0
+
+
+def test_rolling_contact_and_effort_joint_vs_numeric_analyze():
+    """palm-left rolling (c_n, c_t), the others sliding, the finger torque-controlled: Q_I is
+    4 x 4 (Cor. 3: 2 n_R + n_S = 3 + 1), c_A is linear in tau, (25) decides forces_ok; no
+    position-controlled joint, so (39) is vacuous (jamming possible) in both routes."""
+    analyze, _ = _numeric_api()
+    system_mod = pytest.importorskip("fscells.system")
+    th = sp.Symbol("theta")
+    contacts = [
+        PlanarContact("palm-left", (X, 0), (0, 1), None, "rolling", MU),
+        PlanarContact("palm-right", (X + 2, 0), (0, 1), None, "sliding", MU, (1, 0)),
+        PlanarContact("finger", (X, 1), (sp.sin(th), -sp.cos(th)), 0, "sliding", MU, (-1, 0)),
+    ]
+    S = planar_symbolic_system(contacts, [PlanarJoint("finger", (0, 0))], weight=1,
+                               cg=(X + 1, sp.Rational(1, 2)), parameters=(X, th, MU),
+                               effort_joints=("finger",), planned=(0,))
+    lf = lambdify_fscell(S, simplify="cancel")
+    assert lf.labels == ("palm-left.n", "palm-left.t", "palm-right.n", "finger.n")
+    rng = np.random.default_rng(12)
+    seen = set()
+    for _ in range(12):
+        x, mu, tau = rng.uniform(0.2, 2.0), rng.uniform(0.2, 0.9), rng.uniform(-3.0, 0.5)
+        thv = math.atan2(1.0, x)
+        sub = {X: x, th: thv, MU: mu}
+
+        def num(m, sub=sub):
+            return np.array(sp.Matrix(m).subs(sub), dtype=float)
+
+        cs = system_mod.ContactSystem(
+            2,
+            (system_mod.Contact("palm-left", mu, "rolling"),
+             system_mod.Contact("palm-right", mu, "sliding", sliding=(1.0,)),
+             system_mod.Contact("finger", mu, "sliding", sliding=(-1.0,))),
+            (system_mod.Joint("finger", "effort", effort=tau),),
+            W_n=num(S.W_n), W_t=num(S.W_t), J_n=num(S.J_n), J_t=num(S.J_t),
+            g_obj=num(S.g_obj).ravel())
+        rep = _report_dict(analyze(cs))
+        v = lf.classify(x, thv, mu, tau)
+        # same order (the numeric labels use ":" where ours use ".")
+        assert [lab.replace(":", ".") for lab in rep["contact_force_labels"]] == list(lf.labels)
+        np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(x, thv, mu, tau),
+                                   rtol=1e-7, atol=1e-9)
+        assert rep["forces_ok"] == bool(v.forces_ok)
+        assert rep["jamming_possible"] == bool(v.jamming_possible) is True
+        assert rep["first_order_stable"] == bool(v.first_order_stable) is False
+        seen.add(bool(v.forces_ok))
+    assert seen == {True, False}
