@@ -167,6 +167,8 @@ class BlockFingerDerivation:
     see_each_other_x: sp.Expr
     omata_apex: tuple
     omata_x: sp.Expr
+    c_roots: tuple
+    fs_cell_general: Any
 
     def to_dict(self) -> dict[str, Any]:
         def s(v: Any) -> Any:
@@ -222,7 +224,13 @@ def derive_block_finger() -> BlockFingerDerivation:
     apex = (sp.simplify(X - MU * apex_s), sp.simplify(apex_s))
     a2, b2 = cone_coefficients((apex[0] - X, apex[1] - ALPHA), *finger_cone)
     omata_x = _threshold(a2, b2)
+    # general cell: on x < x* (D < 0) c_3 > 0 and every jamming entry < 0; c_1 > 0 iff x > x_c1,
+    # c_2 > 0 iff x < x_c2, and x_c2 - x* = alpha^2 (1 + mu^2) / (2 (alpha mu + beta)) > 0
+    roots = tuple(sp.solve(sp.numer(sp.together(e)), X) for e in inten.c_A)
+    x_c1, x_star = sp.simplify(roots[0][0]), singular[0]
+    general = sp.Interval.open(sp.Max(0, x_c1), x_star)
     return BlockFingerDerivation(
+        c_roots=roots, fs_cell_general=general,
         W_n=_simp(S.W_n), W_t=_simp(S.W_t), J_n=_simp(S.J_n), J_t=_simp(S.J_t),
         W_Amu=_simp(fm.W_Amu), J_Amu=_simp(fm.J_Amu), W_z=_simp(fm.W_z), J_z=_simp(fm.J_z),
         minus_g_obj=_simp(-S.g_obj), f_geo=f_geo, sliding_velocity=vel, det_W_n=det_wn,

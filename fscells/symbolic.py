@@ -56,7 +56,7 @@ joints (no rows) (39) is vacuous, hence feasible (nothing opposes a conversion t
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any
 
@@ -172,7 +172,6 @@ class SymbolicSystem:
     effort_joints: tuple[str, ...] = ()
     planned: tuple[Any, ...] | None = None
     tau: tuple[sp.Symbol, ...] | None = None
-    reference: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         if self.dimension not in (2, 3):

@@ -637,3 +637,51 @@ def test_rolling_contact_and_effort_joint_vs_numeric_analyze():
         assert rep["first_order_stable"] == bool(v.first_order_stable) is False
         seen.add(bool(v.forces_ok))
     assert seen == {True, False}
+
+
+def test_general_fs_cell_closed_form_vs_lambdified():
+    """Derived (general parameters): FS-cell = (max(0, x_c1), x*), x_c1 the root of c_1,
+    x* = alpha (1 - mu^2)/(2 mu); the root x_c2 of c_2 is always beyond x*."""
+    D = derive_block_finger()
+    x_c1, x_c2 = D.c_roots[0][0], D.c_roots[1][0]
+    x_star = D.singular_x[0]
+    assert sp.simplify(x_c1 - (2 * ALPHA * MU - BETA * (1 + MU**2)) / (2 * MU**2)) == 0
+    assert sp.simplify(x_c2 - x_star - ALPHA**2 * (1 + MU**2) / (2 * (ALPHA * MU + BETA))) == 0
+    lf = block_finger_lambdified()
+    rng = np.random.default_rng(21)
+    nonempty = 0
+    for _ in range(40):
+        al, be, mu, mg = rng.uniform(0.3, 2), rng.uniform(0.2, 3), rng.uniform(0.05, 1.2), 1.0
+        vals = {ALPHA: al, BETA: be, MU: mu}
+        lo = max(0.0, float(x_c1.subs(vals)))
+        hi = float(x_star.subs(vals))
+        xs = np.linspace(0.001, 4.0, 400)
+        far = np.minimum(np.abs(xs - lo), np.abs(xs - hi)) > BOUNDARY_MARGIN
+        expect = (xs > lo) & (xs < hi)
+        got = lf.classify(xs, al, be, mu, mg).first_order_stable
+        assert np.array_equal(got[far], expect[far])
+        nonempty += bool(expect.any())
+    assert 0 < nonempty < 40  # mu >= 1 (x* <= 0) or narrow tall blocks give an empty cell
+
+
+def test_degenerate_parallel_normals_and_cg_on_a_contact_vertical():
+    a, phi = sp.Symbol("a", positive=True), sp.Symbol("phi", real=True)
+    # three vertical normals: W_n has rank 2, det = 0 identically; c_A is nan, never stable
+    S = planar_symbolic_system([PlanarContact(n, (p, 0), (0, 1)) for n, p in
+                                (("A", -1), ("B", a), ("C", 2))],
+                               [], weight=1, cg=(0, 1), parameters=(a,))
+    lf = lambdify_fscell(S)
+    assert lf.intensities.det == 0
+    v = lf.classify(np.array([0.5, 1.0]))
+    assert not v.rank_ok.any() and not v.first_order_stable.any()
+    assert np.isnan(lf.contact_forces(0.5)).all()
+    # CG on the vertical of contact A: B carries nothing (c_B = 0 identically), and a horizontal
+    # contact C cannot be balanced (c_C = 0): both are "about to break", eq. (16)
+    S2 = planar_symbolic_system(
+        [PlanarContact("A", (-1, 0), (0, 1)), PlanarContact("B", (1, 0), (0, 1)),
+         PlanarContact("C", (0, 1), (sp.cos(phi), sp.sin(phi)))],
+        [], weight=1, cg=(-1, sp.Rational(1, 2)), parameters=(phi,))
+    cf = physical_cfunctions(S2, breaking=("B", "C"))
+    assert list(cf.h_phy) == [1] and list(cf.f_phy1) == [0, 0]
+    sets = passive_sets(S2)
+    assert not sets.contains({phi: 0.3}) and not sets.contains({phi: -2.0})
