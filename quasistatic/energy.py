@@ -127,20 +127,27 @@ def _support(geo: _Geometry, n: tuple[float, float], theta: float
              ) -> tuple[float, np.ndarray, np.ndarray]:
     """g_k = -n . R(theta) r_k and g_k' for all hull vertices."""
     c, s = math.cos(theta), math.sin(theta)
-    mx, my = c * n[0] + s * n[1], -s * n[0] + c * n[1]  # R(theta)^T n
-    g = -(geo.r[:, 0] * mx + geo.r[:, 1] * my)
-    dg = -(geo.jr[:, 0] * mx + geo.jr[:, 1] * my)
+    m = np.array([-(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])])  # -R(theta)^T n
+    g = geo.r @ m
+    dg = geo.jr @ m
     return float(g.max()), g, dg
 
 
 def _one_sided(geo: _Geometry, n: tuple[float, float], theta: float
                ) -> tuple[float, float, float, int, int]:
     """(s, left derivative, right derivative, active vertex on the left, on the right)."""
-    s, g, dg = _support(geo, n, theta)
-    ties = np.flatnonzero(g >= s - ANGLE_TOL * geo.size)
-    d = dg[ties]
+    c, s = math.cos(theta), math.sin(theta)
+    m = np.array([-(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])])  # -R(theta)^T n
+    g = geo.r @ m
+    k = int(g.argmax())
+    smax = float(g[k])
+    ties = np.flatnonzero(g >= smax - ANGLE_TOL * geo.size)
+    if ties.size == 1:  # one contact vertex: the common case, no tie-breaking needed
+        d = float(geo.jr[k] @ m)
+        return smax, d, d, k, k
+    d = geo.jr[ties] @ m
     kl, kr = int(ties[int(np.argmin(d))]), int(ties[int(np.argmax(d))])
-    return s, float(d.min()), float(d.max()), kl, kr
+    return smax, float(d.min()), float(d.max()), kl, kr
 
 
 def _slopes(geo: _Geometry, cone: _Cone, theta: float) -> tuple[float, float, float, tuple, tuple]:
