@@ -29,16 +29,28 @@ stable edge it rolls to on a flat floor). Equivalently: at the end of the tilt t
 horizontal, the potential is the floor's (:math:`U = s_R`), and the part ends in the floor basin
 that contains the orientation it would have if it had been carried rigidly by the left palm.
 
+Two routes
+----------
+:func:`lemma9_outcome` / :func:`lemma9_intervals` are this closed form (the thesis's prediction).
+:func:`tilt_outcome` / :func:`tilt_intervals` (default ``method="model"``) compute the outcome in
+the project's frictionless quasistatic energy model, event by event (the part stays while the tilt
+is inside its node's region interval, closed form in :mod:`quasistatic.regions`, then descends
+:math:`U`); the step-by-step executor :func:`quasistatic.simulate.execute` agrees with it. The two
+routes coincide on the built-in parts but not always: Lemma 9's proof has gaps (overshoot past
+an edge that is not yet stable on the sloped palm, rolling on the start palm, unstable edges of
+the start arc, a blocked part tipping back), documented with numbers in
+``notes/cone-manipulator.md``.
+
 Outcomes and their representation (``TiltOutcome.kind``)
 --------------------------------------------------------
-* ``"transfer"``: to stable edge J on the other palm (J != start edge).
-* ``"sliding-transfer"``: the ray hits the start edge's own arc, :math:`\phi > \phi^\star_1`
-  (Lemma 9 item 3): the part ends on the *same* edge on the other palm, after its edge bridged
-  the hinge. ``sliding_transfer`` is then true in ``to_dict()``.
-* ``"blocked"``: the same openings when the device forbids sliding transfers
-  (``sliding_transfer=False``): the part stays on its start edge on its start palm, pressed
-  into the hinge (``to`` equals ``from``; the graph has no arc for it).
-* ``"balanced"``: the opening is a critical opening (within :data:`CRITICAL_TOL`): the part ends
+* ``"transfer"``: to stable edge J on the other palm.
+* ``"sliding-transfer"``: the route slid an edge across the hinge (Lemma 9 item 3: the ray hits
+  the start edge's own arc, :math:`\phi > \phi^\star_1`, and the part ends on the same edge on
+  the other palm). ``sliding_transfer`` is then true in ``to_dict()``.
+* ``"blocked"``: the device forbids sliding transfers (``sliding_transfer=False``) and the part
+  ends on its start palm, pressed into the hinge (Lemma 9: ``to`` equals ``from``); the graph
+  has no arc for it.
+* ``"balanced"``: a critical opening: the outcomes just below and above differ, the part ends
   balanced on a vertex in unstable equilibrium and the model does not decide; ``to`` is None
   (JSON ``null``).
 
