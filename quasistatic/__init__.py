@@ -59,6 +59,8 @@ from .tilt import (
     TiltOutcome,
     circle_arcs,
     critical_openings,
+    lemma9_intervals,
+    lemma9_outcome,
     tilt_intervals,
     tilt_outcome,
 )
@@ -98,6 +100,8 @@ __all__ = [
     "tilt_intervals",
     "critical_openings",
     "circle_arcs",
+    "lemma9_outcome",
+    "lemma9_intervals",
     # issue 2: centers of rotation, motions, mu_crit
     "PointContact",
     "MotionClass",
