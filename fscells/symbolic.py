@@ -152,7 +152,7 @@ class SymbolicSystem:
     r"""Matrices of Sec. 2.3-2.4 as sympy expressions (see the module docstring for conventions).
 
     ``parameters`` fixes the argument order of the lambdified functions; ``planned`` holds the
-    sign (or a sign expression) of the planned velocity of every joint (ignored for
+    sign (or a sign expression) of the planned velocity of every joint (empty: all 0; ignored for
     effort-controlled joints); ``tau`` the effort symbols of the effort-controlled joints
     (default ``tau_<joint name>``). ``W_o``/``J_o`` may be omitted in the plane.
     """
@@ -170,8 +170,8 @@ class SymbolicSystem:
     J_o: Any = None
     g_man: Any = None
     effort_joints: tuple[str, ...] = ()
-    planned: tuple[Any, ...] | None = None
-    tau: tuple[sp.Symbol, ...] | None = None
+    planned: tuple[Any, ...] = ()
+    tau: tuple[sp.Symbol, ...] = ()
 
     def __post_init__(self) -> None:
         if self.dimension not in (2, 3):
@@ -207,12 +207,12 @@ class SymbolicSystem:
             if j not in joints:
                 raise InputError("effort_joints", j, f"one of the joint names {list(joints)}")
         object.__setattr__(self, "effort_joints", tuple(self.effort_joints))
-        planned = (0,) * nt if self.planned is None else tuple(self.planned)
+        planned = (0,) * nt if not self.planned else tuple(self.planned)
         if len(planned) != nt:
             raise InputError("planned", planned, f"{nt} planned-velocity signs (one per joint)")
         object.__setattr__(self, "planned", tuple(sp.sympify(p) for p in planned))
-        tau = self.tau
-        if tau is None:
+        tau = tuple(self.tau)
+        if not tau:
             tau = tuple(sp.Symbol(f"tau_{j}", real=True) for j in self.effort_joints)
         if len(tau) != len(self.effort_joints):
             raise InputError("tau", tau, "one effort symbol per effort-controlled joint")

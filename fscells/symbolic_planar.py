@@ -115,6 +115,7 @@ def planar_symbolic_system(
                 jt.append(cross2(a, t))
             else:
                 u = jnt.axis
+                assert u is not None  # PlanarJoint: exactly one of pivot / axis
                 jn.append(u[0] * n[0] + u[1] * n[1])
                 jt.append(u[0] * t[0] + u[1] * t[1])
         jn_rows.append(jn)
@@ -135,5 +136,5 @@ def planar_symbolic_system(
         parameters=tuple(parameters),
         g_man=None if g_man is None else sp.Matrix(list(g_man)),
         effort_joints=tuple(effort_joints),
-        planned=None if planned is None else tuple(planned),
+        planned=() if planned is None else tuple(planned),
     )
