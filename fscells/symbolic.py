@@ -560,7 +560,8 @@ class FSCellClassification:
     """Vectorized FS-cell verdicts (arrays broadcast over the arguments).
 
     ``rank_ok``: P_I nonsingular (eq. (23)-(24)) and Q_I nonsingular (eq. (30)-(31)), both for
-    the given effort-controlled joints (E_P = E_Q); ``forces_ok``: c_A > 0 (eq. (26); rolling
+    the given effort-controlled joints (E_P = E_Q); ``jamming_possible`` is False where no sliding
+    contact has friction (nothing can convert to rolling: Thm. 1 applies); ``forces_ok``: c_A > 0 (eq. (26); rolling
     contacts also need (25), checked on their (n, t, o) components); ``jamming_possible``:
     (39)-(40) feasible; ``first_order_stable``: all of it (Thm. 3, with the joints' control modes
     as given, i.e. E_P = E_Q).
@@ -692,7 +693,13 @@ class LambdifiedFSCell:
         forces_ok = rank_ok & _forces_positive(self, c, cmax, args)
         J = self.jamming_matrix(*args)
         jam = _jamming_vectorized(J, self.n_free)
-        jam = jam & rank_ok
+        # only a sliding contact with friction can convert to rolling (mu = 0: Thm. 1, no jam)
+        mus = self._f_mu(*args)
+        sliding = [k for k, c in enumerate(self.system.contacts) if c.interaction == "sliding"]
+        frictional = np.zeros(rank_ok.shape, dtype=bool)
+        for k in sliding:
+            frictional = frictional | (np.broadcast_to(mus[..., k], rank_ok.shape) > 0)
+        jam = jam & rank_ok & frictional
         stable = rank_ok & forces_ok & ~jam
         return FSCellClassification(rank_ok=rank_ok, forces_ok=forces_ok,
                                     jamming_possible=jam, first_order_stable=stable)

@@ -421,9 +421,34 @@ def test_active_frictionless_cell_depends_on_tau():
         Q = np.array([[0, 0, -1, n3[0]], [1, 1, 0, n3[1]], [0.5, 2.5, 0.5, m3], [0, 0, 0, m3]])
         c = np.linalg.solve(Q, [0, 1, 1.5, tv])
         np.testing.assert_allclose(lf.contact_forces(thv, tv), c, rtol=1e-9, atol=1e-12)
-    # more effort joints than n_c - dof (Cor. 1 violated) is bad input
-    with pytest.raises(InputError):
+    # frictionless: no contact can convert to rolling, so Thm. 1 decides (no jamming test)
+    taus = np.array([-3.0, 0.5])
+    v = lf.classify(thv, taus)
+    assert not v.jamming_possible.any()
+    assert v.first_order_stable.tolist() == [True, False]  # the finger must push: tau < 0
+    # hand derivation: the finger's torque is j_n c_f = -gamma c_f, the wall balances its push
+    gamma2 = 1.25
+    C = lf.contact_forces(thv, taus)
+    np.testing.assert_allclose(C[:, 3], -taus / math.sqrt(gamma2), rtol=1e-12)
+    np.testing.assert_allclose(C[:, 2], -taus * 1.0 / gamma2, rtol=1e-12)
+    with pytest.raises(InputError):  # more effort joints than n_c - dof (Cor. 1 violated)
         applicable_intensities(SymbolicSystem(**{**S.__dict__, "effort_joints": ()}))
+    # the numeric route's Theorem 1 on the same matrices (skips only while it is absent)
+    analyze, _ = _numeric_api()
+    system_mod = importlib.import_module("fscells.system")
+
+    def num(m):
+        return np.array(sp.Matrix(m).subs(th, thv), dtype=float)
+
+    for tv, stable in zip(taus, v.first_order_stable, strict=True):
+        cs = system_mod.ContactSystem(
+            2, tuple(system_mod.Contact(c.name, 0.0, "sliding") for c in S.contacts),
+            (system_mod.Joint("finger", "effort", effort=float(tv)),), W_n=num(S.W_n),
+            W_t=num(S.W_t), J_n=num(S.J_n), J_t=num(S.J_t), g_obj=num(S.g_obj).ravel())
+        rep = _report_dict(analyze(cs))
+        np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(thv, tv),
+                                   rtol=1e-9, atol=1e-12)
+        assert rep["first_order_stable"] == bool(stable) and rep["passive"] is False
 
 
 # -------------------------------------------------------------------------------------------
