@@ -86,6 +86,7 @@ def test_plan_text(capsys):
     ["plan", "square", "--start", "0:left", "--goal", "1:any", "--min-opening", "-1"],
     ["plan", "square", "--start", "0:left"],                            # missing --goal
     ["graph", "square", "--min-opening", "3.5"],
+    ["graph", "square", "--min-opening", "0"],                         # outside (0, pi]
     ["graph", "square", "--min-opening", "nan"],
     ["graph", "square", "--mu", "-0.1"],
     ["graph", "no-such-part"],

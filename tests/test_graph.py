@@ -260,10 +260,8 @@ def test_model_arcs_agree_with_the_executor_builtin(name):
         assert _executor_disagreements(builtin_part(name), sliding) == []
 
 
-@pytest.mark.xfail(reason="mechanics bug reported: model_intervals labels some intervals with "
-                          "an outcome that tilt_outcome/execute do not give (random polygons)",
-                   strict=False)
 def test_model_arcs_agree_with_the_executor_random():
+    """Random polygons (these two exposed a disagreement, fixed in the mechanics module)."""
     rng = np.random.default_rng(21)
     bad = []
     for k in range(2):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..graph import TransitionGraph, transition_graph
+from ..graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
 
 NAME = "graph"
@@ -20,8 +20,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
                         help="the device cannot slide the part over the hinge")
-    parser.add_argument("--min-opening", type=float, default=0.0, metavar="PHI",
-                        help="smallest cone opening the device reaches (rad, default 0)")
+    parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
+                        help="smallest cone opening the device reaches, in (0, pi] rad "
+                             "(default: no limit)")
     parser.add_argument("--mu", type=float, default=None, metavar="MU",
                         help="friction coefficient: flag frictionally unstable states")
     parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
@@ -31,10 +32,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="draw the graph into FILE (needs matplotlib)")
 
 
+def _min_opening(value: float | None) -> float:
+    """``--min-opening PHI`` must be an opening in (0, pi]; omitted means no limit (0)."""
+    return 0.0 if value is None else check_opening(value, "--min-opening", allow_zero=False)
+
+
 def run(args: argparse.Namespace) -> TransitionGraph:
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
-                         min_opening=args.min_opening, mu=args.mu, method=args.method)
+                         min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method)
     if args.plot:
         from ..plot import plot_graph
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..graph import check_opening
 from ..part import load_part
 from ..plan import Plan, plan
 
@@ -25,8 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="goal state (any: either palm)")
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
                         help="the device cannot slide the part over the hinge")
-    parser.add_argument("--min-opening", type=float, default=0.0, metavar="PHI",
-                        help="smallest cone opening the device reaches (rad, default 0)")
+    parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
+                        help="smallest cone opening the device reaches, in (0, pi] rad "
+                             "(default: no limit)")
     parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
                         help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
                              "model's own (slower)")
@@ -34,10 +36,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="draw the plan as a strip of snapshots into FILE (needs matplotlib)")
 
 
+def _min_opening(value: float | None) -> float:
+    """``--min-opening PHI`` must be an opening in (0, pi]; omitted means no limit (0)."""
+    return 0.0 if value is None else check_opening(value, "--min-opening", allow_zero=False)
+
+
 def run(args: argparse.Namespace) -> Plan:
     part = load_part(args.part)
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
-             min_opening=args.min_opening, method=args.method)
+             min_opening=_min_opening(args.min_opening), method=args.method)
     if args.plot and p.found:
         from ..plot import plot_plan
 
