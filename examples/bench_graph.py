@@ -34,6 +34,7 @@ import time
 
 import networkx as nx
 import numpy as np
+from scipy.spatial import ConvexHull
 
 from quasistatic.graph import PALMS, Node, transition_graph
 from quasistatic.part import Part
@@ -73,7 +74,8 @@ def sampled_arcs(part: Part, samples: int) -> set[tuple[Node, Node]]:
 
 def theorem_check(count: int, method: str, seed: int) -> None:
     """Premises of Thm. 12, 14, 15, Cor. 13 vs strong connectivity on ``count`` seeded polygons
-    (3-9 random points near a circle, every other one with its CG displaced), both device modes.
+    (convex hulls of 3-9 random points near a circle, every other one with its CG displaced),
+    both device modes.
     """
     from quasistatic.errors import InputError
     from quasistatic.graph import (
@@ -92,6 +94,7 @@ def theorem_check(count: int, method: str, seed: int) -> None:
         ang = np.sort(rng.uniform(0.0, 2 * np.pi, n))
         r = rng.uniform(0.6, 1.4, n)
         pts = np.c_[r * np.cos(ang), r * np.sin(ang)]
+        pts = pts[ConvexHull(pts).vertices]
         part = Part.create(pts)
         if k % 2:
             try:
