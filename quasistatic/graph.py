@@ -126,9 +126,10 @@ class GraphNode:
     """A node with its friction annotation (Ch. 4, Def. 4.1).
 
     ``mu_crit`` is the critical friction coefficient of the resting edge on that palm for the
-    direction of the next tilt (None where the mu_crit module gives none);
-    ``frictionally_unstable`` is ``mu > mu_crit`` style verdict of the mu_crit module for the
-    graph's ``mu``, None when no ``mu`` was given.
+    direction of the next tilt (cw from the left palm, ccw from the right; None where the mu_crit
+    module gives none); ``frictionally_unstable`` is the mu_crit module's verdict for the
+    graph's ``mu`` (the edge tends to roll rather than slide when the tilt starts), None when no
+    ``mu`` was given.
     """
 
     node: Node
@@ -323,9 +324,11 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     transfers on a device without them, and intervals narrower than :data:`MIN_INTERVAL_WIDTH`.
 
     >>> from quasistatic.part import builtin_part
-    >>> g = transition_graph(builtin_part("triangle"), sliding_transfer=False)  # doctest: +SKIP
-    >>> len(g.components), g.orientable                                        # doctest: +SKIP
+    >>> g = transition_graph(builtin_part("triangle"), sliding_transfer=False)
+    >>> len(g.components), g.orientable                      # Fig. 7.7: three 2-cliques
     (3, False)
+    >>> [str(n) for n in g.components[0]], g.arcs[0].tilt, g.arcs[0].openings[0][1]
+    (['0:left', '1:right'], 'cw', 2.0943951023931953)
     """
     import networkx as nx
 
