@@ -10,6 +10,8 @@ from collections import namedtuple
 import networkx as nx
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.spatial import ConvexHull
 
 from quasistatic.errors import InputError
@@ -447,3 +449,23 @@ def test_bad_options_raise_input_error(kwargs):
 def test_bad_part_raises_input_error():
     with pytest.raises(InputError):
         transition_graph("square")  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------------------------- properties
+@settings(deadline=None, max_examples=15)
+@given(seed=st.integers(0, 10_000), n=st.integers(3, 12), jitter=st.sampled_from([0.0, 0.2]),
+       sliding=st.booleans(), phi_min=st.sampled_from([0.0, 0.3, 1.2]))
+def test_arcs_partition_the_allowed_openings(seed, n, jitter, sliding, phi_min):
+    """From one state, the arcs' opening sets are disjoint and inside [phi_min, pi]; every arc
+    has the tilt sense of its palm; the SCCs partition the states."""
+    part = random_polygon(np.random.default_rng(seed), n, cg_jitter=jitter)
+    g = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min)
+    for s in g.states:
+        ivs = sorted(iv for a in g.arcs_from(s) for iv in a.openings)
+        for (_, hi), (lo2, _) in zip(ivs, ivs[1:], strict=False):
+            assert hi <= lo2 + G.OPENING_MERGE_TOL
+        assert all(phi_min - 1e-12 <= lo < hi <= math.pi + 1e-12 for lo, hi in ivs)
+        for a in g.arcs_from(s):
+            assert a.tilt == ("cw" if s.palm == "left" else "ccw")
+            assert sliding or not a.sliding_transfer
+    assert sorted(n for c in g.components for n in c) == sorted(g.states)
