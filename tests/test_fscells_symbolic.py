@@ -710,3 +710,19 @@ def test_degenerate_parallel_normals_and_cg_on_a_contact_vertical():
     assert list(cf.h_phy) == [1] and list(cf.f_phy1) == [0, 0]
     sets = passive_sets(S2)
     assert not sets.contains({phi: 0.3}) and not sets.contains({phi: -2.0})
+
+
+def test_wrenches_are_gradients_of_geometric_cfunctions():
+    """Sec. 2.3: w_n^T = df_geo/dq and j_n = -df_geo/dtheta (so that eq. (4) is d f_geo/dt = 0),
+    with q = (q_x, q_y, phi) displacing the block rigidly about the world origin."""
+    qx, qy, phi = sp.symbols("q_x q_y phi", real=True)
+    R = sp.Matrix([[sp.cos(phi), -sp.sin(phi)], [sp.sin(phi), sp.cos(phi)]])
+    S = block_finger_configuration_system(slide=False)
+    corners = [sp.Matrix([X, 0]), sp.Matrix([X + BETA, 0]), sp.Matrix([X, ALPHA])]
+    normals = [sp.Matrix([0, 1]), sp.Matrix([0, 1]), sp.Matrix([sp.sin(THETA), -sp.cos(THETA)])]
+    at0 = {qx: 0, qy: 0, phi: 0}
+    for i, (p, n) in enumerate(zip(corners, normals, strict=True)):
+        f = ((R * p + sp.Matrix([qx, qy])).T * n)[0]  # signed distance from the contact line
+        grad_q = [sp.diff(f, v).subs(at0) for v in (qx, qy, phi)]
+        assert all(sp.simplify(g - w) == 0 for g, w in zip(grad_q, S.W_n[:, i], strict=True))
+        assert sp.simplify(-sp.diff(f, THETA).subs(at0) - S.J_n[i, 0]) == 0
