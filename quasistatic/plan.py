@@ -6,7 +6,8 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.graph`) gives a
    shortest path of states (to the nearer palm for an "any" goal). If the model refuses an arc
    at every candidate opening (step 3), that arc is removed and the search repeated, at most
-   :data:`MAX_PATHS` times.
+   :data:`MAX_PATHS` times. If the Lemma 9 graph's paths are all refused, the search is run once
+   more on the model's own graph (``method="model"``, slower to build).
 2. **Instantiation**: each arc is a pure tilt at one opening :math:`\phi_k` chosen inside the
    arc's opening intervals, at least :data:`OPENING_MARGIN` from their ends (less only for
    intervals narrower than ``2 * OPENING_MARGIN``, see :func:`candidate_openings`). A tilt from
@@ -108,7 +109,8 @@ class Plan:
     """A reorientation plan (or the reason there is none).
 
     ``path`` is the sequence of states from start to goal (empty when not found), ``steps`` the
-    palm motions, ``openings`` the tilt opening chosen for each arc, ``reason`` None when found.
+    palm motions, ``openings`` the tilt opening chosen for each arc, ``reason`` None when found;
+    ``graph_method`` the tilt outcomes of the graph the path was found in.
     """
 
     found: bool
@@ -121,6 +123,7 @@ class Plan:
     sliding_transfer: bool = True
     min_opening: float = 0.0
     paths_tried: int = field(default=0, compare=False)
+    graph_method: str = "lemma9"
 
     @property
     def controls(self) -> tuple[tuple[float, float], ...]:
@@ -426,6 +429,44 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("graph", "options differ", "a graph built with the same "
                          "sliding_transfer, min_opening and method")
 
+    result = _search(part, graph, src, targets)
+    used = graph.method
+    if isinstance(result, tuple) and graph.method == "lemma9" and result[0] > 0:
+        # Lemma 9 promised paths the model refused: search the model's own graph once more
+        model_graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min,
+                                       method="model", annotate=False)
+        again = _search(part, model_graph, src, targets)
+        if isinstance(again, _Found):
+            again = _Found(again.path, again.steps, again.openings, again.tried + result[0])
+            used = "model"
+        else:
+            again = (result[0] + again[0], again[1] or result[1])
+        result = again
+    if isinstance(result, _Found):
+        return Plan(True, tuple(result.path), tuple(result.steps), None,
+                    openings=tuple(result.openings), paths_tried=result.tried,
+                    graph_method=used, **common)
+    tried, failure = result
+    if tried == 0:
+        return Plan(False, (), (), _no_path_reason(graph, src, targets, goal_txt), **common)
+    return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
+                f"frictionless model ({tried} graph path(s) tried; last failure: {failure})",
+                paths_tried=tried, **common)
+
+
+@dataclass(frozen=True)
+class _Found:
+    """A validated plan found by :func:`_search`."""
+
+    path: list[Node]
+    steps: list[PlanStep]
+    openings: list[float]
+    tried: int
+
+
+def _search(part: Part, graph: TransitionGraph, src: Node, targets: Sequence[Node]
+            ) -> _Found | tuple[int, str]:
+    """BFS + validation, dropping refused arcs; a :class:`_Found` or (paths tried, failure)."""
     tried = 0
     failure = ""
     bad: set[tuple[Node, Node]] = set()  # arcs the model follows at none of their candidates
@@ -440,13 +481,8 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
             bad.add((path[k], path[k + 1]))
             continue
         steps, openings = res  # type: ignore[misc]
-        return Plan(True, tuple(path), tuple(steps), None, openings=tuple(openings),
-                    paths_tried=tried, **common)
-    if tried == 0:
-        return Plan(False, (), (), _no_path_reason(graph, src, targets, goal_txt), **common)
-    return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
-                f"frictionless model ({tried} graph path(s) tried; last failure: {failure})",
-                paths_tried=tried, **common)
+        return _Found(path, steps, openings, tried)
+    return tried, failure
 
 
 def _no_path_reason(graph: TransitionGraph, src: Node, targets: Sequence[Node],

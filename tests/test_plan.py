@@ -79,7 +79,7 @@ def assert_pure_motions(p) -> None:
 
 
 def assert_openings_inside_with_margin(part, p, **opts) -> None:
-    g = transition_graph(part, **opts)
+    g = transition_graph(part, method=p.graph_method, **opts)
     tilts = [s for s in p.steps if s.motion == "tilt"]
     for k, s in enumerate(tilts):
         arc = g.arc(p.path[k], p.path[k + 1])
@@ -312,3 +312,21 @@ def test_whole_plan_revalidation(monkeypatch):
     monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
     p = plan(sq, "0:left", "2:left", sliding_transfer=False)
     assert not p.found and p.steps == () and "survived re-execution" in p.reason
+
+
+def test_fallback_to_the_model_graph(monkeypatch):
+    """If the model refuses every Lemma 9 path, the model's own graph is searched."""
+    sq = builtin_part("square")
+    built = {"model": 0}
+    real = P.transition_graph
+
+    def counting(part, **kw):
+        built["model"] += kw.get("method") == "model"
+        return real(part, **kw)
+
+    monkeypatch.setattr(P, "transition_graph", counting)
+    monkeypatch.setattr(P, "_execute", _fake_model(sq, refuse=lambda phi: built["model"] == 0))
+    monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
+    p = plan(sq, "0:left", "1:right")
+    assert p.found and p.graph_method == "model" and built["model"] == 1
+    assert p.paths_tried > 1
