@@ -33,7 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
                              "model's own (slower)")
     parser.add_argument("--plot", default=None, metavar="FILE",
-                        help="draw the plan as a strip of snapshots into FILE (needs matplotlib)")
+                        help="draw the plan as a strip of snapshots into FILE (needs matplotlib; "
+                             "nothing is written when no plan is found)")
 
 
 def _min_opening(value: float | None) -> float:
