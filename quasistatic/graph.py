@@ -149,7 +149,8 @@ class GraphNode:
 class GraphArc:
     """A directed arc: a pure tilt at any opening in ``openings`` takes ``source`` to ``target``.
 
-    ``openings`` is a sorted tuple of disjoint closed-open intervals ``(lo, hi)`` (radians);
+    ``openings`` is a sorted tuple of disjoint intervals ``(lo, hi)`` (radians; their inner
+    ends are critical openings, where the part balances and the outcome is undecided);
     ``tilt`` is "cw" from the left palm and "ccw" from the right palm; ``sliding_transfer`` says
     whether the arc is a sliding transfer (same edge, other palm, Lemma 9 item 3).
     """
@@ -296,7 +297,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     .. math::
 
         V = \{(i, P) : e_i \text{ stable},\ P \in \{\text{left}, \text{right}\}\}, \qquad
-        (i, P) \xrightarrow{\ \text{tilt},\ \bigcup_k [\phi_k^{lo}, \phi_k^{hi})\ } (j, Q)
+        (i, P) \xrightarrow{\ \text{tilt},\ \bigcup_k (\phi_k^{lo}, \phi_k^{hi})\ } (j, Q)
 
     Parameters
     ----------

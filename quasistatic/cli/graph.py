@@ -68,7 +68,7 @@ def format_text(g: TransitionGraph) -> str:
         lines.append(f"  {str(n.node):<10} {_fmt_mu(n.mu_crit):>8}  {flag}")
     lines.append("arcs (from -> to, tilt, openings in rad):")
     for a in g.arcs:
-        ivs = ", ".join(f"[{lo:.4f}, {hi:.4f})" for lo, hi in a.openings)
+        ivs = ", ".join(f"({lo:.4f}, {hi:.4f})" for lo, hi in a.openings)
         extra = "  (sliding transfer)" if a.sliding_transfer else ""
         lines.append(f"  {str(a.source):<8} -> {str(a.target):<8} {a.tilt:<4} {ivs}{extra}")
     lines.append("strongly connected components:")
