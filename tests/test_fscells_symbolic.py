@@ -54,8 +54,18 @@ from quasistatic.cone import solve_lp
 from quasistatic.errors import InputError
 from quasistatic.wrench import contact_wrench
 
-#: Agreement of two floating-point routes on well-conditioned 3x3 / 6x6 solves.
+#: Agreement of two floating-point routes on well-conditioned 3x3 / 6x6 solves (each ~1e-14
+#: relative; 1e-8 leaves room for the conditioning of random systems).
 ROUTE_TOL = 1e-8
+#: Same, against the numeric teammate's report (its own solves and rounding to report floats).
+API_TOL = 1e-7
+#: Exact-arithmetic identities evaluated in floating point (a few roundings only).
+EXACT_TOL = 1e-12
+#: Interior-point LP slack: above SLACK_FEASIBLE a strict solution exists; below SLACK_ZERO the
+#: optimum is 0 up to Clarabel's tolerance (~1e-8); in between the test would be ambiguous.
+SLACK_FEASIBLE, SLACK_ZERO = 1e-6, 1e-7
+#: |value| below which a sign comparison is skipped (the point is on the zero set).
+SIGN_ZERO = 1e-9
 #: Sample points closer than this to a cell boundary (x = 3/4, x = 1 in paper units, scaled) are
 #: skipped in verdict comparisons: there the verdict depends on each route's own tolerance.
 BOUNDARY_MARGIN = 1e-3
@@ -165,7 +175,7 @@ def test_active_cone_edges_parallel_exactly_at_singularity():
     for x, parallel in ((0.75, True), (0.5, False), (1.0, False)):
         W, *_ = numeric_block_finger(x, 0.5, 1.0, 2.0, 1.0)
         cross = W[0, 0] * W[1, 2] - W[1, 0] * W[0, 2]
-        assert (abs(cross) < 1e-12) == parallel
+        assert (abs(cross) < EXACT_TOL) == parallel
 
 
 def test_cones_see_each_other_thresholds_by_direct_sweep():
@@ -192,12 +202,12 @@ def test_cones_see_each_other_thresholds_by_direct_sweep():
         A = np.array([[-mu, -mu], [1.0, -1.0]])
         s = np.linalg.solve(A, np.array(p2) - np.array(p1))
         apex = np.array(p1) + s[0] * np.array([-mu, 1.0])
-        np.testing.assert_allclose(apex, closure.omata_apex(p1, p2, up, mu), atol=1e-12)
+        np.testing.assert_allclose(apex, closure.omata_apex(p1, p2, up, mu), atol=EXACT_TOL)
         assert apex[0] == pytest.approx(x + beta / 2) and apex[1] == pytest.approx(-2.0)
         if first_omata is None and see(apex, up, mu, p3, n3, mu):
             first_omata = x
-    assert first_pair == pytest.approx(2.005, abs=1e-9)  # first grid point beyond 2.0
-    assert first_omata == pytest.approx(1.005, abs=1e-9)
+    assert first_pair == pytest.approx(2.005, abs=EXACT_TOL)  # first grid point beyond 2.0
+    assert first_omata == pytest.approx(1.005, abs=EXACT_TOL)
     D = derive_block_finger()
     assert D.see_each_other_x == ALPHA / MU
     assert sp.simplify(D.omata_x.subs({MU: sp.Rational(1, 2), ALPHA: 1, BETA: 2})) == 1
@@ -285,9 +295,9 @@ def test_symbolic_vs_numeric_analyze_random_parameters():
         rep = _report_dict(analyze(block_finger_system(x=x, mu=mu, alpha=alpha, beta=beta,
                                                        mg=mg)))
         assert rep["contacts"] == ["palm-left", "palm-right", "finger"]
-        np.testing.assert_allclose(rep["contact_forces"], C[k], rtol=1e-7, atol=1e-9)
+        np.testing.assert_allclose(rep["contact_forces"], C[k], rtol=API_TOL, atol=API_TOL)
         np.testing.assert_allclose(np.asarray(rep["jamming_matrix"], dtype=float), J[k],
-                                   rtol=1e-7, atol=1e-9)
+                                   rtol=API_TOL, atol=API_TOL)
         assert rep["rank_ok"] == bool(V.rank_ok[k])
         assert rep["forces_ok"] == bool(V.forces_ok[k])
         assert rep["jamming_possible"] == bool(V.jamming_possible[k])
@@ -302,7 +312,7 @@ def test_symbolic_vs_numeric_at_paper_points():
         v = lf.classify(x, 1.0, 2.0, 0.5, 1.0)
         assert rep["first_order_stable"] == bool(v.first_order_stable) == (x < 0.75)
         np.testing.assert_allclose(rep["contact_forces"],
-                                   lf.contact_forces(x, 1.0, 2.0, 0.5, 1.0), rtol=1e-9)
+                                   lf.contact_forces(x, 1.0, 2.0, 0.5, 1.0), rtol=ROUTE_TOL)
 
 
 # -------------------------------------------------------------------------------------------
@@ -327,7 +337,7 @@ def test_cfunctions_in_configuration_variables_vs_direct_numeric():
             contact_wrench([x, al], n3 + mu * t3, cg, 1.0),
         ])
         c = np.linalg.solve(W, -contact_wrench(cg, [0, -mg], cg, 1.0))
-        np.testing.assert_allclose(f(x, th, al, be, mu, mg), c, rtol=1e-9)
+        np.testing.assert_allclose(f(x, th, al, be, mu, mg), c, rtol=ROUTE_TOL)
     assert cf.f_phy2.shape == (1, 1)  # one position-controlled joint: eq. (17) gives tau
 
 
@@ -345,7 +355,7 @@ def test_tan_half_angle_polynomial_has_the_trig_sign():
         for e, p in zip(exprs, polys, strict=True):
             a = float(e.subs({X: x, THETA: th, MG: 1}))
             b = float(p.subs({X: x, u: math.tan(th / 2), MG: 1}))
-            if abs(a) > 1e-9:
+            if abs(a) > SIGN_ZERO:
                 assert np.sign(a) == np.sign(b)
     # the geometric C-function becomes the polynomial 2 u x - alpha (1 - u^2) (over 1 + u^2)
     fg, _ = tan_half_angle(X * sp.sin(THETA) - ALPHA * sp.cos(THETA), [THETA], [u])
@@ -376,7 +386,7 @@ def test_passive_sets_vs_direct_positivity():
                       [p[0] * math.sin(a) - p[1] * math.cos(a) for p, a in zip(pts, ph,
                                                                                 strict=True)]])
         c = np.linalg.solve(W, -np.array([0.0, -1.0, 0.0]))
-        np.testing.assert_allclose(f(*ph), c, rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(f(*ph), c, rtol=ROUTE_TOL, atol=ROUTE_TOL)
         inside = bool(np.all(c > 0))
         hits += inside
         assert sets.contains(vals) == inside
@@ -420,7 +430,7 @@ def test_active_frictionless_cell_depends_on_tau():
         m3 = 0.5 * n3[1] - 1.0 * n3[0]  # (p3 x n3) = j_n of the finger (pivot at 0)
         Q = np.array([[0, 0, -1, n3[0]], [1, 1, 0, n3[1]], [0.5, 2.5, 0.5, m3], [0, 0, 0, m3]])
         c = np.linalg.solve(Q, [0, 1, 1.5, tv])
-        np.testing.assert_allclose(lf.contact_forces(thv, tv), c, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(lf.contact_forces(thv, tv), c, rtol=ROUTE_TOL, atol=EXACT_TOL)
     # frictionless: no contact can convert to rolling, so Thm. 1 decides (no jamming test)
     taus = np.array([-3.0, 0.5])
     v = lf.classify(thv, taus)
@@ -429,8 +439,8 @@ def test_active_frictionless_cell_depends_on_tau():
     # hand derivation: the finger's torque is j_n c_f = -gamma c_f, the wall balances its push
     gamma2 = 1.25
     C = lf.contact_forces(thv, taus)
-    np.testing.assert_allclose(C[:, 3], -taus / math.sqrt(gamma2), rtol=1e-12)
-    np.testing.assert_allclose(C[:, 2], -taus * 1.0 / gamma2, rtol=1e-12)
+    np.testing.assert_allclose(C[:, 3], -taus / math.sqrt(gamma2), rtol=EXACT_TOL)
+    np.testing.assert_allclose(C[:, 2], -taus * 1.0 / gamma2, rtol=EXACT_TOL)
     with pytest.raises(InputError):  # more effort joints than n_c - dof (Cor. 1 violated)
         applicable_intensities(SymbolicSystem(**{**S.__dict__, "effort_joints": ()}))
     # the numeric route's Theorem 1 on the same matrices (skips only while it is absent)
@@ -447,7 +457,7 @@ def test_active_frictionless_cell_depends_on_tau():
             W_t=num(S.W_t), J_n=num(S.J_n), J_t=num(S.J_t), g_obj=num(S.g_obj).ravel())
         rep = _report_dict(analyze(cs))
         np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(thv, tv),
-                                   rtol=1e-9, atol=1e-12)
+                                   rtol=ROUTE_TOL, atol=EXACT_TOL)
         assert rep["first_order_stable"] == bool(stable) and rep["passive"] is False
 
 
@@ -498,14 +508,14 @@ def test_spatial_lambdified_vs_numpy_formulas():
         js = Jt * sl[:, :1] + Jo * sl[:, 1:]
         Wa, Ja = Wn - 0.5 * ws, Jn - 0.5 * js
         c = np.linalg.solve(Wa, -np.array(S.g_obj, dtype=float).ravel())
-        np.testing.assert_allclose(lf.contact_forces(sv), c, rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(lf.contact_forces(sv), c, rtol=ROUTE_TOL, atol=ROUTE_TOL)
         Wz, Jz = Wn + 0.5 * ws, Jn + 0.5 * js
         Wy = -Wt * sl[:, 1] + Wo * sl[:, 0]
         Jy = -Jt * sl[:, 1:] + Jo * sl[:, :1]
         R = np.hstack([Wy, Wz])
         RII = np.hstack([Jy.T, Jz.T])
         M = np.diag([1.0, -1.0]) @ (RII - Ja.T @ np.linalg.solve(Wa, R))
-        np.testing.assert_allclose(lf.jamming_matrix(sv), M, rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(lf.jamming_matrix(sv), M, rtol=ROUTE_TOL, atol=ROUTE_TOL)
 
 
 def test_jamming_feasible_matches_brute_lp():
@@ -525,7 +535,8 @@ def test_jamming_feasible_matches_brute_lp():
         res = solve_lp(q, A_ub=A_ub, b_ub=b_ub)
         assert res.status == "optimal"
         t_star = -res.objective  # 0 when infeasible (up to the interior-point tolerance)
-        assert ours == (t_star > 1e-6) and (t_star > 1e-6 or t_star < 1e-7)
+        assert t_star > SLACK_FEASIBLE or t_star < SLACK_ZERO  # never ambiguous here
+        assert ours == (t_star > SLACK_FEASIBLE)
     # Cor. 2 with the sign its proof needs: a row all <= 0 makes jamming impossible
     assert not jamming_feasible([[-1.0, 0.0], [5.0, 3.0]])
     assert jamming_feasible([[1.0, 0.0], [0.0, 1.0]])
@@ -595,10 +606,10 @@ def test_spatial_symbolic_vs_numeric_analyze():
                                       J_t=num(S.J_t), J_o=num(S.J_o),
                                       g_obj=num(S.g_obj).ravel())
         rep = _report_dict(analyze(cs))
-        np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(sv), rtol=1e-7,
-                                   atol=1e-9)
+        np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(sv), rtol=API_TOL,
+                                   atol=API_TOL)
         np.testing.assert_allclose(np.asarray(rep["jamming_matrix"], dtype=float),
-                                   lf.jamming_matrix(sv), rtol=1e-7, atol=1e-9)
+                                   lf.jamming_matrix(sv), rtol=API_TOL, atol=API_TOL)
         v = lf.classify(sv)
         assert rep["rank_ok"] == bool(v.rank_ok)
         assert rep["forces_ok"] == bool(v.forces_ok)
@@ -656,7 +667,7 @@ def test_rolling_contact_and_effort_joint_vs_numeric_analyze():
         # same order (the numeric labels use ":" where ours use ".")
         assert [lab.replace(":", ".") for lab in rep["contact_force_labels"]] == list(lf.labels)
         np.testing.assert_allclose(rep["contact_forces"], lf.contact_forces(x, thv, mu, tau),
-                                   rtol=1e-7, atol=1e-9)
+                                   rtol=API_TOL, atol=API_TOL)
         assert rep["forces_ok"] == bool(v.forces_ok)
         assert rep["jamming_possible"] == bool(v.jamming_possible) is True
         assert rep["first_order_stable"] == bool(v.first_order_stable) is False
