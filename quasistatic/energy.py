@@ -58,6 +58,7 @@ __all__ = [
     "SLOPE_TOL",
     "ANGLE_TOL",
     "REST_TOL",
+    "TRACK_TOL",
     "Equilibria",
     "EnergyPiece",
     "potential_energy",
@@ -82,6 +83,11 @@ ANGLE_TOL = 1e-9
 #: An orientation within this (rad) of a breakpoint has that edge flat on that palm
 #: (:func:`resting_node`); user-supplied angles may carry printed-decimal round-off.
 REST_TOL = 1e-7
+
+#: Labelling tolerance (rad) inside the executor and the event-driven tilt: descend() returns a
+#: breakpoint value itself, equal to the formula's value up to ~1e-15, while two *different*
+#: breakpoints can pass within 1e-9 of each other during a squeeze (near four-point contact).
+TRACK_TOL = 1e-12
 
 _MAX_PIECES_FACTOR = 4  # descend visits at most this many times 2m breakpoints (safety bound)
 

@@ -43,6 +43,7 @@ import numpy as np
 from .energy import (
     ANGLE_TOL,
     SLOPE_TOL,
+    TRACK_TOL,
     _Cone,
     _descend,
     _flat_edges,
@@ -61,13 +62,14 @@ __all__ = ["STEP", "ExecutionResult", "execute"]
 #: openings >= ~0.05 rad from interval ends, well beyond that.
 STEP = 0.01
 
-_REST_TRACK_TOL = 1e-9  # orientation within this of a breakpoint: the part rests on that edge
+_REST_TRACK_TOL = TRACK_TOL  # orientation within this of a breakpoint: the part rests on that edge
 
 #: Bisections locating, inside one increment, where the resting node stops being a minimum:
 #: 2^-40 of an increment (~1e-14 rad), so the part re-settles right at the event and a short-lived
 #: intermediate state is not skipped.
 _EVENT_BISECTIONS = 40
 _MAX_EVENTS_PER_STEP = 16
+_NO_MOVE = 1e-12  # rad: a re-settling that moved the part less than this did not happen
 
 
 @dataclass(frozen=True)
@@ -186,7 +188,7 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     start_stable = _is_min(geo, cone, theta)
     theta, crossed = _descend(geo, cone, theta, forbid)
     crossings = int(crossed)
-    node = _resting(geo, cone, theta, p0)
+    node = _resting(geo, cone, theta, p0, _REST_TRACK_TOL)
     visited: list[tuple[int, str] | None] = [node]
     traj = [(cone.phi, cone.beta, theta)]
     multi = _multi(geo, cone, theta)
@@ -198,7 +200,7 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
         theta, crossed = _descend(geo, cone, start, forbid)
         crossings += int(crossed)
         prefer = node[1] if node is not None else None
-        new_node = _resting(geo, cone, theta, prefer)
+        new_node = _resting(geo, cone, theta, prefer, _REST_TRACK_TOL)
         held = new_node is not None and not _is_min(geo, cone, theta)
         node = new_node
         multi = _multi(geo, cone, theta)
@@ -238,8 +240,24 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
                         hi = mid
                 c_hi = at(hi)
                 before = node
-                settle(c_hi, c_hi.breakpoint(float(geo.alpha[node[0]]), node[1]))
+                start_hi = c_hi.breakpoint(float(geo.alpha[node[0]]), node[1])
+                settle(c_hi, start_hi)
                 t_now = hi
+                if node == before and not held and abs(theta - start_hi) <= _NO_MOVE:
+                    # just past the event the slope is still within SLOPE_TOL: re-settle a little
+                    # further on (at most at the end of the increment, the plain stepping rule)
+                    push = 1e-6 * (t_end - t_now)
+                    while True:
+                        t_try = min(t_end, hi + push)
+                        c_try = at(t_try)
+                        settle(c_try, c_try.breakpoint(float(geo.alpha[before[0]]), before[1]))
+                        t_now = t_try
+                        if node != before or held or t_try >= t_end:
+                            break
+                        push *= 10.0
+                    if t_now >= t_end:
+                        break
+                    continue
                 if node == before and held:
                     continue  # pressed into the hinge: carried on by the held branch above
                 if t_now >= t_end:

@@ -75,7 +75,7 @@ from typing import Any
 
 import numpy as np
 
-from .energy import _Cone, _descend, _Geometry, _resting
+from .energy import TRACK_TOL, _Cone, _descend, _Geometry, _resting
 from .errors import InputError
 from .manipulator import BETA_TOL, beta_max, check_opening, check_palm, other_palm, tilt_sense
 from .part import Part
@@ -409,7 +409,7 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
     b, b_end = -s * d, s * d
     cone = _Cone(phi, b)
     theta, crossed = _descend(geo, cone, cone.breakpoint(float(geo.alpha[edge]), palm), forbid)
-    node = _resting(geo, cone, theta, palm)
+    node = _resting(geo, cone, theta, palm, TRACK_TOL)
     route = [node]
     push = EVENT_STEP
     for _ in range(_MAX_EVENTS_FACTOR * geo.m + 8):
@@ -429,7 +429,7 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
         start = cone.breakpoint(float(geo.alpha[node[0]]), node[1])
         theta, cr = _descend(geo, cone, start, forbid)
         crossed = crossed or cr
-        new = _resting(geo, cone, theta, node[1])
+        new = _resting(geo, cone, theta, node[1], TRACK_TOL)
         push = EVENT_STEP if new != node else 10.0 * push
         if new != node:
             route.append(new)
@@ -438,7 +438,8 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
             break
     if node is not None:  # relabel at the end: in a four-point contact the horizontal palm wins
         cone = _Cone(phi, b_end)
-        final = _resting(geo, cone, cone.breakpoint(float(geo.alpha[node[0]]), node[1]), node[1])
+        final = _resting(geo, cone, cone.breakpoint(float(geo.alpha[node[0]]), node[1]), node[1],
+                         TRACK_TOL)
         if final is not None and final[0] != node[0]:
             node = final
             route.append(node)

@@ -301,3 +301,21 @@ def test_executor_edge_cases():
             execute(rect, 0, "left", controls)
     with pytest.raises(InputError):
         execute(rect, 0, "left", [(1.0, 0.0)], step=0.0)
+
+
+def test_executor_does_not_depend_on_its_increment():
+    """Random control polylines (tilts and squeezes mixed): 0.01 and 0.0025 rad increments visit
+    the same nodes (events are located inside increments by bisection)."""
+    rng = np.random.default_rng(35)
+    for _ in range(10):
+        part = random_part(rng, int(rng.integers(3, 8)), uniform=True)
+        e = int(rng.choice(part.stable_edges))
+        palm = str(rng.choice(["left", "right"]))
+        pts = []
+        for _ in range(4):
+            phi = float(rng.uniform(0.1, 3.0))
+            pts.append((phi, float(rng.uniform(-1.0, 1.0)) * beta_max(phi)))
+        for st in (True, False):
+            a = execute(part, e, palm, pts, sliding_transfer=st, step=0.01)
+            b = execute(part, e, palm, pts, sliding_transfer=st, step=0.0025)
+            assert a.visited == b.visited
