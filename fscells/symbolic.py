@@ -43,8 +43,11 @@ matrix (39) is
 with :math:`X = \mathrm{diag}(\operatorname{sgn} e_{II})` the sign of the joint errors after a jam,
 i.e. the sign of the *planned* velocities of the jammed joints (a jam stops the motion, so the
 error planned - actual has the sign of the planned velocity, as in the example's ``X = -1``), and
-:math:`E_J` selecting the position-controlled joints with a non-zero planned velocity. In the
-plane ``c_y = 0`` by definition and only the ``Z`` block is kept.
+:math:`E_J` selecting the position-controlled joints with a non-zero planned velocity. (The
+numeric route, :func:`fscells.jamming.jammed_joints`, refines this with the feasible motion
+closest to the plan after the conversion; the two agree whenever the conversion stops every
+planned joint, as in the example and in generic spatial systems with ``3 n_R + n_S = 6 + k``.)
+In the plane ``c_y = 0`` by definition and only the ``Z`` block is kept.
 
 Jamming is possible iff :math:`M_J [c_y; c_z] > 0` (strictly, row-wise) with :math:`c_z \ge 0` is
 feasible (Thm. 2). The system is homogeneous, so the strict inequality is handled exactly by
@@ -560,11 +563,11 @@ class FSCellClassification:
     """Vectorized FS-cell verdicts (arrays broadcast over the arguments).
 
     ``rank_ok``: P_I nonsingular (eq. (23)-(24)) and Q_I nonsingular (eq. (30)-(31)), both for
-    the given effort-controlled joints (E_P = E_Q); ``jamming_possible`` is False where no sliding
-    contact has friction (nothing can convert to rolling: Thm. 1 applies); ``forces_ok``: c_A > 0 (eq. (26); rolling
+    the given effort-controlled joints (E_P = E_Q); ``forces_ok``: c_A > 0 (eq. (26); rolling
     contacts also need (25), checked on their (n, t, o) components); ``jamming_possible``:
-    (39)-(40) feasible; ``first_order_stable``: all of it (Thm. 3, with the joints' control modes
-    as given, i.e. E_P = E_Q).
+    (39)-(40) feasible, and False where no sliding contact has friction (nothing can convert to
+    rolling: Thm. 1 applies); ``first_order_stable``: all of it (Thm. 3, with the joints' control
+    modes as given, i.e. E_P = E_Q).
     """
 
     rank_ok: np.ndarray
