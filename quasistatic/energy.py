@@ -188,7 +188,14 @@ def _theta(theta: Any) -> float:
 def potential_energy(part: Part, theta: Any, phi: float, beta: float) -> Any:
     r"""CG height :math:`U(\theta)` of ``part`` in two-palm contact in the cone ``(phi, beta)``.
 
-    ``theta`` may be a float or an array (then an array is returned). Units: the part's length
+    .. math::
+
+        U(\theta) = \frac{\cos(\beta - \phi/2)}{\sin\phi}\, s_L(\theta)
+                   + \frac{\cos(\beta + \phi/2)}{\sin\phi}\, s_R(\theta),
+        \qquad s_P(\theta) = \max_k\, -n_P \cdot R(\theta)(p_k - g)
+
+    (:math:`U = s_L = s_R` at :math:`\phi = \pi`). ``theta`` (rad, the part's rotation from its
+    input frame) may be a float or an array (then an array is returned). Units: the part's length
     unit (energy per unit weight); the hinge is at height 0.
     """
     cone = _cone(phi, beta)
