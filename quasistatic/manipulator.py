@@ -72,6 +72,7 @@ __all__ = [
     "BETA_TOL",
     "FLAT_TOL",
     "CONTACT_TOL",
+    "PI_INPUT_TOL",
     "ConeManipulator",
     "ContactPose",
     "ContactTriangle",
@@ -100,6 +101,10 @@ BETA_TOL = 1e-9
 #: two-palm contact system ``n_L . c = s_L, n_R . c = s_R`` has determinant
 #: :math:`\sin\phi \ge 10^{-12}`, still well conditioned for the closed forms used here.
 FLAT_TOL = 1e-12
+
+#: An opening typed as a decimal pi (3.1415926536) may exceed pi by ~1e-11; up to this much above
+#: pi it is read as pi.
+PI_INPUT_TOL = 1e-9
 
 #: Relative distance (times the part's size) under which a hull vertex counts as touching a palm;
 #: positions come from a 2x2 solve of O(1) numbers, so 1e-9 is far above round-off.
@@ -136,11 +141,11 @@ def tilt_sense(palm: str) -> str:
 
 
 def check_opening(phi: Any, field: str = "opening") -> float:
-    r"""A cone opening :math:`\phi \in (0, \pi]` as a float (up to FLAT_TOL above pi -> pi)."""
+    r"""A cone opening :math:`\phi \in (0, \pi]` as a float (up to PI_INPUT_TOL above pi -> pi)."""
     if isinstance(phi, bool) or not isinstance(phi, (int, float, np.integer, np.floating)):
         raise InputError(field, phi, "a cone opening in (0, pi] (radians)")
     x = float(phi)
-    if not math.isfinite(x) or x <= 0.0 or x > math.pi + FLAT_TOL:
+    if not math.isfinite(x) or x <= 0.0 or x > math.pi + PI_INPUT_TOL:
         raise InputError(field, phi, "a cone opening in (0, pi] (radians)")
     return min(x, math.pi)
 

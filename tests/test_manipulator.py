@@ -88,6 +88,7 @@ def test_bad_tilts_and_palms():
     with pytest.raises(InputError):
         check_cone(math.pi, 0.01)  # the flat floor admits no tilt
     assert check_cone(math.pi, 0.0) == (math.pi, 0.0)
+    assert check_opening(3.1415926536) == math.pi  # pi typed to 10 decimals is pi
     assert check_cone(1.0, beta_max(1.0) + 1e-12)[1] == beta_max(1.0)  # round-off is clamped
     with pytest.raises(InputError, match="palm"):
         check_palm("up")
