@@ -10,7 +10,9 @@ of a pure tilt from every stable (edge, palm):
 * ``model``: :func:`quasistatic.tilt.tilt_outcome` (event-driven tilt in the energy model);
 * ``execute``: :func:`quasistatic.simulate.execute` (fine steps of 0.01 rad, energy descent).
 
-It prints the disagreement rates and the time per call of each route (baseline = execute).
+It prints the disagreement rates and the time per call of each route (baseline = execute), the
+time of the two opening partitions of one node, and whether the executor's visited nodes depend on
+its increment (random control polylines mixing tilts and squeezes).
 """
 
 from __future__ import annotations
@@ -95,6 +97,22 @@ def main() -> None:
         t2 = time.perf_counter()
         print(f"tilt_intervals of one node, {n:2d}-gon: model {1e3 * (t1 - t0):7.1f} ms, "
               f"lemma9 {1e3 * (t2 - t1):6.2f} ms, ratio {(t1 - t0) / (t2 - t1):6.1f}")
+    # the executor's increment: random 4-point control polylines, 0.01 vs 0.002 rad
+    same = total = 0
+    for _ in range(args.polygons * 2):
+        part = random_part(rng, int(rng.integers(3, 8)), True)
+        e = int(rng.choice(part.stable_edges))
+        palm = str(rng.choice(["left", "right"]))
+        pts = []
+        for _ in range(4):
+            phi = float(rng.uniform(0.1, 3.0))
+            pts.append((phi, float(rng.uniform(-1.0, 1.0)) * beta_max(phi)))
+        for sliding in (True, False):
+            a = execute(part, e, palm, pts, sliding_transfer=sliding, step=0.01)
+            b = execute(part, e, palm, pts, sliding_transfer=sliding, step=0.002)
+            same += a.visited == b.visited
+            total += 1
+    print(f"executor, 0.01 vs 0.002 rad increments: same visited nodes in {same}/{total} runs")
 
 
 if __name__ == "__main__":
