@@ -198,13 +198,22 @@ class RegionShadow:
     hi: tuple[float | None, ...]
 
     def contains(self, phi: float, beta: float) -> bool:
-        """Membership by linear interpolation of the sampled bounds (plots; see in_region)."""
-        i = int(np.searchsorted(self.openings, phi))
-        for j in (i - 1, i):
-            if 0 <= j < len(self.openings) and abs(self.openings[j] - phi) <= DECOMPOSE_TOL:
-                lo, hi = self.lo[j], self.hi[j]
-                return lo is not None and hi is not None and lo <= beta <= hi
-        return False
+        """Membership by linear interpolation of the sampled bounds (for plots; exact test:
+        :func:`in_region`). False outside the sampled openings or next to an empty sample."""
+        ph = self.openings
+        i = int(np.searchsorted(ph, phi))
+        if i < len(ph) and abs(ph[i] - phi) <= DECOMPOSE_TOL:
+            lo, hi = self.lo[i], self.hi[i]
+            return lo is not None and hi is not None and lo <= beta <= hi
+        if i == 0 or i == len(ph):
+            return False
+        a, b = i - 1, i
+        if None in (self.lo[a], self.hi[a], self.lo[b], self.hi[b]):
+            return False
+        w = (phi - ph[a]) / (ph[b] - ph[a])
+        lo = (1 - w) * self.lo[a] + w * self.lo[b]  # type: ignore[operator]
+        hi = (1 - w) * self.hi[a] + w * self.hi[b]  # type: ignore[operator]
+        return lo <= beta <= hi
 
     def to_dict(self) -> dict[str, Any]:
         return {"edge": self.edge, "palm": self.palm, "stable_edge": self.stable_edge,

@@ -208,6 +208,7 @@ def test_shadows_cover_every_node():
     assert len(shadows) == 8
     s = region_shadow(rect, 0, "left", openings=[1.0, 2.0])
     assert s.contains(1.0, 0.0) and not s.contains(1.0, -1.06)
+    assert s.contains(1.5, 0.0) and not s.contains(1.5, 0.9) and not s.contains(2.5, 0.0)
     assert s.to_dict()["lo"][0] == pytest.approx(tilt_range(rect, 0, "left", 1.0)[0])
     # the other palm touches vertex 2 of the rectangle at phi = 1 (opposite corner of edge 0)
     assert other_palm_contacts(rect, 0, "left", 1.0) == (2,)
