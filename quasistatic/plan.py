@@ -82,6 +82,13 @@ MAX_PATHS = 16
 #: length is left out of the plan (openings are chosen to ~1e-15; 1e-12 is far below any margin).
 ANGLE_MATCH_TOL = 1e-12
 
+#: Largest increment (rad) of the validating execution. The executor locates every event inside
+#: an increment by bisection, so the increment only bounds how far a minimum can drift between
+#: re-settlings; 0.05 rad equals OPENING_MARGIN. On 120 random plans (5- to 24-gons, seed 1) the
+#: visited sequences at 0.01, 0.05 and 0.15 rad were identical, and 0.05 is ~3x faster than the
+#: executor's default (examples/bench_graph.py measures the plan time).
+VALIDATION_STEP = 0.05
+
 
 # ---------------------------------------------------------------------------------- records
 @dataclass(frozen=True)
@@ -246,7 +253,7 @@ def _execute(part: Part, node: Node, controls: Sequence[tuple[float, float]],
     from .simulate import execute
 
     res = execute(part, node.edge, node.palm, controls=list(controls),
-                  sliding_transfer=sliding_transfer)
+                  sliding_transfer=sliding_transfer, step=VALIDATION_STEP)
     final = _as_node(res.final)
     visited = tuple(n for n in (_as_node(v) for v in res.visited) if n is not None)
     return final, visited
