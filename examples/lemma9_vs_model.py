@@ -23,24 +23,11 @@ import time
 
 import numpy as np
 
-from quasistatic import InputError, Part
+from quasistatic import Part
 from quasistatic.manipulator import beta_max
 from quasistatic.simulate import execute
 from quasistatic.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
-
-
-def random_part(rng: np.random.Generator, n: int, uniform: bool) -> Part:
-    while True:
-        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
-        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
-        try:
-            p = Part.create(v)
-            if uniform:
-                return p
-            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
-            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
-        except InputError:
-            continue
+from tests.polygons import random_part
 
 
 def main() -> None:

@@ -17,6 +17,7 @@ import numpy as np
 
 from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
 from quasistatic.mu_crit import behavior, derive
+from tests.polygons import random_polygon
 
 TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
              "c": (0.15, "roll", "roll"), "d": (1.0, "slide", "slide"),
@@ -24,12 +25,6 @@ TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
 TABLE_4_2 = {"a": ((0.55, "slide", "roll"), (0.88, "slide", "roll")),
              "b": ((2.7, "slide", "slide"), (1.8, "slide", "slide")),
              "d": ((1.75, "slide", "slide"), (2.17, "slide", "slide"))}
-
-
-def random_polygon(rng: np.random.Generator, n: int = 7) -> Part:
-    ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
-    rad = rng.uniform(0.6, 1.4, n)
-    return Part.create(np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), name="random")
 
 
 def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> float | None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from quasistatic import InputError, Part, builtin_part
+from quasistatic import InputError, builtin_part
 from quasistatic.energy import potential_energy
 from quasistatic.manipulator import (
     CONTACT_TOL,
@@ -22,18 +22,7 @@ from quasistatic.manipulator import (
     resting_orientation,
     tilt_sense,
 )
-
-
-def random_part(rng: np.random.Generator, n: int) -> Part:
-    while True:
-        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
-        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
-        try:
-            p = Part.create(v)
-            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
-            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
-        except InputError:
-            continue
+from tests.polygons import random_part
 
 
 def random_cone(rng: np.random.Generator) -> tuple[float, float]:

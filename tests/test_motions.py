@@ -15,6 +15,7 @@ from quasistatic import Cone, InputError, Part, builtin_part, feasible_motions
 from quasistatic.motions import palm_contacts, palm_gravity, twist_in_cone
 from quasistatic.mu_crit import mu_crit, roll_window_function
 from quasistatic.reuleaux import contact_force_cone
+from tests.polygons import random_polygon
 
 RECT = builtin_part("rectangle-3x2")
 
@@ -24,12 +25,6 @@ STEP = 1e-3
 #: Facet margin below which a postulated twist is on the cone's boundary, where the LP and the
 #: containment routes may legitimately differ (both work at ~1e-8).
 BOUNDARY_MARGIN = 1e-6
-
-
-def random_polygon(rng, n=6):
-    ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
-    rad = rng.uniform(0.6, 1.4, n)
-    return Part.create(np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), name="random")
 
 
 def test_flat_palm_and_small_tilts():
@@ -75,7 +70,7 @@ def test_roll_window_on_random_polygons():
     rng = np.random.default_rng(77)
     checked = 0
     for _ in range(4):
-        part = random_polygon(rng)
+        part = random_polygon(rng, 6)
         for e in part.stable_edges:
             edge = part.edge(e)
             for palm, sign in (("right", 1.0), ("left", -1.0)):
@@ -127,7 +122,7 @@ def test_lp_route_agrees_with_cone_containment():
     rng = np.random.default_rng(31)
     agree = 0
     for _ in range(5):
-        part = random_polygon(rng)
+        part = random_polygon(rng, 6)
         for e in part.stable_edges[:3]:
             for tilt in rng.uniform(-1.2, 1.2, 3):
                 mu = float(rng.uniform(0.0, 1.5))

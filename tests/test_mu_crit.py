@@ -26,17 +26,12 @@ from quasistatic import (
     mu_crit_table,
 )
 from quasistatic.mu_crit import behavior, derive, downhill_vertex, mu_crit_arrays
+from tests.polygons import random_polygon
 
 RECT = builtin_part("rectangle-3x2")
 
 #: Distance (rad) kept from a predicted onset tilt, far above the LP's margin tolerance.
 STEP = 2e-3
-
-
-def random_polygon(rng, n=7):
-    ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
-    rad = rng.uniform(0.6, 1.4, n)
-    return Part.create(np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), name="random")
 
 
 # ---------------------------------------------------------------- the paper's tables

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from quasistatic import InputError, Part, builtin_part
+from quasistatic import InputError, builtin_part
 from quasistatic.manipulator import baseline_tilt, beta_max, palm_sign, resting_orientation
 from quasistatic.regions import (
     decompose,
@@ -23,20 +23,7 @@ from quasistatic.regions import (
     vertex_equivalent,
 )
 from quasistatic.simulate import execute
-
-
-def random_part(rng: np.random.Generator, n: int, uniform: bool = False) -> Part:
-    while True:
-        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
-        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
-        try:
-            p = Part.create(v)
-            if uniform:
-                return p
-            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
-            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
-        except InputError:
-            continue
+from tests.polygons import random_part
 
 
 def test_right_angle_corner_holds_at_every_tilt():

@@ -22,22 +22,9 @@ from quasistatic.tilt import (
     tilt_intervals,
     tilt_outcome,
 )
+from tests.polygons import random_part
 
 ATAN23 = math.atan(2.0 / 3.0)
-
-
-def random_part(rng: np.random.Generator, n: int, uniform: bool = False) -> Part:
-    while True:
-        a = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
-        v = np.c_[rng.uniform(0.5, 1.5, n) * np.cos(a), rng.uniform(0.5, 1.5, n) * np.sin(a)]
-        try:
-            p = Part.create(v)
-            if uniform:
-                return p
-            w = rng.dirichlet(np.ones(len(p.hull_vertices)))
-            return Part.create(v, cg=0.6 * p.cg + 0.4 * (w @ p.hull_vertices))
-        except InputError:
-            continue
 
 
 def simulate_tilt(part, edge, palm, phi, sliding_transfer=True, step=0.01):
