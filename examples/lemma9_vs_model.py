@@ -27,7 +27,7 @@ from quasistatic import Part
 from quasistatic.manipulator import beta_max
 from quasistatic.simulate import execute
 from quasistatic.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
-from tests.polygons import random_part
+from tests.polygons import random_controls, random_part
 
 
 def main() -> None:
@@ -90,10 +90,7 @@ def main() -> None:
         part = random_part(rng, int(rng.integers(3, 8)), True)
         e = int(rng.choice(part.stable_edges))
         palm = str(rng.choice(["left", "right"]))
-        pts = []
-        for _ in range(4):
-            phi = float(rng.uniform(0.1, 3.0))
-            pts.append((phi, float(rng.uniform(-1.0, 1.0)) * beta_max(phi)))
+        pts = random_controls(rng)
         for sliding in (True, False):
             a = execute(part, e, palm, pts, sliding_transfer=sliding, step=0.01)
             b = execute(part, e, palm, pts, sliding_transfer=sliding, step=0.002)

@@ -1,4 +1,4 @@
-"""Seeded random parts shared by the tests and the example scripts (one generator each).
+"""Seeded random parts (and palm control polylines) shared by the tests and the example scripts.
 
 Both draw from a caller-owned ``numpy.random.Generator`` in a fixed order, so a given seed gives
 the same parts wherever they are used (the seeds in the tests pin the cases).
@@ -8,6 +8,8 @@ the same parts wherever they are used (the seeds in the tests pin the cases).
   vertices), which creates unstable edges. Retries on outlines :class:`Part` rejects.
 * :func:`random_polygon`: ``n`` angles jittered by up to 0.35 of a sector around a regular
   n-gon, radii in [0.6, 1.4], uniform density (always star-shaped, never retried).
+* :func:`random_controls`: ``k`` cone control points ``(phi, beta)``, phi in [0.1, 3.0] and
+  beta uniform in the admissible ``[-beta_max(phi), beta_max(phi)]`` (tilts and squeezes mixed).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import math
 import numpy as np
 
 from quasistatic import InputError, Part
+from quasistatic.manipulator import beta_max
 
 
 def random_part(rng: np.random.Generator, n: int, uniform: bool = False) -> Part:
@@ -39,3 +42,12 @@ def random_polygon(rng: np.random.Generator, n: int = 7) -> Part:
     ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.35, 0.35, n)) / n
     rad = rng.uniform(0.6, 1.4, n)
     return Part.create(np.column_stack([rad * np.cos(ang), rad * np.sin(ang)]), name="random")
+
+
+def random_controls(rng: np.random.Generator, k: int = 4) -> list[tuple[float, float]]:
+    """``k`` random admissible control points ``(phi, beta)`` of the cone manipulator."""
+    pts = []
+    for _ in range(k):
+        phi = float(rng.uniform(0.1, 3.0))
+        pts.append((phi, float(rng.uniform(-1.0, 1.0)) * beta_max(phi)))
+    return pts

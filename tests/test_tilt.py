@@ -22,7 +22,7 @@ from quasistatic.tilt import (
     tilt_intervals,
     tilt_outcome,
 )
-from tests.polygons import random_part
+from tests.polygons import random_controls, random_part
 
 ATAN23 = math.atan(2.0 / 3.0)
 
@@ -298,10 +298,7 @@ def test_executor_does_not_depend_on_its_increment():
         part = random_part(rng, int(rng.integers(3, 8)), uniform=True)
         e = int(rng.choice(part.stable_edges))
         palm = str(rng.choice(["left", "right"]))
-        pts = []
-        for _ in range(4):
-            phi = float(rng.uniform(0.1, 3.0))
-            pts.append((phi, float(rng.uniform(-1.0, 1.0)) * beta_max(phi)))
+        pts = random_controls(rng)
         for st in (True, False):
             a = execute(part, e, palm, pts, sliding_transfer=st, step=0.01)
             b = execute(part, e, palm, pts, sliding_transfer=st, step=0.0025)
