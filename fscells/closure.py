@@ -23,8 +23,14 @@ import numpy as np
 
 from quasistatic.cone import Cone
 from quasistatic.errors import InputError
+from quasistatic.wrench import friction_cone_edges, tangent_of
 
-__all__ = ["friction_cone", "cones_see_each_other", "omata_apex"]
+__all__ = ["friction_cone", "cones_see_each_other", "omata_apex", "COLLINEAR_TOL"]
+
+#: Relative tolerance for "b lies on a's palm line" in :func:`omata_apex`:
+#: |n . (b - a)| <= COLLINEAR_TOL * max(1, |b - a|). Points built from one palm line agree to
+#: round-off (~1e-16 relative); 1e-12 accepts those and rejects points that are off the line.
+COLLINEAR_TOL = 1e-12
 
 
 def _v2(v: Any, name: str) -> np.ndarray:
@@ -35,13 +41,15 @@ def _v2(v: Any, name: str) -> np.ndarray:
 
 
 def friction_cone(normal: Any, mu: float) -> np.ndarray:
-    """``(2, 2)`` generators :math:`n \\pm \\mu t` (columns) of a planar friction cone (forces)."""
-    n = _v2(normal, "normal")
-    n = n / np.linalg.norm(n)
-    if not np.isfinite(mu) or mu < 0:
-        raise InputError("mu", mu, "a friction coefficient >= 0")
-    t = np.array([n[1], -n[0]])
-    return np.column_stack([n + mu * t, n - mu * t])
+    """``(2, 2)`` generators :math:`n \\pm \\mu t` (columns) of a planar friction cone (forces).
+
+    The force rows of :func:`quasistatic.wrench.friction_cone_edges` (``t = (n_y, -n_x)`` for the
+    unit inward normal ``n``), so the two packages share one tangent and cone convention.
+
+    >>> friction_cone([0.0, 2.0], 0.5).tolist()
+    [[0.5, -0.5], [1.0, 1.0]]
+    """
+    return friction_cone_edges([0.0, 0.0], normal, mu, [0.0, 0.0], 1.0)[:2]
 
 
 def cones_see_each_other(p1: Any, n1: Any, mu1: float, p2: Any, n2: Any, mu2: float) -> bool:
@@ -67,13 +75,12 @@ def omata_apex(a: Any, b: Any, normal: Any, mu: float) -> np.ndarray:
     [1.0, -2.0]
     """
     pa, pb = _v2(a, "a"), _v2(b, "b")
-    n = _v2(normal, "normal")
-    n = n / np.linalg.norm(n)
+    t = tangent_of(normal)  # validates and normalizes the normal
+    n = np.array([-t[1], t[0]])  # the unit normal back from t = (n_y, -n_x)
     if not np.isfinite(mu) or mu <= 0:
         raise InputError("mu", mu, "a friction coefficient > 0 (parallel edges otherwise)")
-    if abs(float(n @ (pb - pa))) > 1e-12 * max(1.0, float(np.linalg.norm(pb - pa))):
+    if abs(float(n @ (pb - pa))) > COLLINEAR_TOL * max(1.0, float(np.linalg.norm(pb - pa))):
         raise InputError("b", pb.tolist(), "a point on the same palm line as a")
-    t = np.array([n[1], -n[0]])
     # outer edges: at a the edge leaning away from b, at b the one leaning away from a
     s = 1.0 if float(t @ (pb - pa)) > 0 else -1.0
     ea = n - s * mu * t

@@ -19,6 +19,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fscells import InputError
 from fscells.analysis import analyze
 from fscells.closure import cones_see_each_other, omata_apex
 from fscells.example import block_finger_system
@@ -228,6 +229,24 @@ def test_cones_see_each_other_thresholds():
         left, right, omata, apex = _cones(x)
         assert left is want_left and omata is want_omata and right is False
         np.testing.assert_allclose(apex, [x + 1.0, -2.0], atol=1e-12)
+
+
+
+def test_closure_degenerate_cones():
+    from fscells.closure import friction_cone
+
+    # mu = 0: both generators are the unit normal (a one-ray cone); only the normal direction
+    # is inside it, so two frictionless contacts see each other only along their common normal
+    np.testing.assert_allclose(friction_cone([0.0, 3.0], 0.0), [[0.0, 0.0], [1.0, 1.0]])
+    assert cones_see_each_other([0, 0], [0, 1], 0.0, [0, 2], [0, -1], 0.0)
+    assert not cones_see_each_other([0, 0], [0, 1], 0.0, [0.1, 2], [0, -1], 0.0)
+    # parallel palm normals with mu = 0 have parallel outer edges: no apex
+    with pytest.raises(InputError):
+        omata_apex([0, 0], [2, 0], [0, 1], 0.0)
+    with pytest.raises(InputError):
+        friction_cone([0.0, 0.0], 0.5)  # a zero normal has no direction
+    with pytest.raises(InputError):
+        omata_apex([0, 0], [2, 0.5], [0, 1], 0.5)  # b off a's palm line
 
 
 # ---------------------------------------------------------------------------- modes beyond 3/4
