@@ -181,7 +181,7 @@ def test_active_cone_edges_parallel_exactly_at_singularity():
 def test_cones_see_each_other_thresholds_by_direct_sweep():
     """Nguyen's test evaluated numerically on a sweep with the numeric teammate's predicate
     (fscells.closure), against the sympy thresholds alpha/mu and Omata's x."""
-    closure = pytest.importorskip("fscells.closure")
+    closure = importlib.import_module("fscells.closure")
     see = closure.cones_see_each_other
     mu, alpha, beta = 0.5, 1.0, 2.0
     xs = np.arange(0.005, 4.0, 0.01)  # grid points never on a threshold
@@ -264,18 +264,12 @@ def test_lambdified_is_vectorized_and_broadcasts():
 
 
 def _numeric_api():
-    """The numeric teammate's analyze + block_finger_system, or skip while absent."""
-    ex = pytest.importorskip("fscells.example")
-    if not hasattr(ex, "block_finger_system"):
-        pytest.skip("fscells.example.block_finger_system not available yet")
-    for mod in ("fscells.analysis", "fscells.jamming", "fscells.fscell", "fscells"):
-        try:
-            m = importlib.import_module(mod)
-        except ImportError:
-            continue
-        if hasattr(m, "analyze"):
-            return m.analyze, ex.block_finger_system
-    pytest.skip("fscells analyze() not available yet")
+    """The numeric route's analyze + block_finger_system (imported, never skipped: a broken
+    numeric module must fail these comparisons, not hide them)."""
+    from fscells.analysis import analyze
+    from fscells.example import block_finger_system
+
+    return analyze, block_finger_system
 
 
 def _report_dict(rep):
@@ -587,7 +581,7 @@ def test_spatial_symbolic_vs_numeric_analyze():
     """The 3D system above as explicit matrices in the numeric model: same c_A, jamming
     matrix (columns [c_y, c_z]) and verdicts."""
     analyze, _ = _numeric_api()
-    system_mod = pytest.importorskip("fscells.system")
+    system_mod = importlib.import_module("fscells.system")
     S, lf = _spatial()
     verdicts = set()
     for sv in (-0.7, 0.1, 0.2, 1.3):
@@ -632,7 +626,7 @@ def test_rolling_contact_and_effort_joint_vs_numeric_analyze():
     4 x 4 (Cor. 3: 2 n_R + n_S = 3 + 1), c_A is linear in tau, (25) decides forces_ok; no
     position-controlled joint, so (39) is vacuous (jamming possible) in both routes."""
     analyze, _ = _numeric_api()
-    system_mod = pytest.importorskip("fscells.system")
+    system_mod = importlib.import_module("fscells.system")
     th = sp.Symbol("theta")
     contacts = [
         PlanarContact("palm-left", (X, 0), (0, 1), None, "rolling", MU),
