@@ -283,7 +283,7 @@ class PersistentLP:
         # CSC layout: per column j, the dense rows 0..rows-1, then (if nonneg) -1 at rows + j.
         per_col = rows + (1 if nonneg else 0)
         indptr = np.arange(0, per_col * self.n + 1, per_col)
-        idx = []
+        idx: list[int] = []
         for j in range(self.n):
             idx.extend(range(rows))
             if nonneg:
@@ -605,7 +605,8 @@ class Cone:
         X2 = np.atleast_2d(X)
         if X2.ndim != 2 or X2.shape[1] != self.d:
             raise InputError("x", X.shape, f"a vector of length {self.d} or (K, {self.d}) rows")
-        if self.inequalities is None:
+        ineq, eq = self.inequalities, self.equalities  # both None (d > 3) or both arrays
+        if ineq is None or eq is None:
             if self._lp is None:
                 self._lp = ConeLP(self.d, self.generators.shape[1])
             out = np.array([self._lp.contains(self.generators, v).contained for v in X2])
@@ -615,27 +616,28 @@ class Cone:
             # (k, K) products reduced along the first axis: numpy's reductions over a short
             # trailing axis are ~10x slower than element-wise minima across rows
             tol = CONE_TOL * np.sqrt(np.einsum("ij,ij->i", X2, X2))
-            if len(self.inequalities):
-                ok = (self.inequalities @ X2.T).min(axis=0) >= -tol
+            if len(ineq):
+                ok = (ineq @ X2.T).min(axis=0) >= -tol
             else:
                 ok = np.ones(len(X2), dtype=bool)
-            if len(self.equalities):
-                ok &= np.abs(self.equalities @ X2.T).max(axis=0) <= tol
+            if len(eq):
+                ok &= np.abs(eq @ X2.T).max(axis=0) <= tol
             out = ok
         return bool(out[0]) if single else out
 
     def margin(self, x: Any) -> float:
         """Signed angular distance-like margin: min facet value of x/||x|| (>= 0 inside)."""
-        if self.inequalities is None:
+        ineq, eq = self.inequalities, self.equalities
+        if ineq is None or eq is None:
             raise InputError("cone dimension", self.d, "d <= 3 for facet margins")
         v = _vector(x, self.d)
         n = float(np.linalg.norm(v))
         if n == 0:
             return 0.0
         v = v / n
-        vals = [float(np.min(self.inequalities @ v))] if len(self.inequalities) else [np.inf]
-        if len(self.equalities):
-            vals.append(-float(np.max(np.abs(self.equalities @ v))))
+        vals = [float(np.min(ineq @ v))] if len(ineq) else [np.inf]
+        if len(eq):
+            vals.append(-float(np.max(np.abs(eq @ v))))
         return float(min(vals))
 
 

@@ -64,7 +64,7 @@ import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 
@@ -256,6 +256,14 @@ def mu_crit(part: Part, edge: Any, palm: str) -> float | None:
         return None
     w = e.length - e.foot if palm == "left" else e.foot
     return float(mu_crit_function()(w, e.height))
+
+
+@overload
+def behavior(mu_c: float, mu: float) -> str: ...
+
+
+@overload
+def behavior(mu_c: None, mu: float) -> None: ...
 
 
 def behavior(mu_c: float | None, mu: float) -> str | None:
