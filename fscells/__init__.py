@@ -3,26 +3,13 @@
 Builds on :mod:`quasistatic` (its cone/LP module and exception types); never the reverse.
 """
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from quasistatic.errors import InputError, QuasistaticError, SolverError
 
 # issue 3 (numeric FS-cells and jamming)
 from .analysis import FSCellReport, analyze
-
-# issue 3 (symbolic route: sympy derivations, lambdified)
-from .block_finger_symbolic import (
-    block_finger_lambdified,
-    block_finger_symbolic_system,
-    compare_with_paper,
-    derive_block_finger,
-)
-from .cfunctions import (
-    PassiveSets,
-    PhysicalCFunctions,
-    passive_sets,
-    physical_cfunctions,
-    polynomial_sign_form,
-    tan_half_angle,
-)
 from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi  # issue 5
 from .example import block_finger_system
 from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
@@ -39,18 +26,6 @@ from .sliding import (
     resultant_wrench_space,
     sliding_condition,
 )
-from .symbolic import (
-    FSCellClassification,
-    LambdifiedFSCell,
-    SymbolicContact,
-    SymbolicSystem,
-    applicable_intensities,
-    lambdify_fscell,
-    sliding_velocities,
-    symbolic_jamming_matrix,
-    with_sliding_from_velocity,
-)
-from .symbolic_planar import PlanarContact, PlanarJoint, planar_symbolic_system
 from .system import Contact, ContactSystem, Joint
 from .transition import (
     GraspModel,
@@ -59,6 +34,77 @@ from .transition import (
     find_stable_pipe,
     transition_stability,
 )
+
+# issue 3 (symbolic route: sympy derivations, lambdified). Imported on first use through the
+# module ``__getattr__`` below, so that ``import fscells`` (and every CLI call) does not import
+# sympy (~0.5 s); ``from fscells import X`` and ``fscells.X`` work as before for these names.
+if TYPE_CHECKING:
+    from .block_finger_symbolic import (
+        block_finger_lambdified,
+        block_finger_symbolic_system,
+        compare_with_paper,
+        derive_block_finger,
+    )
+    from .cfunctions import (
+        PassiveSets,
+        PhysicalCFunctions,
+        passive_sets,
+        physical_cfunctions,
+        polynomial_sign_form,
+        tan_half_angle,
+    )
+    from .symbolic import (
+        FSCellClassification,
+        LambdifiedFSCell,
+        SymbolicContact,
+        SymbolicSystem,
+        applicable_intensities,
+        lambdify_fscell,
+        sliding_velocities,
+        symbolic_jamming_matrix,
+        with_sliding_from_velocity,
+    )
+    from .symbolic_planar import PlanarContact, PlanarJoint, planar_symbolic_system
+
+#: name -> submodule of the lazily imported symbolic names
+_LAZY = {
+    "block_finger_lambdified": "block_finger_symbolic",
+    "block_finger_symbolic_system": "block_finger_symbolic",
+    "compare_with_paper": "block_finger_symbolic",
+    "derive_block_finger": "block_finger_symbolic",
+    "PassiveSets": "cfunctions",
+    "PhysicalCFunctions": "cfunctions",
+    "passive_sets": "cfunctions",
+    "physical_cfunctions": "cfunctions",
+    "polynomial_sign_form": "cfunctions",
+    "tan_half_angle": "cfunctions",
+    "FSCellClassification": "symbolic",
+    "LambdifiedFSCell": "symbolic",
+    "SymbolicContact": "symbolic",
+    "SymbolicSystem": "symbolic",
+    "applicable_intensities": "symbolic",
+    "lambdify_fscell": "symbolic",
+    "sliding_velocities": "symbolic",
+    "symbolic_jamming_matrix": "symbolic",
+    "with_sliding_from_velocity": "symbolic",
+    "PlanarContact": "symbolic_planar",
+    "PlanarJoint": "symbolic_planar",
+    "planar_symbolic_system": "symbolic_planar",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # later look-ups bypass __getattr__
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = ["InputError", "QuasistaticError", "SolverError",
     # issue 3 (numeric FS-cells and jamming)

@@ -326,3 +326,24 @@ def test_planar_geometry_must_be_in_the_contact_formation():
                       [Joint("f", velocity=-1.0)])
     with pytest.raises(InputError, match="surface"):
         planar_system(block, 1.0, [], [SurfaceContact("p", 2, (0, 0), (0, 1), 0.5)], [])
+
+
+def test_package_imports_sympy_lazily_and_exports_every_name():
+    """``import fscells`` (every CLI call) must not import sympy; each name in ``__all__``
+    (the symbolic ones through the package ``__getattr__``) must still resolve."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import fscells
+
+    root = str(Path(fscells.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=root)
+    code = ("import sys, fscells; assert 'sympy' not in sys.modules, 'sympy imported eagerly'; "
+            "from fscells import *; import fscells as f; "
+            "missing = [n for n in f.__all__ if n not in globals()]; "
+            "assert not missing, missing; assert 'sympy' in sys.modules")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       check=False)
+    assert r.returncode == 0, r.stderr
