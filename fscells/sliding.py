@@ -61,6 +61,7 @@ from .grasp import Hand, wrench_dimension
 
 __all__ = [
     "FORCE_TOL",
+    "UNLOADED_TORQUE_TOL",
     "METHODS",
     "AxisBound",
     "SlidingResult",
@@ -77,6 +78,11 @@ __all__ = [
 #: zero counts as zero, i.e. "may stop": the exact route is exact to ~1e-12 and interior-point
 #: routes to ~1e-8 relative, so 1e-7 separates round-off from a genuine sign.
 FORCE_TOL = 1e-7
+
+#: A joint that no contact can load (an all-zero row of J^T V) makes the command infeasible
+#: unless its torque is zero; |tau_j| <= UNLOADED_TORQUE_TOL * max(1, max|tau|) counts as zero.
+#: Torques are typed or computed to ~1e-16 relative, so 1e-12 only forgives round-off.
+UNLOADED_TORQUE_TOL = 1e-12
 
 #: Methods accepted by the LP routes.
 METHODS = ("exact", "clarabel", "cvxpy")
@@ -260,7 +266,7 @@ def _components_uncached(A: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
 def _zero_row_violation(rows: np.ndarray, cols: np.ndarray, tau: np.ndarray) -> bool:
     # a joint no contact can load: its torque must vanish (relative to the command's size)
     scale = max(1.0, float(np.abs(tau).max()) if tau.size else 1.0)
-    return len(cols) == 0 and bool(np.any(np.abs(tau[rows]) > 1e-12 * scale))
+    return len(cols) == 0 and bool(np.any(np.abs(tau[rows]) > UNLOADED_TORQUE_TOL * scale))
 
 
 def bounds_many(
