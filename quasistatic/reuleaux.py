@@ -87,6 +87,8 @@ __all__ = [
 KIN_TOL = 1e-9
 
 #: Two contact normals with |n_i x n_j| below this are parallel (their lines meet at infinity).
+#: The normals are unit vectors, so |n_i x n_j| is the sine of their angle; 1e-12 is ~1e4 ulp,
+#: below which the intersection point is round-off (same reasoning as cone.PARALLEL_TOL).
 PARALLEL_NORMALS_TOL = 1e-12
 
 _MODES = "blrf"

@@ -70,6 +70,9 @@ _REST_TRACK_TOL = TRACK_TOL  # orientation within this of a breakpoint: the part
 _EVENT_BISECTIONS = 40
 _MAX_EVENTS_PER_STEP = 16
 _NO_MOVE = 1e-12  # rad: a re-settling that moved the part less than this did not happen
+#: First re-settling distance past a flat event, as a fraction of the rest of the increment
+#: (then x10 per retry): small, so a short-lived state just past the event is not skipped.
+_PUSH_FRACTION = 1e-6
 
 
 @dataclass(frozen=True)
@@ -246,7 +249,7 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
                 if node == before and not held and abs(theta - start_hi) <= _NO_MOVE:
                     # just past the event the slope is still within SLOPE_TOL: re-settle a little
                     # further on (at most at the end of the increment, the plain stepping rule)
-                    push = 1e-6 * (t_end - t_now)
+                    push = _PUSH_FRACTION * (t_end - t_now)
                     while True:
                         t_try = min(t_end, hi + push)
                         c_try = at(t_try)

@@ -455,6 +455,9 @@ EVENT_STEP = 1e-8
 FLAT_PHI_MARGIN = 1e-5
 
 #: Openings phi +- BALANCE_PROBE are compared to detect a critical opening (a knife-edge outcome).
+#: Two orders above CRITICAL_TOL, so the probes straddle a critical opening located to that
+#: accuracy, and below MIN_INTERVAL_WIDTH, so a genuine run of openings is never stepped over.
+#: The model route therefore reports "balanced" within ~BALANCE_PROBE of a critical opening.
 BALANCE_PROBE = 1e-7
 
 #: Uniform opening samples per node in :func:`tilt_intervals` on top of Lemma 9's openings; an
