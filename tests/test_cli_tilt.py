@@ -56,19 +56,26 @@ def test_part_file(tmp_path, capsys):
     assert code == 0 and json.loads(out)["to"] == {"edge": 2, "palm": "right"}
 
 
-@pytest.mark.parametrize("args", [
-    ["--edge", "9", "--palm", "left", "--opening", "1"],        # out of range
-    ["--edge", "x", "--palm", "left", "--opening", "1"],        # not an integer
-    ["--edge", "0", "--palm", "up", "--opening", "1"],          # bad palm
-    ["--edge", "0", "--palm", "left", "--opening", "0"],        # phi outside (0, pi]
-    ["--edge", "0", "--palm", "left", "--opening", "3.5"],
-    ["--edge", "0", "--palm", "left", "--opening", "nan"],
-    ["--edge", "0", "--palm", "left"],                          # missing opening
+@pytest.mark.parametrize("args,names", [
+    # the one line names the field, the value and what was expected
+    (["--edge", "9", "--palm", "left", "--opening", "1"],       # out of range
+     ("edge: got 9", "[0, 3]")),
+    (["--edge", "x", "--palm", "left", "--opening", "1"],       # not an integer
+     ("--edge", "'x'", "int")),
+    (["--edge", "0", "--palm", "up", "--opening", "1"],         # bad palm
+     ("--palm", "'up'", "'left', 'right'")),
+    (["--edge", "0", "--palm", "left", "--opening", "0"],       # phi outside (0, pi]
+     ("opening: got 0", "(0, pi]")),
+    (["--edge", "0", "--palm", "left", "--opening", "3.5"], ("opening: got 3.5", "(0, pi]")),
+    (["--edge", "0", "--palm", "left", "--opening", "nan"], ("opening: got nan", "(0, pi]")),
+    (["--edge", "0", "--palm", "left"], ("--opening", "required")),  # missing opening
 ])
-def test_bad_input_exit_2_one_line(args, capsys):
+def test_bad_input_exit_2_one_line(args, names, capsys):
     code, out, err = run(["tilt", "rectangle-3x2", *args], capsys)
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1
+    for text in names:
+        assert text in err, (text, err)
 
 
 def test_unstable_start_edge_exit_2(tmp_path, capsys):

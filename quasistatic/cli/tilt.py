@@ -14,7 +14,7 @@ from ..part import load_part
 from ..tilt import TiltOutcome, tilt_outcome
 
 NAME = "tilt"
-HELP = "outcome of a pure tilt of the two-palm cone from a stable edge (Lemma 9, frictionless)"
+HELP = "outcome of a pure tilt of the two-palm cone from a stable edge (frictionless energy model)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
