@@ -101,11 +101,19 @@ def test_square_wedged_in_a_right_angle():
     # at the minimum both edges touch: CG at height sqrt(2)/2 (diagonal/2 above the hinge)
     assert potential_energy(sq, math.pi / 4, math.pi / 2, 0.0) == pytest.approx(math.sqrt(0.5))
     assert potential_energy(sq, 0.0, math.pi / 2, 0.0) == pytest.approx(1.0)
-    assert resting_node(sq, math.pi / 4, math.pi / 2, 0.0) is not None
+    # theta = pi/4 turns edge 0's outward normal to -45 deg (flat on the right palm) and edge 3's
+    # to -135 deg (flat on the left palm): a four-point contact, both palms equally steep
+    pose = contact_pose(sq, math.pi / 4, math.pi / 2, 0.0)
+    assert (pose.left_edge, pose.right_edge) == (3, 0)
+    assert resting_node(sq, math.pi / 4, math.pi / 2, 0.0) in {(3, "left"), (0, "right")}
 
 
 def _pieces_check(part: Part, phi: float, beta: float) -> None:
-    for piece in energy_pieces(part, phi, beta):
+    pieces = energy_pieces(part, phi, beta)
+    # the pieces tile one full turn of theta, end to start (no gap, no overlap)
+    assert pieces and sum(pc.hi - pc.lo for pc in pieces) == pytest.approx(2 * math.pi)
+    assert all(a.hi == pytest.approx(b.lo) for a, b in zip(pieces[:-1], pieces[1:], strict=True))
+    for piece in pieces:
         ts = np.linspace(piece.lo, piece.hi, 41)[1:-1]
         u = potential_energy(part, ts, phi, beta)
         # the piece is the sinusoid A cos + B sin (no constant term: palms through the hinge)
