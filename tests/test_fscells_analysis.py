@@ -510,3 +510,17 @@ def test_random_systems_give_consistent_reports(seed):
                                            strict=True) if lab.endswith(":n"))
     else:
         assert r.reasons
+
+
+@pytest.mark.parametrize("mu,sliding", [(0.0, None), (0.5, (1.0,))])
+def test_parallel_normals_are_singular(mu, sliding):
+    """Three palm contacts with one normal (0, 1): the columns (0, 1, x_k) of W_n (and the
+    friction columns (-mu, 1, x_k) of W_Amu) span only a plane, so nothing fixes the horizontal
+    motion or the contact forces: rank 2, (23)/(30) fail and c_A is undefined."""
+    contacts = tuple(Contact(f"c{k}", mu, "sliding", (float(k), 0.0), (0.0, 1.0), (1.0, 0.0),
+                             None, sliding) for k in range(3))
+    r = analyze(ContactSystem(2, contacts, (), g_obj=(0.0, -1.0, -1.0)))
+    assert (r.rank_W_A, r.rank_W_Amu) == (2, 2)
+    assert not r.rank_ok and r.contact_forces is None and not r.first_order_stable
+    assert any(s.startswith("(23)") for s in r.reasons)
+    assert any(s.startswith("(30)") for s in r.reasons)
