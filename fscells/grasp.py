@@ -49,6 +49,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.wrench import tangent_of
 
 __all__ = [
     "EDGE_TOL",
@@ -312,7 +313,8 @@ def friction_cone(
     the inward normal :math:`\hat n` (the direction the finger pushes). ``t_1`` is ``tangent``
     projected onto the tangent plane (default: any), ``t_2 = n x t_1``. In the plane
     (``d = 2``) the ``L`` edges fan evenly from :math:`\hat n + \mu t` to :math:`\hat n - \mu t`
-    (``L = 3`` adds the normal itself; the cone is the same for any ``L >= 2``).
+    with the project's tangent :math:`t = (n_y, -n_x)` (``L = 3`` adds the normal itself; the
+    cone is the same for every ``L``, and ``L >= 3`` is required in the plane as in space).
 
     Parameters
     ----------
@@ -340,7 +342,7 @@ def friction_cone(
         raise InputError("edges", edges, f"an integer >= {MIN_CONE_EDGES}")
     L = int(edges)
     if n.shape[0] == 2:
-        t = np.array([n[1], -n[0]])
+        t = tangent_of(n)
         angles = np.linspace(alpha, -alpha, L)
         return np.cos(angles) * n[:, None] + np.sin(angles) * t[:, None]
     if tangent is None:
