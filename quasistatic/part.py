@@ -46,12 +46,18 @@ __all__ = [
     "load_part",
     "part_from_dict",
     "GEOMETRY_TOL",
+    "COORDINATE_LIMIT",
 ]
 
 #: Relative tolerance for geometric predicates (zero area, duplicate vertices, collinear hull
 #: vertices, the CG's foot at an edge's end). Coordinates are O(1)-O(100) doubles built from a few
 #: arithmetic operations, so anything within 1e-9 of the part's size is round-off, not geometry.
 GEOMETRY_TOL = 1e-9
+
+#: Largest |coordinate| and smallest size (largest coordinate extent) of a part. The second moments
+#: and the self-intersection test multiply four coordinate differences, which overflow a double
+#: (1.8e308) or underflow it (2.2e-308) beyond about 1e+-77; 1e70 keeps a margin on both sides.
+COORDINATE_LIMIT = 1e70
 
 
 @dataclass(frozen=True)
@@ -148,6 +154,10 @@ class Part:
         scale = float(np.max(np.ptp(v, axis=0)))
         if scale <= 0.0:
             raise InputError("part.vertices", v.tolist(), "a polygon of non-zero area")
+        if scale < 1.0 / COORDINATE_LIMIT or float(np.max(np.abs(v))) > COORDINATE_LIMIT:
+            raise InputError("part.vertices", v.tolist(),
+                             f"coordinates within +-{COORDINATE_LIMIT:g} and a size of at least "
+                             f"{1.0 / COORDINATE_LIMIT:g}")
         _check_duplicates(v, scale)
         _check_simple(v, scale)
         area, centroid, polar = _area_moments(v)
@@ -166,8 +176,7 @@ class Part:
                 raise InputError("part.cg", cg, "a finite point [x, y]")
         if radius_of_gyration is None:
             # Uniform lamina: polar moment about the CG by the parallel-axis theorem.
-            rho2 = polar / area - float(np.dot(centroid, centroid))
-            rho2 += float(np.dot(g - centroid, g - centroid))
+            rho2 = polar / area + float(np.dot(g - centroid, g - centroid))
             rho = math.sqrt(rho2)
         else:
             rho = float(radius_of_gyration)
@@ -385,18 +394,24 @@ def _check_simple(v: np.ndarray, scale: float) -> None:
 
 
 def _area_moments(v: np.ndarray) -> tuple[float, np.ndarray, float]:
-    """Signed area, area centroid and polar second moment about the origin (shoelace formulas)."""
-    x, y = v[:, 0], v[:, 1]
+    """Signed area A, area centroid c and polar second moment J_c about c (shoelace formulas).
+
+    The sums are taken about the vertex mean o (then J_c = J_o - A |c - o|^2): about the world
+    origin they cancel catastrophically for a small part far from it (size 1e-3 at 1e3 lost the
+    centroid, size 1 at 1e8 gave a negative rho^2).
+    """
+    o = v.mean(axis=0)
+    x, y = v[:, 0] - o[0], v[:, 1] - o[1]
     xn, yn = np.roll(x, -1), np.roll(y, -1)
     cross = x * yn - xn * y
     area = 0.5 * float(np.sum(cross))
     if area == 0.0:
-        return 0.0, np.zeros(2), 0.0
+        return 0.0, o.copy(), 0.0
     cx = float(np.sum((x + xn) * cross)) / (6.0 * area)
     cy = float(np.sum((y + yn) * cross)) / (6.0 * area)
     ixx = float(np.sum((y * y + y * yn + yn * yn) * cross)) / 12.0
     iyy = float(np.sum((x * x + x * xn + xn * xn) * cross)) / 12.0
-    return area, np.array([cx, cy]), ixx + iyy
+    return area, np.array([cx, cy]) + o, ixx + iyy - area * (cx * cx + cy * cy)
 
 
 def _hull_in_input_order(v: np.ndarray, scale: float) -> list[int]:

@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -117,3 +118,23 @@ def test_part_file_round_trip(tmp_path):
     part = load_part(_json_file(tmp_path, doc))
     assert part.name == "kite" and part.radius_of_gyration == 1.25
     np.testing.assert_allclose(part.cg, [2.0, 0.5])
+
+
+@pytest.mark.parametrize("size,offset", [(1e-3, 1e3), (1.0, 1e8), (1e-60, 0.0), (1e60, 0.0)])
+def test_moments_of_small_parts_far_from_the_origin(size, offset):
+    """A 3x2 rectangle of any size anywhere: CG at its middle, rho^2 = 13/12 size^2 (hand
+    values, as for the built-in). The shoelace sums about the world origin used to cancel: size
+    1e-3 at 1e3 put the centroid outside the hull, size 1 at 1e8 gave a negative rho^2."""
+    rect = np.array([[0, 0], [3, 0], [3, 2], [0, 2]]) * size + offset
+    part = Part.create(rect)
+    np.testing.assert_allclose((part.cg - offset) / size, [1.5, 1.0], rtol=1e-6)
+    assert (part.radius_of_gyration / size) ** 2 == pytest.approx(13 / 12, rel=1e-6)
+    assert [e.stable for e in part.edges] == [True] * 4
+
+
+@pytest.mark.parametrize("size", [1e-80, 1e75, 1e200])
+def test_sizes_outside_double_range_are_input_errors(size):
+    from quasistatic.part import COORDINATE_LIMIT
+
+    with pytest.raises(InputError, match=re.escape(f"within +-{COORDINATE_LIMIT:g}")):
+        Part.create(np.array([[0, 0], [3, 0], [3, 2], [0, 2]]) * size)
