@@ -82,9 +82,9 @@ def _positive(value: Any, name: str) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError) as err:
-        raise InputError(name, value, "a positive number (metres)") from err
+        raise InputError(name, value, "a positive number (m)") from err
     if not np.isfinite(v) or v <= 0:
-        raise InputError(name, value, "a positive number (metres)")
+        raise InputError(name, value, "a positive number (m)")
     return v
 
 

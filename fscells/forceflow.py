@@ -37,7 +37,7 @@ import numpy as np
 
 from quasistatic.errors import InputError
 
-from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi
+from .envelope import AxisymmetricObject, EnvelopingGrasp, _positive, sphere, tsuzumi
 from .grasp import wrench_dimension
 from .sliding import METHODS, bounds_many, bounds_stacked, combine_orientations, verdict_sign
 from .transition import TransitionResult, find_stable_pipe
@@ -285,13 +285,3 @@ def force_flow(
     return ForceFlowDiagram(
         obj.kind, view, tuple(points), found is not None, n, e, params, found
     )
-
-
-def _positive(value: Any, name: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as err:
-        raise InputError(name, value, "a positive number (m)") from err
-    if not np.isfinite(v) or v <= 0:
-        raise InputError(name, value, "a positive number (m)")
-    return v
