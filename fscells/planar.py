@@ -42,6 +42,7 @@ import numpy as np
 
 from quasistatic.errors import InputError
 from quasistatic.part import GEOMETRY_TOL, Part
+from quasistatic.wrench import tangent_of
 
 from .system import Contact, ContactSystem, Joint
 
@@ -66,7 +67,8 @@ def _perp(r: np.ndarray) -> np.ndarray:
 
 
 def _tangent(n: np.ndarray) -> np.ndarray:
-    return np.array([n[1], -n[0]]) + 0.0  # + 0.0: no negative zeros in reports
+    """The project's tangent ``t = (n_y, -n_x)`` (:func:`quasistatic.wrench.tangent_of`)."""
+    return tangent_of(n) + 0.0  # + 0.0: no negative zeros in reports
 
 
 @dataclass(frozen=True)
