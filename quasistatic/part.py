@@ -181,7 +181,8 @@ class Part:
         else:
             rho = float(radius_of_gyration)
             if not math.isfinite(rho) or rho <= 0:
-                raise InputError("part.radius_of_gyration", radius_of_gyration, "a number > 0")
+                raise InputError("part.radius_of_gyration", radius_of_gyration,
+                                 "a finite number > 0")
         hv = v[list(hull)]
         if not _strictly_inside_convex(hv, g, scale):
             raise InputError(
@@ -310,8 +311,11 @@ def part_from_dict(doc: Any, source: str = "part") -> Part:
         )
     rho = doc.get("radius_of_gyration")
     if rho is not None and (isinstance(rho, bool) or not isinstance(rho, (int, float))):
-        raise InputError("part.radius_of_gyration", rho, "a number > 0")
-    return Part.create(doc["vertices"], doc.get("cg"), rho, str(doc.get("name", "part")))
+        raise InputError("part.radius_of_gyration", rho, "a finite number > 0")
+    name = doc.get("name", "part")
+    if not isinstance(name, str):
+        raise InputError("part.name", name, "a string")
+    return Part.create(doc["vertices"], doc.get("cg"), rho, name)
 
 
 def load_part(spec: str) -> Part:

@@ -85,6 +85,9 @@ BAD_PARTS = [
     ({"vertices": [[0, 0], [1, 1], [1, 0], [0, 1]]}, "part.vertices", "simple polygon"),
     ({"vertices": [[0, 0], [1, 0], [0, 1]], "radius_of_gyration": -1}, "part.radius_of_gyration",
      "> 0"),
+    ({"vertices": [[0, 0], [1, 0], [0, 1]], "radius_of_gyration": float("inf")},
+     "part.radius_of_gyration", "a finite number"),
+    ({"name": 5, "vertices": [[0, 0], [1, 0], [0, 1]]}, "part.name", "a string"),
 ]
 
 
