@@ -56,26 +56,27 @@ def test_plot_file(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    "extra",
+    "extra,field",
     [
-        ["--object", "sphere", "--R", "-0.2"],
-        ["--object", "sphere", "--R", "0"],
-        ["--object", "tsuzumi", "--r", "-0.1"],
-        ["--object", "tsuzumi", "--r", "0"],
-        ["--object", "sphere", "--grid", "4"],
-        ["--object", "sphere", "--grid", "0"],
-        ["--object", "sphere", "--grid", "many"],
-        ["--object", "cube"],
-        ["--object", "sphere", "--view", "front"],
-        ["--object", "sphere", "--edges", "2"],
-        ["--object", "sphere", "--torques", "1", "2", "3"],
-        ["--object", "sphere", "--alpha", "-0.1"],
-        [],
+        (["--object", "sphere", "--R", "-0.2"], "R:"),
+        (["--object", "sphere", "--R", "0"], "R:"),
+        (["--object", "tsuzumi", "--r", "-0.1"], "r:"),
+        (["--object", "tsuzumi", "--r", "0"], "r:"),
+        (["--object", "sphere", "--grid", "4"], "grid"),
+        (["--object", "sphere", "--grid", "0"], "grid"),
+        (["--object", "sphere", "--grid", "many"], "--grid"),
+        (["--object", "cube"], "--object"),
+        (["--object", "sphere", "--view", "front"], "--view"),
+        (["--object", "sphere", "--edges", "2"], "edges"),
+        (["--object", "sphere", "--torques", "1", "2", "3"], "torques"),
+        (["--object", "sphere", "--alpha", "-0.1"], "alpha"),
+        ([], "--object"),
     ],
 )
-def test_bad_input_exits_2_with_one_line(extra, capsys):
+def test_bad_input_exits_2_with_one_line(extra, field, capsys):
     assert main(["forceflow", *extra, "--json"]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in lines[0]
+    assert field in lines[0]  # the line names the bad field
