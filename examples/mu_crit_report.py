@@ -18,13 +18,7 @@ import numpy as np
 from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
 from quasistatic.mu_crit import behavior, derive
 from tests.polygons import random_polygon
-
-TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
-             "c": (0.15, "roll", "roll"), "d": (1.0, "slide", "slide"),
-             "e": (0.73, "slide", "roll")}
-TABLE_4_2 = {"a": ((0.55, "slide", "roll"), (0.88, "slide", "roll")),
-             "b": ((2.7, "slide", "slide"), (1.8, "slide", "slide")),
-             "d": ((1.75, "slide", "slide"), (2.17, "slide", "slide"))}
+from tests.thesis_tables import TABLE_4_1, TABLE_4_2
 
 
 def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> float | None:

@@ -27,6 +27,7 @@ from quasistatic import (
 )
 from quasistatic.mu_crit import behavior, derive, downhill_vertex, mu_crit_arrays
 from tests.polygons import random_polygon
+from tests.thesis_tables import TABLE_4_1, TABLE_4_2
 
 RECT = builtin_part("rectangle-3x2")
 
@@ -58,17 +59,9 @@ def test_builtin_regular_parts_hand_values():
                 assert mu_crit(part, e.index, palm) == pytest.approx(expect)
 
 
-# Table 4.1 ("House", right palm) and Table 4.2 ("Pseudotriangle", left and right palm):
-# printed mu_crit and the outcomes observed at mu = 0.2 and mu = 0.9.
-TABLE_4_1 = {"a": (0.79, "slide", "roll"), "b": (1.27, "slide", "slide"),
-             "c": (0.15, "roll", "roll"), "d": (1.0, "slide", "slide"),
-             "e": (0.73, "slide", "roll")}
-TABLE_4_2 = {"a": ((0.55, "slide", "roll"), (0.88, "slide", "roll")),
-             "b": ((2.7, "slide", "slide"), (1.8, "slide", "slide")),
-             "d": ((1.75, "slide", "slide"), (2.17, "slide", "slide"))}
-
-
 def test_tables_4_1_and_4_2_consistent_with_roll_iff_mu_above_mu_crit():
+    """Table 4.1 ("House", right palm), Table 4.2 ("Pseudotriangle", both palms): the printed
+    mu_crit and the outcomes observed at mu = 0.2 and 0.9 (tests/thesis_tables.py)."""
     rows = list(TABLE_4_1.values()) + [r for pair in TABLE_4_2.values() for r in pair]
     for mc, at02, at09 in rows:
         assert behavior(mc, 0.2) == at02
