@@ -587,9 +587,16 @@ def _joint_row(value: Any, names: Sequence[str], field_name: str) -> list[float]
         for key in value:
             if key not in names:
                 raise InputError(field_name, key, f"a joint name, one of {list(names)}")
-        return [float(_finite_vector(value.get(n, 0.0), f"{field_name}.{n}", 1)[0])
-                for n in names]
+        return [_joint_value(value.get(n, 0.0), f"{field_name}.{n}") for n in names]
     return _finite_vector(value, field_name, len(names)).tolist()
+
+
+def _joint_value(value: Any, field_name: str) -> float:
+    """One entry of a ``{joint: value}`` row: a finite number (InputError says so)."""
+    try:
+        return float(_finite_vector(value, field_name, 1)[0])
+    except InputError:
+        raise InputError(field_name, value, "a finite number") from None
 
 
 def _unique(names: Sequence[str], field_name: str) -> None:

@@ -301,6 +301,7 @@ def test_unknown_names():
     (lambda d: d["contacts"][0].pop("mu"), "mu"),
     (lambda d: d.update(contacts=[]), "contacts"),
     (lambda d: d["contacts"][0].update(w_t=[1, 0, "a"]), "w_t"),
+    (lambda d: d["contacts"][0].update(j_n={"finger": "a"}), r"j_n\.finger.*a finite number"),
 ])
 def test_malformed_documents(mutate, field):
     doc = _example_doc()
