@@ -272,6 +272,11 @@ class EnvelopingGrasp:
 
     # ------------------------------------------------------------------ layout
     @property
+    def _base(self) -> float:
+        """``b`` as resolved in ``__post_init__`` (never None there after)."""
+        return float(self.base_offset)  # type: ignore[arg-type]
+
+    @property
     def fingers(self) -> tuple[tuple[float, int], ...]:
         """``(y_i, sigma_i)`` per finger: its plane and closing sense (+1: toward +x)."""
         return ((0.0, 1), (self.spacing, -1), (-self.spacing, -1))
@@ -285,7 +290,7 @@ class EnvelopingGrasp:
             return None
         rho = prof[0]
         C = np.array([sigma * c[0], c[2]])
-        P = np.array([-self.base_offset, self.palm_height])
+        P = np.array([-self._base, self.palm_height])
         joints, dirs, pts, dist = [], [], [], []
         for _ in range(self.links):
             tan = _tangent(P, C, rho)
@@ -309,7 +314,9 @@ class EnvelopingGrasp:
             geo = self.finger_geometry(i, c)
             if geo is None:
                 return None
-            rho, drho = self.obj.profile(y_i - c[1])
+            prof = self.obj.profile(y_i - c[1])
+            assert prof is not None  # finger_geometry returned a chain, so the plane cuts it
+            rho, drho = prof
             def to3(uv: np.ndarray, sigma: int = sigma, y_i: float = y_i) -> np.ndarray:
                 return np.array([sigma * uv[0], y_i, uv[1]])
 
@@ -361,7 +368,7 @@ class EnvelopingGrasp:
         for i, (y_i, sigma) in enumerate(self.fingers):
             valid, rho, drho = self._profile_batch(y_i - c[:, 1])
             C = np.stack([sigma * c[:, 0], c[:, 2]], axis=1)
-            Pj = np.tile([-self.base_offset, self.palm_height], (P, 1))
+            Pj = np.tile([-self._base, self.palm_height], (P, 1))
             joints3, contacts3, dirs = [], [], []
             for _ in range(n):
                 D = C - Pj

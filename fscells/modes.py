@@ -112,8 +112,8 @@ def _static(system: ContactSystem, mode: tuple[str, ...]) -> bool:
     effort = [k for k, j in enumerate(system.joints) if j.mode == "effort"]
     cols_w, cols_j = [], []
     for i, (m, c) in enumerate(zip(mode, system.contacts, strict=True)):
-        wn, wt = system.W_n[:, i], system.W_t[:, i]
-        jn, jt = system.J_n[i, :], system.J_t[i, :]
+        wn, wt = system.W("n")[:, i], system.W("t")[:, i]
+        jn, jt = system.J("n")[i, :], system.J("t")[i, :]
         if m == "rolling":
             for sg in (1.0, -1.0):
                 cols_w.append(wn + sg * c.mu * wt)

@@ -314,8 +314,9 @@ def bounds_many(
                     feasible[k] = False
                     break
                 hi = solve_lp(-c, A_eq=A, b_eq=tau, method="cvxpy")
-                mins[k, j] += lo.objective if lo.status == "optimal" else -np.inf
-                maxs[k, j] += -hi.objective if hi.status == "optimal" else np.inf
+                lo_v, hi_v = lo.objective, hi.objective  # None unless "optimal"
+                mins[k, j] += lo_v if lo.status == "optimal" and lo_v is not None else -np.inf
+                maxs[k, j] += -hi_v if hi.status == "optimal" and hi_v is not None else np.inf
         mins[~feasible] = np.nan
         maxs[~feasible] = np.nan
         return mins, maxs, feasible
