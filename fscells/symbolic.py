@@ -102,7 +102,10 @@ SINGULAR_TOL = 1e-9
 #: rounding in the lambdified rational functions is ~1e-15 relative.
 POSITIVE_TOL = 1e-9
 
-#: A jamming-matrix entry counts as positive when it exceeds JAM_TOL * max |entry| (relative).
+#: A jamming-matrix entry counts as positive when it exceeds JAM_TOL * max |entry| (relative,
+#: unit-free). The entries are lambdified rational functions, exact to ~1e-15 relative, so 1e-9
+#: only treats round-off around an exactly zero entry as zero. (Not the numeric route's
+#: ``fscells.jamming.JAM_TOL``, which bounds the slack of an interior-point LP.)
 JAM_TOL = 1e-9
 
 
