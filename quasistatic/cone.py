@@ -416,20 +416,7 @@ def solve_lp(
     """
     q = np.asarray(q, dtype=float).reshape(-1)
     n = q.shape[0]
-    A_eq_a = (
-        np.zeros((0, n))
-        if A_eq is None
-        else _matrix(A_eq, "A_eq").reshape(-1, n)
-        if np.size(A_eq)
-        else np.zeros((0, n))
-    )
-    A_ub_a = (
-        np.zeros((0, n))
-        if A_ub is None
-        else _matrix(A_ub, "A_ub").reshape(-1, n)
-        if np.size(A_ub)
-        else np.zeros((0, n))
-    )
+    # column counts first: a wrong width must not reach reshape (a bare ValueError)
     if (
         A_eq is not None
         and np.size(A_eq)
@@ -444,6 +431,20 @@ def solve_lp(
         and np.asarray(A_ub).shape[1] != n
     ):
         raise InputError("A_ub", np.asarray(A_ub).shape, f"{n} columns (the length of q)")
+    A_eq_a = (
+        np.zeros((0, n))
+        if A_eq is None
+        else _matrix(A_eq, "A_eq").reshape(-1, n)
+        if np.size(A_eq)
+        else np.zeros((0, n))
+    )
+    A_ub_a = (
+        np.zeros((0, n))
+        if A_ub is None
+        else _matrix(A_ub, "A_ub").reshape(-1, n)
+        if np.size(A_ub)
+        else np.zeros((0, n))
+    )
     b_eq_a = _vector(b_eq if b_eq is not None else [], A_eq_a.shape[0], "b_eq")
     b_ub_a = _vector(b_ub if b_ub is not None else [], A_ub_a.shape[0], "b_ub")
     if method == "clarabel":

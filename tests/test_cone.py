@@ -106,6 +106,15 @@ def test_solve_lp_statuses_and_routes():
     assert solve_lp([1.0], A_eq=[[1.0]], b_eq=[-1.0], method="cvxpy").status == "infeasible"
 
 
+@pytest.mark.parametrize("kw,field", [
+    ({"A_eq": [[1.0, 1.0, 1.0]], "b_eq": [1.0]}, "A_eq"),       # 3 entries: cannot be reshaped
+    ({"A_ub": [[1.0, 1.0, 1.0]] * 2, "b_ub": [1.0, 1.0]}, "A_ub"),  # 6 entries: could be
+])
+def test_solve_lp_wrong_width_is_an_input_error(kw, field):
+    with pytest.raises(InputError, match=rf"{field}: got \(\d, 3\), expected 2 columns"):
+        solve_lp([1.0, 1.0], **kw)
+
+
 def test_cone_lp_hot_path_validation_and_boundary_fallback():
     lp = ConeLP(3, 4)
     M = np.array([[1.0, 0, 0, 1], [0, 1.0, 0, 1], [0, 0, 1.0, 1]])
