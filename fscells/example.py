@@ -62,18 +62,6 @@ BLOCK_FINGER_DEFAULTS = {"x": 0.5, "mu": 0.5, "alpha": 1.0, "beta": 2.0, "mg": 1
 FINGER_SPEED = -1.0
 
 
-def _number(name: str, value: float, positive: bool = True) -> float:
-    if isinstance(value, bool):
-        raise InputError(name, value, "a number")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "a number") from None
-    if not math.isfinite(v) or (v <= 0 if positive else v < 0):
-        raise InputError(name, value, "a finite number > 0" if positive else "a number >= 0")
-    return v
-
-
 def _finite(name: str, value: float) -> float:
     if isinstance(value, bool):
         raise InputError(name, value, "a finite number")
@@ -83,6 +71,14 @@ def _finite(name: str, value: float) -> float:
         raise InputError(name, value, "a finite number") from None
     if not math.isfinite(v):
         raise InputError(name, value, "a finite number")
+    return v
+
+
+def _number(name: str, value: float, positive: bool = True) -> float:
+    """A finite number, > 0 (``positive``) or >= 0."""
+    v = _finite(name, value)
+    if v <= 0 if positive else v < 0:
+        raise InputError(name, value, "a finite number > 0" if positive else "a number >= 0")
     return v
 
 
