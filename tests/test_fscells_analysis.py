@@ -35,6 +35,17 @@ from fscells.system import Contact, ContactSystem, Joint
 from quasistatic.errors import InputError
 from quasistatic.part import Part
 
+#: Hand closed forms vs one well-conditioned 3 x 3 (or 6 x 6) solve with O(1) entries:
+#: round-off is ~1e-15, so 1e-12 leaves three orders of margin.
+EXACT_TOL = 1e-12
+
+#: Relative, for quantities that go through Q_I^{-1} at the tested x (cond W_Amu ~ 1e2 at
+#: x = 0.7, 0.8, next to the singular x = 3/4, amplifies round-off to ~1e-14).
+SOLVE_TOL = 1e-10
+
+#: Relative, at seeded random parameter sets, some close to the singular x* (worse conditioned).
+RANDOM_TOL = 1e-9
+
 
 def hand_block_finger(x, mu=0.5, alpha=1.0, beta=2.0, mg=1.0):
     g = math.hypot(x, alpha)
@@ -52,13 +63,13 @@ def hand_block_finger(x, mu=0.5, alpha=1.0, beta=2.0, mg=1.0):
 def test_block_finger_contact_forces_at_several_x(x):
     r = analyze(block_finger_system(x=x))
     c, tau = hand_block_finger(x)
-    np.testing.assert_allclose(r.contact_forces, c, rtol=1e-10, atol=1e-12)
-    assert r.position_efforts["finger"] == pytest.approx(tau, rel=1e-10)
+    np.testing.assert_allclose(r.contact_forces, c, rtol=SOLVE_TOL, atol=EXACT_TOL)
+    assert r.position_efforts["finger"] == pytest.approx(tau, rel=SOLVE_TOL)
     assert r.contact_force_labels == ("palm-left:n", "palm-right:n", "finger:n")
     # the paper's (43) with mu = 1/2, alpha = 1, beta = 2 (re-derived, see notes)
     d = 2 * x - 1.5
     paper = [-(3 + x) / 4 / d, -5 * (1 - x) / 4 / d, -math.sqrt(x * x + 1) / d]
-    np.testing.assert_allclose(r.contact_forces, paper, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, paper, rtol=SOLVE_TOL, atol=EXACT_TOL)
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -68,7 +79,7 @@ def test_block_finger_forces_at_random_parameters(seed):
              beta=rng.uniform(0.5, 3.0), mg=rng.uniform(0.5, 2.0))
     r = analyze(block_finger_system(**p))
     c, tau = hand_block_finger(**p)
-    np.testing.assert_allclose(r.contact_forces, c, rtol=1e-9)
+    np.testing.assert_allclose(r.contact_forces, c, rtol=RANDOM_TOL)
     assert r.forces_ok == bool(np.all(c > 0))
 
 
@@ -105,9 +116,9 @@ def test_block_finger_velocities_and_sliding_directions():
         g2 = x * x + 1.0
         v = solve_velocities(s)
         assert v.unique
-        np.testing.assert_allclose(v.q_dot, [g2, 0.0, 0.0], atol=1e-12)  # theta_dot = -1
+        np.testing.assert_allclose(v.q_dot, [g2, 0.0, 0.0], atol=EXACT_TOL)  # theta_dot = -1
         A_eq, A_gt = velocity_constraints(s)
-        np.testing.assert_allclose(A_eq @ np.concatenate([v.q_dot, v.theta_dot]), 0, atol=1e-12)
+        np.testing.assert_allclose(A_eq @ np.concatenate([v.q_dot, v.theta_dot]), 0, atol=EXACT_TOL)
         dirs = sliding_directions(s, v)
         assert [d.direction for d in dirs] == [(1.0,), (1.0,), (-1.0,)]
         assert dirs[2].velocity[0] == pytest.approx(-math.sqrt(g2) * x)  # -gamma x / alpha
@@ -135,8 +146,8 @@ def test_frictionless_block_finger():
         cell = frictionless_fs_cell(s)
         # hand: the finger normal is the only force with a horizontal part, so c_3 = 0 and the
         # palm carries mg/2 at each corner for every x
-        np.testing.assert_allclose(r.contact_forces, [0.5, 0.5, 0.0], atol=1e-12)
-        np.testing.assert_allclose(cell.c_n, r.contact_forces, atol=1e-12)
+        np.testing.assert_allclose(r.contact_forces, [0.5, 0.5, 0.0], atol=EXACT_TOL)
+        np.testing.assert_allclose(cell.c_n, r.contact_forces, atol=EXACT_TOL)
         assert r.theorem == "1" and r.jamming_possible is False and not r.first_order_stable
         assert any("finger" in m and "(26)" in m for m in r.reasons)
 
@@ -169,12 +180,12 @@ def test_passive_frictionless_incline(psi):
     r = analyze(s)
     c2 = (beta * math.cos(psi) - h * math.sin(psi)) / (2 * beta)
     hand = [math.cos(psi) - c2, c2, math.sin(psi)]
-    np.testing.assert_allclose(r.contact_forces, hand, atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, hand, atol=EXACT_TOL)
     assert r.passive and r.theorem == "1" and r.jamming_possible is False
     assert r.first_order_stable is (math.tan(psi) < beta / h)
     cell = frictionless_fs_cell(s)
     assert cell.passive and cell.first_order_stable is r.first_order_stable
-    np.testing.assert_allclose(cell.c_n, hand, atol=1e-12)
+    np.testing.assert_allclose(cell.c_n, hand, atol=EXACT_TOL)
 
 
 def wall_finger_system(x=0.5, tau=-1.0, alpha=1.0, beta=2.0, mg=1.0, mode="effort"):
@@ -203,11 +214,11 @@ def test_active_frictionless_wall_finger(x, tau):
     c4 = (alpha / g) * c3
     c2 = mg / 2 + alpha ** 2 * c3 / (g * beta)
     c1 = mg / 2 + c3 * (x * beta - alpha ** 2) / (g * beta)
-    np.testing.assert_allclose(r.contact_forces, [c1, c2, c3, c4], atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, [c1, c2, c3, c4], atol=EXACT_TOL)
     assert not r.passive and r.effort_joints == ("finger",)
     assert r.first_order_stable is bool(min(c1, c2, c3, c4) > 0)
     cell = frictionless_fs_cell(s)
-    np.testing.assert_allclose(cell.c_n, [c1, c2, c3, c4], atol=1e-12)
+    np.testing.assert_allclose(cell.c_n, [c1, c2, c3, c4], atol=EXACT_TOL)
     assert not cell.passive and cell.tau_II == {}
 
 
@@ -254,9 +265,9 @@ def test_adjugate_matches_inverse_and_singular_case():
     rng = np.random.default_rng(3)
     for n in (1, 2, 4):
         A = rng.normal(size=(n, n))
-        np.testing.assert_allclose(adjugate(A), np.linalg.det(A) * np.linalg.inv(A), atol=1e-10)
+        np.testing.assert_allclose(adjugate(A), np.linalg.det(A) * np.linalg.inv(A), atol=SOLVE_TOL)
     S = np.array([[1.0, 2.0], [2.0, 4.0]])
-    np.testing.assert_allclose(adjugate(S) @ S, 0, atol=1e-12)
+    np.testing.assert_allclose(adjugate(S) @ S, 0, atol=EXACT_TOL)
 
 
 def test_frictionless_route_refuses_friction():
@@ -291,14 +302,14 @@ def test_tipping_rolling_and_breaking_contacts():
     c3 = -beta * mg / 2 / m_x
     f = c3 * np.array([alpha - mu * x, -x - mu * alpha]) / g
     Rn, Rt = mg - f[1], -f[0]
-    np.testing.assert_allclose(r.contact_forces, [Rn, Rt, c3], atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, [Rn, Rt, c3], atol=EXACT_TOL)
     assert r.contact_force_labels == ("palm-right:n", "palm-right:t", "finger:n")
     # the block turns clockwise about (x + beta, 0): q_dot = (0, -(x + beta) w, w), w < 0
     q = np.array(r.object_velocity)
-    assert q[2] < 0 and q[0] == pytest.approx(0, abs=1e-12)
+    assert q[2] < 0 and q[0] == pytest.approx(0, abs=EXACT_TOL)
     assert q[1] == pytest.approx(-(x + beta) * q[2])
     # jamming: dtau/dc_z = -gamma (1 - m_z / m_x), X = -1
-    np.testing.assert_allclose(r.jamming_matrix, [[g * (1 - m_z / m_x)]], atol=1e-12)
+    np.testing.assert_allclose(r.jamming_matrix, [[g * (1 - m_z / m_x)]], atol=EXACT_TOL)
     assert r.forces_ok and r.jamming_possible is False and r.first_order_stable
     assert r.jammed_joints == ("finger",)
     # (25): a rolling force outside its cone
@@ -354,7 +365,7 @@ def test_spatial_passive_fixture(gravity):
     r = analyze(fixture_321(gravity))
     # hand: floor F1 = F2 = gz/4, F3 = gz/2; wall-x f1 = f2 = gx/2; wall-y gy
     hand = [gz / 4, gz / 4, gz / 2, gx / 2, gx / 2, gy]
-    np.testing.assert_allclose(r.contact_forces, hand, atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, hand, atol=EXACT_TOL)
     assert r.dimension == 3 and r.passive and r.rank_ok
     assert r.first_order_stable is bool(min(hand) > 0)
 
@@ -366,10 +377,10 @@ def test_spatial_active_fixture_with_pusher(F):
     s = fixture_321(gravity, pusher_force=F)
     r = analyze(s)
     hand = [gz / 4, gz / 4, gz / 2, (gx + F) / 2, (gx + F) / 2, gy, F]
-    np.testing.assert_allclose(r.contact_forces, hand, atol=1e-12)
+    np.testing.assert_allclose(r.contact_forces, hand, atol=EXACT_TOL)
     assert not r.passive and r.effort_joints == ("push",)
     assert r.first_order_stable is (F > 0)
-    np.testing.assert_allclose(frictionless_fs_cell(s).c_n, hand, atol=1e-12)
+    np.testing.assert_allclose(frictionless_fs_cell(s).c_n, hand, atol=EXACT_TOL)
 
 
 def pushed_box(mu=0.4, velocity=1.0):
@@ -399,13 +410,13 @@ def test_spatial_frictional_pushing():
     s, pts, frames = pushed_box(mu)
     r = analyze(s)
     assert r.rank_ok and r.dimension == 3 and r.passive
-    np.testing.assert_allclose(r.object_velocity, [1, 0, 0, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(r.object_velocity, [1, 0, 0, 0, 0, 0], atol=EXACT_TOL)
     assert [d["direction"] for d in r.sliding_directions] == [[1.0, 0.0]] * 3
     c = np.array(r.contact_forces)
     F1, F2, Fw, Pn, Pt, Po = c
     # hand: x balance P_n = mu (F1 + F2 + Fw), y balance P_t + Fw = 0, z: F1 + F2 + P_o = mg
     assert Pn == pytest.approx(mu * (F1 + F2 + Fw))
-    assert Pt + Fw == pytest.approx(0.0, abs=1e-12)
+    assert Pt + Fw == pytest.approx(0.0, abs=EXACT_TOL)
     assert F1 + F2 + Po == pytest.approx(1.0)
     assert r.position_efforts["push"] == pytest.approx(Pn)
     assert r.forces_ok and r.jammed_joints == ("push",)
@@ -428,7 +439,7 @@ def test_spatial_frictional_pushing():
     for w in extra_y + extra_z:
         dc = np.linalg.solve(Q, -w)
         cols.append(dc[3])  # delta tau = j_pusher,n * delta c_pusher,n, X = sgn(e) = +1
-    np.testing.assert_allclose(r.jamming_matrix, [cols], atol=1e-12)
+    np.testing.assert_allclose(r.jamming_matrix, [cols], atol=EXACT_TOL)
     # a non-zero c_y column (free sign) makes (39) feasible: jamming possible in 3D
     assert r.jamming_possible is True and not r.first_order_stable
     v = np.array(r.jamming_witness["c_y"] + r.jamming_witness["c_z"])
@@ -464,21 +475,21 @@ def test_verdict_independent_of_the_moment_reference(make):
     s = make()
     a = analyze(s)
     b = analyze(_shift_reference(s, (1.7, -0.4)))
-    np.testing.assert_allclose(b.contact_forces, a.contact_forces, rtol=1e-10)
-    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=1e-10)
+    np.testing.assert_allclose(b.contact_forces, a.contact_forces, rtol=SOLVE_TOL)
+    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=SOLVE_TOL)
     assert b.first_order_stable == a.first_order_stable
     # the twist transforms contragrediently (W'^T q' = W^T q); a translation is unchanged
     T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-0.4, -1.7, 1.0]])
     np.testing.assert_allclose(b.object_velocity, np.linalg.solve(T.T, a.object_velocity),
-                               atol=1e-12)
+                               atol=EXACT_TOL)
 
 
 @pytest.mark.parametrize("k", [0.5, 3.0])
 def test_forces_scale_with_the_load(k):
     a = analyze(block_finger_system(x=0.4))
     b = analyze(block_finger_system(x=0.4, mg=k))
-    np.testing.assert_allclose(b.contact_forces, k * np.array(a.contact_forces), rtol=1e-12)
-    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=1e-12)
+    np.testing.assert_allclose(b.contact_forces, k * np.array(a.contact_forces), rtol=EXACT_TOL)
+    np.testing.assert_allclose(b.jamming_matrix, a.jamming_matrix, rtol=EXACT_TOL)
 
 
 @settings(deadline=None, max_examples=25)
