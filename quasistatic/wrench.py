@@ -61,10 +61,24 @@ def _unit(value: Any, field: str) -> np.ndarray:
     return a / norm
 
 
+def _real(value: Any, field: str, expected: str) -> float:
+    """A finite real number (not a bool or a string), else InputError (never a bare TypeError)."""
+    if value is None or isinstance(value, (bool, np.bool_, str, bytes)):
+        raise InputError(field, value, expected)
+    try:
+        x = float(value)
+    except (TypeError, ValueError) as err:
+        raise InputError(field, value, expected) from err
+    if not np.isfinite(x):
+        raise InputError(field, value, expected)
+    return x
+
+
 def _check_mu(mu: float) -> float:
-    if isinstance(mu, bool) or not np.isfinite(mu) or mu < 0:
+    x = _real(mu, "mu", "a friction coefficient >= 0")
+    if x < 0:
         raise InputError("mu", mu, "a friction coefficient >= 0")
-    return float(mu)
+    return x
 
 
 def contact_wrench(point: Any, force: Any, cg: Any, rho: float) -> np.ndarray:
@@ -75,9 +89,10 @@ def contact_wrench(point: Any, force: Any, cg: Any, rho: float) -> np.ndarray:
     """
     p = _vec2(point, "point") - _vec2(cg, "cg")
     f = _vec2(force, "force")
-    if not np.isfinite(rho) or rho <= 0:
+    r = _real(rho, "rho", "a radius of gyration > 0")
+    if r <= 0:
         raise InputError("rho", rho, "a radius of gyration > 0")
-    return np.array([f[0], f[1], (p[0] * f[1] - p[1] * f[0]) / rho])
+    return np.array([f[0], f[1], (p[0] * f[1] - p[1] * f[0]) / r])
 
 
 def tangent_of(normal: Any) -> np.ndarray:

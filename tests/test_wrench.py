@@ -62,3 +62,10 @@ def test_bad_inputs():
         contact_wrench([0, 0], [0, 1], [0, 0], 0.0)
     with pytest.raises(InputError, match="at least one cone"):
         cone_combination([])
+    # not numbers: InputError naming the field, never a bare TypeError from numpy
+    for mu in ("0.3", None, True, float("nan")):
+        with pytest.raises(InputError, match="mu: got"):
+            friction_cone_edges([0, 0], [0, 1], mu, [0, 0], 1.0)
+    for rho in ("1", None, True, float("inf")):
+        with pytest.raises(InputError, match="rho: got"):
+            contact_wrench([0, 0], [0, 1], [0, 0], rho)
