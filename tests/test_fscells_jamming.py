@@ -31,6 +31,15 @@ from fscells.system import Joint, unit_wrench
 from quasistatic.cone import solve_lp
 from quasistatic.part import Part
 
+#: Hand closed forms vs one well-conditioned small solve with O(1) entries: round-off ~1e-15.
+EXACT_TOL = 1e-12
+
+#: Relative, for quantities through Q_I^{-1} near the singular x = 3/4 (cond ~1e2 at 0.7, 0.8).
+SOLVE_TOL = 1e-10
+
+#: Relative, at seeded random parameter sets, some close to the singular x* (worse conditioned).
+RANDOM_TOL = 1e-9
+
 
 def hand_jamming_matrix(x, mu=0.5, alpha=1.0, beta=2.0):
     g = math.hypot(x, alpha)
@@ -42,15 +51,15 @@ def hand_jamming_matrix(x, mu=0.5, alpha=1.0, beta=2.0):
 @pytest.mark.parametrize("x", [0.1, 0.5, 0.7, 0.8, 1.0, 2.0, 3.0])
 def test_example_jamming_matrix_by_hand(x):
     r = analyze(block_finger_system(x=x))
-    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(x), rtol=1e-10)
+    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(x), rtol=SOLVE_TOL)
     assert r.jammed_joints == ("finger",)
     # eq. (44): the first two entries agree with the paper ...
     paper12 = 2 * (x * x + 1) / (2 * x - 1.5)
-    np.testing.assert_allclose(r.jamming_matrix[0][:2], [paper12, paper12], rtol=1e-10)
+    np.testing.assert_allclose(r.jamming_matrix[0][:2], [paper12, paper12], rtol=SOLVE_TOL)
     # ... the third does not (paper: sqrt(x^2+1)/(2x - 3/2)), but it has the same sign for x > 0
     paper3 = math.sqrt(x * x + 1) - (2 * x - 2.5) * math.sqrt(x * x + 1) / (2 * x - 1.5)
     ours3 = r.jamming_matrix[0][2]
-    assert ours3 == pytest.approx((2 * x + 1) * paper3, rel=1e-10)
+    assert ours3 == pytest.approx((2 * x + 1) * paper3, rel=SOLVE_TOL)
     assert np.sign(ours3) == np.sign(paper3)
 
 
@@ -60,7 +69,7 @@ def test_example_jamming_matrix_random_parameters(seed):
     p = dict(x=rng.uniform(0.1, 2.0), mu=rng.uniform(0.05, 0.9), alpha=rng.uniform(0.5, 2.0),
              beta=rng.uniform(0.5, 3.0))
     r = analyze(block_finger_system(**p))
-    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(**p), rtol=1e-9)
+    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(**p), rtol=RANDOM_TOL)
 
 
 @pytest.mark.parametrize("x", [0.3, 1.4])
@@ -83,7 +92,7 @@ def test_jamming_matrix_second_route(x):
         dc = np.linalg.solve(Q, -w)
         dtau = j + (-g) * dc[2]
         row.append(-1.0 * dtau)
-    np.testing.assert_allclose(analyze(s).jamming_matrix, [row], rtol=1e-10)
+    np.testing.assert_allclose(analyze(s).jamming_matrix, [row], rtol=SOLVE_TOL)
 
 
 def test_signs_of_the_example_jamming_matrix_on_a_grid():
@@ -107,7 +116,7 @@ def test_active_cone_edges_parallel_at_three_quarters():
     E = edges(0.75)
     for a in range(3):
         for b in range(a + 1, 3):
-            assert E[0, a] * E[1, b] - E[1, a] * E[0, b] == pytest.approx(0.0, abs=1e-12)
+            assert E[0, a] * E[1, b] - E[1, a] * E[0, b] == pytest.approx(0.0, abs=EXACT_TOL)
     E = edges(0.5)
     assert abs(E[0, 0] * E[1, 2] - E[1, 0] * E[0, 2]) > 0.1
 
@@ -128,7 +137,7 @@ def test_decoupled_moving_joint_is_not_jammed():
                       [Joint("finger", velocity=-1.0), Joint("idle", velocity=2.0)])
     r = analyze(s)
     assert r.jammed_joints == ("finger",)
-    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(x), rtol=1e-10)
+    np.testing.assert_allclose(r.jamming_matrix, hand_jamming_matrix(x), rtol=SOLVE_TOL)
     assert r.jamming_possible is True
 
 
@@ -228,7 +237,7 @@ def test_cones_see_each_other_thresholds():
                                      (3.0, True, True)]:
         left, right, omata, apex = _cones(x)
         assert left is want_left and omata is want_omata and right is False
-        np.testing.assert_allclose(apex, [x + 1.0, -2.0], atol=1e-12)
+        np.testing.assert_allclose(apex, [x + 1.0, -2.0], atol=EXACT_TOL)
 
 
 

@@ -25,6 +25,17 @@ from fscells.system import Contact, ContactSystem, Joint, unit_wrench
 from quasistatic.errors import InputError
 from quasistatic.part import Part
 
+#: Hand closed forms vs one well-conditioned small solve with O(1) entries: round-off ~1e-15.
+EXACT_TOL = 1e-12
+
+#: Central differences with step h = 1e-6 on O(1) geometry: truncation ~h^2, round-off
+#: ~1e-16 / h = 1e-10; 1e-6 covers both with margin.
+FD_TOL = 1e-6
+
+#: The spatial central difference (h = 1e-6): truncation ~h^2, round-off ~1e-10.
+FD_WRENCH_TOL = 1e-7
+
+
 # ---------------------------------------------------------------------------- the example
 
 
@@ -38,11 +49,11 @@ def test_block_finger_matrices_match_hand_derivation(x, alpha, beta, mg):
     W_n = np.array([[0, 0, sn], [1, 1, -cs], [x, x + beta, -g]])
     # project tangent t = (n_y, -n_x): palm +x, finger (-cos, -sin) with zero moment
     W_t = np.array([[1, 1, -cs], [0, 0, -sn], [0, 0, 0]])
-    np.testing.assert_allclose(s.W_n, W_n, atol=1e-12)
-    np.testing.assert_allclose(s.W_t, W_t, atol=1e-12)
-    np.testing.assert_allclose(s.J_n, [[0], [0], [-g]], atol=1e-12)
-    np.testing.assert_allclose(s.J_t, [[0], [0], [0]], atol=1e-12)
-    np.testing.assert_allclose(s.g_obj, [0, -mg, -(x + beta / 2) * mg], atol=1e-12)
+    np.testing.assert_allclose(s.W_n, W_n, atol=EXACT_TOL)
+    np.testing.assert_allclose(s.W_t, W_t, atol=EXACT_TOL)
+    np.testing.assert_allclose(s.J_n, [[0], [0], [-g]], atol=EXACT_TOL)
+    np.testing.assert_allclose(s.J_t, [[0], [0], [0]], atol=EXACT_TOL)
+    np.testing.assert_allclose(s.g_obj, [0, -mg, -(x + beta / 2) * mg], atol=EXACT_TOL)
     np.testing.assert_allclose(s.g_man, [0.0])
     assert s.contact_names == ("palm-left", "palm-right", "finger")
     assert s.W_o is None and s.J_o is None and s.dimension == 2
@@ -162,7 +173,7 @@ def test_planar_wrenches_and_jacobians_by_finite_differences(seed):
             for comp in ("n", "t"):
                 axis = np.asarray(getattr(c, comp))
                 model = (s.W(comp)[k, i] if k < 3 else -s.J(comp)[i, k - 3])
-                assert float(axis @ rel) == pytest.approx(model, abs=1e-6)
+                assert float(axis @ rel) == pytest.approx(model, abs=FD_TOL)
 
 
 def _rotvec(w):
@@ -184,7 +195,8 @@ def test_spatial_unit_wrench_by_finite_differences(seed):
     h = 1e-6
     fwd = _rotvec(h * twist[3:]) @ p + h * twist[:3]
     bwd = _rotvec(-h * twist[3:]) @ p - h * twist[:3]
-    assert float(n @ (fwd - bwd) / (2 * h)) == pytest.approx(unit_wrench(p, n) @ twist, abs=1e-7)
+    fd = float(n @ (fwd - bwd) / (2 * h))
+    assert fd == pytest.approx(unit_wrench(p, n) @ twist, abs=FD_WRENCH_TOL)
 
 
 # ---------------------------------------------------------------------------- JSON round trip
@@ -205,7 +217,7 @@ def test_wrenches_computed_from_frames_when_omitted():
     for c in doc["contacts"]:
         del c["w_n"], c["w_t"]
     t = ContactSystem.from_dict(doc)
-    np.testing.assert_allclose(t.W_n, block_finger_system(x=0.6).W_n, atol=1e-12)
+    np.testing.assert_allclose(t.W_n, block_finger_system(x=0.6).W_n, atol=EXACT_TOL)
 
 
 def _spatial_321(gravity=(-0.2, -0.3, -1.0), pusher=None):
