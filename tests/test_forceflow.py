@@ -21,6 +21,12 @@ from fscells.plot_forceflow import plot_force_flow
 
 GRID = 5
 
+#: Mirror-image bounds from the exact route: equal up to round-off of O(10) N values.
+SYMMETRY_TOL = 1e-9
+
+#: The exact route vs an interior-point one (Clarabel, cvxpy): ~1e-8 relative on O(10) N.
+ROUTES_TOL = 1e-5
+
 
 @pytest.fixture(scope="module")
 def diagrams():
@@ -74,9 +80,9 @@ def test_mirror_symmetry_of_the_top_view(diagrams):
         if d.view != "top":
             continue
         for p, q in zip(_by_y(d, e), _by_y(d, -e), strict=True):
-            assert p.minimum["y"] == pytest.approx(-q.maximum["y"], abs=1e-9)
+            assert p.minimum["y"] == pytest.approx(-q.maximum["y"], abs=SYMMETRY_TOL)
             assert p.flow["y"] == -q.flow["y"]
-            assert p.minimum["z"] == pytest.approx(q.minimum["z"], abs=1e-9)
+            assert p.minimum["z"] == pytest.approx(q.minimum["z"], abs=SYMMETRY_TOL)
 
 
 def test_sphere_top_view_pushes_away_from_the_axis(diagrams):
@@ -100,7 +106,7 @@ def test_cylinder_is_critical(diagrams):
     d = diagrams["cylinder"]
     for p in d.points:
         assert p.flow["y"] == 0
-        assert p.minimum["y"] == pytest.approx(-p.maximum["y"], abs=1e-9)
+        assert p.minimum["y"] == pytest.approx(-p.maximum["y"], abs=SYMMETRY_TOL)
     assert d.transition_stable is False
 
 
@@ -127,7 +133,7 @@ def test_routes_agree_on_a_diagram():
         for p, q in zip(ref.points, other.points, strict=True):
             assert p.flow == q.flow
             for a in "xyz":
-                assert p.minimum[a] == pytest.approx(q.minimum[a], abs=1e-5)
+                assert p.minimum[a] == pytest.approx(q.minimum[a], abs=ROUTES_TOL)
 
 
 def test_transition_stability_definition_2():

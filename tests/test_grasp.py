@@ -8,6 +8,15 @@ from fscells import Hand, InputError, friction_cone, revolute_jacobian
 from fscells.envelope import EnvelopingGrasp, sphere, symbolic_normal, tsuzumi
 from fscells.grasp import MIN_CONE_EDGES
 
+#: Two closed forms of the same O(1) geometry: round-off ~1e-15.
+EXACT_TOL = 1e-12
+
+#: The sympy-derived (lambdified) normal vs the geometric one: round-off of a few operations.
+SYMBOLIC_TOL = 1e-10
+
+#: A forward difference with step h = 1e-6 on O(1) geometry: truncation ~h.
+FD_TOL = 1e-5
+
 
 def _rot(axis, angle):
     a = np.asarray(axis, float) / np.linalg.norm(axis)
@@ -68,7 +77,7 @@ def test_revolute_jacobian_against_finite_differences(planar):
         else:
             R = _rot(axes[k], h)
         moved = Q[k] + R @ (p - Q[k])
-        assert (moved - p) / h == pytest.approx(J[:, k], abs=1e-5)
+        assert (moved - p) / h == pytest.approx(J[:, k], abs=FD_TOL)
 
 
 def test_virtual_work_tau_equals_jacobian_transpose_force():
@@ -122,7 +131,7 @@ def test_envelope_every_link_touches_tangentially(obj):
             # on the cross-section circle, inside the link, and the link tangent there
             assert np.linalg.norm(p - C) == pytest.approx(rho)
             assert 0 < geo.distances[k] <= g.link_length
-            assert (p - C) @ t == pytest.approx(0.0, abs=1e-12)
+            assert (p - C) @ t == pytest.approx(0.0, abs=EXACT_TOL)
             # the object lies on the inner (left) side of the link: the finger curls inward
             assert t[0] * (C - q)[1] - t[1] * (C - q)[0] > 0
         # link 2 starts at the end of link 1
@@ -137,7 +146,7 @@ def test_sphere_contact_normals_point_to_the_centre():
     for c in hand.contacts:
         axis = c.edges.mean(axis=1)
         axis /= np.linalg.norm(axis)  # the cone's axis: the inward normal
-        assert axis == pytest.approx((cg - c.position) / 0.2, abs=1e-12)
+        assert axis == pytest.approx((cg - c.position) / 0.2, abs=EXACT_TOL)
         assert np.linalg.norm(c.position - cg) == pytest.approx(0.2)
 
 
@@ -172,8 +181,9 @@ def test_contact_normals_match_the_sympy_gradient(obj):
         ok, A, W = g.configure_batch([cg])
         assert ok[0] and hand is not None
         # the vectorized route builds the same matrices as the per-contact one
-        assert A[0] == pytest.approx(hand.torque_map(), abs=1e-12)
-        assert W[0] == pytest.approx(hand.wrench_map(cg), abs=1e-12)
+        assert A[0] == pytest.approx(hand.torque_map(), abs=EXACT_TOL)
+        assert W[0] == pytest.approx(hand.wrench_map(cg), abs=EXACT_TOL)
         for c in hand.contacts:
             axis = c.edges.mean(axis=1)
-            assert -axis / np.linalg.norm(axis) == pytest.approx(normal(c.position, cg), abs=1e-10)
+            want = normal(c.position, cg)
+            assert -axis / np.linalg.norm(axis) == pytest.approx(want, abs=SYMBOLIC_TOL)

@@ -22,6 +22,18 @@ from quasistatic.cone import solve_lp, solve_lp_batch
 
 MU = 0.3
 
+#: Bounds from the exact (basis-enumeration) route vs a hand value: round-off only.
+EXACT_LP_TOL = 1e-9
+
+#: LP bounds vs brute-force vertex enumeration of the same polyhedron (both direct solves).
+VERTEX_TOL = 1e-7
+
+#: An interior-point route (Clarabel, cvxpy) meets its optimum to ~1e-8 relative.
+IPM_TOL = 1e-6
+
+#: Two routes, one interior-point, on random hands with O(10) N bounds (notes: < 1e-6 N).
+ROUTES_TOL = 1e-5
+
 
 def _one_contact(tau_cg=(0.0, 0.0), mu=MU):
     # joint at the origin, contact at (1, 0) pushing up (+y): tau = f_y * 1 m
@@ -51,7 +63,7 @@ def test_single_contact_equilibrium_and_admissible_external_space():
     space = resultant_wrench_space(hand, [1.0], weight=[0.0, -1.0], cg=[1.0, 0.0])
     assert space.holds_at_rest
     assert space.support([1.0, 0.0]) == pytest.approx(MU)
-    assert space.support([0.0, 1.0]) == pytest.approx(0.0, abs=1e-9)
+    assert space.support([0.0, 1.0]) == pytest.approx(0.0, abs=EXACT_LP_TOL)
     # eq. (23): an external force is resisted iff its opposite is a resultant
     assert space.external_contains([0.5 * MU, 0.0, 0.0])
     assert not space.external_contains([2 * MU, 0.0, 0.0])
@@ -77,13 +89,13 @@ def test_unbounded_internal_force(method):
     tau = 0.1
     r = sliding_condition(hand, [tau], weight=-1.0, cg=[0.0, 0.0], method=method)
     assert r.bound("x").minimum == -np.inf
-    assert r.bound("x").maximum == pytest.approx(-tau / MU, rel=1e-6)
+    assert r.bound("x").maximum == pytest.approx(-tau / MU, rel=IPM_TOL)
     assert r.bound("x").sign == -1
     assert (r.bound("y").minimum, r.bound("y").maximum) == pytest.approx((tau - 1, tau - 1))
     # with zero torque (and no weight) f = 0 is possible: x in (-inf, 0], "may stop"
     r0 = sliding_condition(hand, [0.0], weight=0.0, cg=[0.0, 0.0], method=method)
     assert r0.bound("x").minimum == -np.inf
-    assert r0.bound("x").maximum == pytest.approx(0.0, abs=1e-6)
+    assert r0.bound("x").maximum == pytest.approx(0.0, abs=IPM_TOL)
     assert r0.bound("x").sign == 0
 
 
@@ -109,8 +121,8 @@ def test_symmetric_two_finger_grasp_frictionless_by_hand():
     # arm of the left finger: (p - q) x n with p - q = (0.7, -1)
     arm = 0.7 * n[1] - (-1.0) * n[0]
     f = 1.0 / arm
-    assert r.bound("x").minimum == pytest.approx(0.0, abs=1e-9)
-    assert r.bound("x").maximum == pytest.approx(0.0, abs=1e-9)
+    assert r.bound("x").minimum == pytest.approx(0.0, abs=EXACT_LP_TOL)
+    assert r.bound("x").maximum == pytest.approx(0.0, abs=EXACT_LP_TOL)
     assert r.bound("y").minimum == pytest.approx(2 * f * n[1] - 1.0)
     assert r.bound("x").sign == 0 and r.bound("y").sign == 1
 
@@ -187,11 +199,11 @@ def test_lp_bounds_against_brute_force_sampled_lambda():
             if not np.isfinite(bnd.minimum) or not np.isfinite(bnd.maximum):
                 continue  # unbounded: the vertices do not bound the polyhedron
             checked += 1
-            assert forces[:, j].min() >= bnd.minimum - 1e-7
-            assert forces[:, j].max() <= bnd.maximum + 1e-7
+            assert forces[:, j].min() >= bnd.minimum - VERTEX_TOL
+            assert forces[:, j].max() <= bnd.maximum + VERTEX_TOL
             # a bounded LP attains its optimum at a vertex
-            assert vert_forces[:, j].min() == pytest.approx(bnd.minimum, abs=1e-7)
-            assert vert_forces[:, j].max() == pytest.approx(bnd.maximum, abs=1e-7)
+            assert vert_forces[:, j].min() == pytest.approx(bnd.minimum, abs=VERTEX_TOL)
+            assert vert_forces[:, j].max() == pytest.approx(bnd.maximum, abs=VERTEX_TOL)
             if bnd.sign == 1:
                 assert forces[:, j].min() > 0
             if bnd.sign == -1:
@@ -215,7 +227,7 @@ def test_routes_agree_on_random_hands():
         for a, b in zip(out["exact"][:2], out[m][:2], strict=True):
             finite = np.isfinite(a)
             assert np.array_equal(finite, np.isfinite(b))
-            assert a[finite] == pytest.approx(b[finite], rel=1e-5, abs=1e-5)
+            assert a[finite] == pytest.approx(b[finite], rel=ROUTES_TOL, abs=ROUTES_TOL)
 
 
 def test_routes_agree_on_the_envelope_example():
@@ -226,7 +238,8 @@ def test_routes_agree_on_the_envelope_example():
                for m in ("exact", "clarabel", "cvxpy")]
         for r in res[1:]:
             for a, b in zip(res[0].bounds, r.bounds, strict=True):
-                assert (a.minimum, a.maximum) == pytest.approx((b.minimum, b.maximum), abs=1e-5)
+                want = (b.minimum, b.maximum)
+                assert (a.minimum, a.maximum) == pytest.approx(want, abs=ROUTES_TOL)
                 assert a.sign == b.sign
 
 
@@ -274,11 +287,11 @@ def test_solve_lp_batch_matches_an_lp_solver(seed, m):
         ref = solve_lp(Q[j], A_eq=A, b_eq=b, method="clarabel")
         assert batch.status[0, j] == ref.status
         if ref.status == "optimal":
-            assert batch.objective[0, j] == pytest.approx(ref.objective, rel=1e-6, abs=1e-6)
+            assert batch.objective[0, j] == pytest.approx(ref.objective, rel=IPM_TOL, abs=IPM_TOL)
 
 
 def test_solve_lp_batch_rank_deficient_falls_back():
     A = np.array([[[1.0, 1.0, 0.0], [2.0, 2.0, 0.0]]])  # rank 1 < m = 2
     r = solve_lp_batch([[1.0, 2.0, 0.0]], A, [[1.0, 2.0]])
-    assert r.status[0, 0] == "optimal" and r.objective[0, 0] == pytest.approx(1.0, abs=1e-6)
+    assert r.status[0, 0] == "optimal" and r.objective[0, 0] == pytest.approx(1.0, abs=IPM_TOL)
     assert r.method[0] == "clarabel"
