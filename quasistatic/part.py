@@ -171,7 +171,10 @@ class Part:
         if cg is None:
             g = centroid
         else:
-            g = np.asarray(cg, dtype=float)
+            try:
+                g = np.asarray(cg, dtype=float)
+            except (TypeError, ValueError) as err:
+                raise InputError("part.cg", cg, "a finite point [x, y]") from err
             if g.shape != (2,) or not np.all(np.isfinite(g)):
                 raise InputError("part.cg", cg, "a finite point [x, y]")
         if radius_of_gyration is None:
@@ -179,7 +182,11 @@ class Part:
             rho2 = polar / area + float(np.dot(g - centroid, g - centroid))
             rho = math.sqrt(rho2)
         else:
-            rho = float(radius_of_gyration)
+            try:
+                rho = float(radius_of_gyration)
+            except (TypeError, ValueError) as err:
+                raise InputError("part.radius_of_gyration", radius_of_gyration,
+                                 "a finite number > 0") from err
             if not math.isfinite(rho) or rho <= 0:
                 raise InputError("part.radius_of_gyration", radius_of_gyration,
                                  "a finite number > 0")

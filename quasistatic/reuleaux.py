@@ -103,8 +103,15 @@ class PointContact:
 
     @classmethod
     def create(cls, point: Any, normal: Any) -> PointContact:
-        p = np.asarray(point, dtype=float)
-        n = np.asarray(normal, dtype=float)
+        try:
+            p = np.asarray(point, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise InputError("contact.point", point, "a finite point [x, y]") from err
+        try:
+            n = np.asarray(normal, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise InputError("contact.normal", normal,
+                             "a finite non-zero direction [x, y]") from err
         if p.shape != (2,) or not np.all(np.isfinite(p)):
             raise InputError("contact.point", point, "a finite point [x, y]")
         if n.shape != (2,) or not np.all(np.isfinite(n)) or float(np.hypot(*n)) == 0.0:

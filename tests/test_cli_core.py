@@ -90,6 +90,11 @@ BAD = {
     "cg outside the hull": ({"vertices": [[0, 0], [1, 0], [0, 1]], "cg": [3, 3]}, "part.cg",
                             "inside"),
     "malformed JSON": ('{"vertices": [[0, 0], [1, 0], [0, 1]', "part file", "JSON"),
+    # these two used to escape as a bare ValueError / an OverflowError traceback
+    "cg not numbers": ({"vertices": [[0, 0], [1, 0], [0, 1]], "cg": [0.2, "a"]}, "part.cg",
+                       "a finite point"),
+    "coordinates beyond double range": ({"vertices": [[0, 0], [1e308, 0], [0, 1e308]]},
+                                        "part.vertices", "coordinates within"),
 }
 
 

@@ -88,6 +88,8 @@ BAD_PARTS = [
     ({"vertices": [[0, 0], [1, 0], [0, 1]], "radius_of_gyration": float("inf")},
      "part.radius_of_gyration", "a finite number"),
     ({"name": 5, "vertices": [[0, 0], [1, 0], [0, 1]]}, "part.name", "a string"),
+    ({"vertices": [[0, 0], [1, 0], [0, 1]], "cg": "ab"}, "part.cg", "a finite point"),
+    ({"vertices": [[0, 0], [1, 0], [0, 1]], "cg": [0.2, "a"]}, "part.cg", "a finite point"),
 ]
 
 

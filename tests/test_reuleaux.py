@@ -177,6 +177,10 @@ def test_bad_inputs():
         enumerate_motion_classes([])
     with pytest.raises(InputError, match="contact.normal"):
         PointContact.create([0, 0], [0, 0])
+    with pytest.raises(InputError, match="contact.point: got 'ab'"):
+        PointContact.create("ab", [0, 1])
+    with pytest.raises(InputError, match="contact.normal: got"):
+        PointContact.create([0, 0], ["a", 1])
     with pytest.raises(InputError, match="modes"):
         contact_force_cone(EDGE, "xb", 0.3, [0, 1], 1.0)
     with pytest.raises(InputError, match="mu"):
