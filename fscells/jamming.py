@@ -65,6 +65,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.cone import solve_lp
+from quasistatic.errors import InputError
 
 from .fscell import FrictionMatrices
 from .kinematics import constraint_matrices, is_nonsingular, null_space, selection_matrix
@@ -194,10 +195,18 @@ def jamming_lp(M: Any, n_free: int = 0, method: str = "clarabel") -> JammingTest
     >>> jamming_lp([[-1.0, 0.5]], n_free=1).feasible       # c_y < 0 makes the row positive
     True
     """
-    M = np.asarray(M, dtype=float)
+    try:
+        M = np.asarray(M, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("M", M, "a matrix of numbers (the jamming matrix)") from None
     if M.ndim != 2:
         M = M.reshape(0, 0) if M.size == 0 else M.reshape(1, -1)
+    if not np.all(np.isfinite(M)):
+        raise InputError("M", M.tolist(), "finite entries")
     rows, cols = M.shape
+    if isinstance(n_free, bool) or int(n_free) != n_free or not 0 <= n_free <= cols:
+        raise InputError("n_free", n_free, f"an integer in [0, {cols}] (the c_y columns of M)")
+    n_free = int(n_free)
     if rows == 0:
         return JammingTest(True, float("inf"), np.zeros(n_free), np.zeros(cols - n_free),
                            "vacuous")

@@ -279,3 +279,15 @@ def test_contact_modes_consistent_with_the_plan():
         # the intended mode fails on statics exactly where (29) gives a negative c_n
         mc = check_mode(s, intended)
         assert mc.kinematic and not mc.static and not analyze(s).forces_ok
+
+
+@pytest.mark.parametrize("M,n_free,field", [
+    ([[1.0]], 2, "n_free"),            # more free columns than columns
+    ([[1.0, 2.0]], -1, "n_free"),
+    ([[1.0, 2.0]], 1.5, "n_free"),
+    ([[1.0, float("nan")]], 0, "M"),
+    ([["a", 1.0]], 0, "M"),
+])
+def test_jamming_lp_bad_input(M, n_free, field):
+    with pytest.raises(InputError, match=field):
+        jamming_lp(M, n_free=n_free)
