@@ -75,6 +75,7 @@ def test_energy_is_cone_frame_cg_projected_on_gravity():
 def test_slopes_match_finite_differences():
     rng = np.random.default_rng(2)
     h = 1e-6
+    checked = 0
     for _ in range(40):
         part = random_part(rng, int(rng.integers(3, 8)))
         phi, beta = random_cone(rng)
@@ -87,6 +88,8 @@ def test_slopes_match_finite_differences():
         dl, dr = energy_slopes(part, theta, phi, beta)
         assert dl == pytest.approx(dr, abs=1e-9)
         assert dl == pytest.approx(fd, abs=1e-6)
+        checked += 1
+    assert checked >= 30  # few orientations fall within 1e-4 of a breakpoint
 
 
 def test_square_wedged_in_a_right_angle():

@@ -125,6 +125,12 @@ def test_part_file_round_trip(tmp_path):
     np.testing.assert_allclose(part.cg, [2.0, 0.5])
 
 
+#: Relative accuracy expected of the moments of a part far from the origin: its coordinates carry
+#: ~1e-16 * offset of round-off, i.e. ~1e-10 of the size at size 1e-3, offset 1e3 (measured
+#: ~3e-12); 1e-6 leaves room, and the old origin-based sums were off by O(1) there.
+FAR_PART_RTOL = 1e-6
+
+
 @pytest.mark.parametrize("size,offset", [(1e-3, 1e3), (1.0, 1e8), (1e-60, 0.0), (1e60, 0.0)])
 def test_moments_of_small_parts_far_from_the_origin(size, offset):
     """A 3x2 rectangle of any size anywhere: CG at its middle, rho^2 = 13/12 size^2 (hand
@@ -132,8 +138,8 @@ def test_moments_of_small_parts_far_from_the_origin(size, offset):
     1e-3 at 1e3 put the centroid outside the hull, size 1 at 1e8 gave a negative rho^2."""
     rect = np.array([[0, 0], [3, 0], [3, 2], [0, 2]]) * size + offset
     part = Part.create(rect)
-    np.testing.assert_allclose((part.cg - offset) / size, [1.5, 1.0], rtol=1e-6)
-    assert (part.radius_of_gyration / size) ** 2 == pytest.approx(13 / 12, rel=1e-6)
+    np.testing.assert_allclose((part.cg - offset) / size, [1.5, 1.0], rtol=FAR_PART_RTOL)
+    assert (part.radius_of_gyration / size) ** 2 == pytest.approx(13 / 12, rel=FAR_PART_RTOL)
     assert [e.stable for e in part.edges] == [True] * 4
 
 

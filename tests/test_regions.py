@@ -40,6 +40,7 @@ def test_right_angle_corner_holds_at_every_tilt():
 def test_tilt_range_closed_form_vs_direct_membership():
     """Two routes: the closed-form beta interval against in_region on a dense beta grid."""
     rng = np.random.default_rng(21)
+    nonempty = 0
     for _ in range(6):
         part = random_part(rng, int(rng.integers(3, 8)))
         phi = float(rng.uniform(0.1, 3.0))
@@ -56,6 +57,8 @@ def test_tilt_range_closed_form_vs_direct_membership():
                 outside = (betas < iv[0] - 1e-9) | (betas > iv[1] + 1e-9)
                 # Thm. 5: the membership set is exactly one interval
                 assert member[inside].all() and not member[outside].any()
+                nonempty += member.any()
+    assert nonempty >= 30  # most (edge, palm, phi) have a region: the check is not vacuous
 
 
 def test_baseline_is_in_every_stable_region():
