@@ -166,6 +166,16 @@ def selection_matrix(indices: tuple[int, ...], n: int) -> np.ndarray:
     return E
 
 
+def _matrix(value: Any, field_name: str) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field_name, value, "a matrix of numbers") from None
+    if a.ndim != 2 or not np.all(np.isfinite(a)):
+        raise InputError(field_name, f"shape {a.shape}", "a finite 2-D matrix")
+    return a
+
+
 def p_matrix(W_A: np.ndarray, J_A: np.ndarray, effort: tuple[int, ...]) -> np.ndarray:
     """:math:`P_I = [W_A^T \\; -J_A E_P^T]` for the effort-joint indices ``effort``."""
     return np.hstack([W_A.T, -J_A[:, list(effort)]])
@@ -176,7 +186,11 @@ def admissible_selections(W_A: np.ndarray, J_A: np.ndarray) -> tuple[tuple[int, 
 
     Empty when ``m < dof`` or ``m > dof + n_theta`` (Cor. 1 / Cor. 3).
     """
+    W_A, J_A = _matrix(W_A, "W_A"), _matrix(J_A, "J_A")
     d, m = W_A.shape
+    if J_A.shape[0] != m:
+        raise InputError("J_A", f"shape {J_A.shape}",
+                         f"{m} rows (one per column of W_A, i.e. per constraint)")
     k = m - d
     nj = J_A.shape[1]
     if k < 0 or k > nj:

@@ -535,3 +535,14 @@ def test_parallel_normals_are_singular(mu, sliding):
     assert not r.rank_ok and r.contact_forces is None and not r.first_order_stable
     assert any(s.startswith("(23)") for s in r.reasons)
     assert any(s.startswith("(30)") for s in r.reasons)
+
+
+def test_admissible_selections_rejects_inconsistent_shapes():
+    # J_A needs one row per constraint (column of W_A)
+    with pytest.raises(InputError, match="J_A"):
+        admissible_selections(np.eye(3), np.zeros((2, 1)))
+    with pytest.raises(InputError, match="W_A"):
+        admissible_selections([[1.0, "a"]], np.zeros((2, 1)))
+    # consistent shapes: 4 constraints in the plane need one effort joint, the only joint
+    W = np.hstack([np.eye(3), np.ones((3, 1))])
+    assert admissible_selections(W, np.array([[0.0], [0.0], [0.0], [1.0]])) == ((0,),)
