@@ -86,7 +86,10 @@ def adjugate(M: Any) -> np.ndarray:
     >>> adjugate([[1.0, 2.0], [3.0, 4.0]]).tolist()
     [[4.0, -2.0], [-3.0, 1.0]]
     """
-    A = np.asarray(M, dtype=float)
+    try:
+        A = np.asarray(M, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("M", M, "a square matrix of numbers") from None
     if A.ndim != 2 or A.shape[0] != A.shape[1]:
         raise InputError("M", A.shape, "a square matrix")
     n = A.shape[0]

@@ -242,7 +242,10 @@ def corollary2_no_jam(M: Any) -> bool:
     >>> corollary2_no_jam([[-1.0, -0.5], [2.0, 1.0]]), corollary2_no_jam([[1.0, -1.0]])
     (True, False)
     """
-    M = np.asarray(M, dtype=float)
+    try:
+        M = np.asarray(M, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("M", M, "a matrix of numbers (the jamming matrix)") from None
     if M.ndim != 2 or M.shape[0] == 0:
         return False
     scale = max(float(np.max(np.abs(M))) if M.size else 0.0, np.finfo(float).tiny)

@@ -291,3 +291,12 @@ def test_contact_modes_consistent_with_the_plan():
 def test_jamming_lp_bad_input(M, n_free, field):
     with pytest.raises(InputError, match=field):
         jamming_lp(M, n_free=n_free)
+
+
+def test_corollary2_and_adjugate_reject_non_numbers():
+    from fscells.fscell import adjugate
+
+    with pytest.raises(InputError, match="M"):
+        corollary2_no_jam([["a", 1.0]])
+    with pytest.raises(InputError, match="M"):
+        adjugate([["a", 1.0], [0.0, 1.0]])
