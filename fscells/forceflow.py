@@ -96,7 +96,10 @@ class ForceFlowDiagram:
     transition: TransitionResult | None = None
 
     def flows(self, axis: str) -> np.ndarray:
-        """``(grid, grid)`` array of the flow along ``axis`` (rows: second coordinate)."""
+        """``(grid, grid)`` array of the flow along ``axis``: entry ``[i, j]`` is the point with
+        x = ``c[j]`` and the second coordinate (y top view, z side view) = ``c[i]``,
+        ``c = linspace(-extent, extent, grid)``; row 0 is the most negative one (the text
+        report prints the rows the other way up)."""
         if axis not in AXES:
             raise InputError("axis", axis, f"one of {AXES}")
         return np.array([p.flow[axis] for p in self.points]).reshape(self.grid, self.grid)

@@ -205,3 +205,16 @@ def test_plot_writes_a_png(tmp_path, diagrams):
     with pytest.raises(InputError):
         plot_force_flow("not a diagram", str(path))
     assert isinstance(diagrams["concave"], ForceFlowDiagram)
+
+
+def test_flows_array_layout():
+    # entry [i, j]: x = c[j], second coordinate = c[i], c ascending (row 0 at y = -extent);
+    # the concave tsuzumi's y flow is +1 on the row y = -extent (pushed toward y = 0)
+    d = force_flow("tsuzumi", r=0.1, grid=3, transition=False)
+    F = d.flows("y")
+    for k, p in enumerate(d.points):
+        i, j = divmod(k, 3)
+        assert p.position[0] == pytest.approx((j - 1) * d.extent)
+        assert p.position[1] == pytest.approx((i - 1) * d.extent)
+        assert F[i, j] == p.flow["y"]
+    assert F[0].tolist() == [1, 1, 1] and F[-1].tolist() == [-1, -1, -1]
