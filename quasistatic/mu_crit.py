@@ -250,6 +250,8 @@ def mu_crit(part: Part, edge: Any, palm: str) -> float | None:
     >>> round(mu_crit(builtin_part("rectangle-3x2"), 1, "right"), 4)
     0.6667
     """
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic Part")
     e = part.edge(edge)
     palm = _check_palm(palm)
     if not e.stable:
@@ -350,6 +352,8 @@ def mu_crit_table(part: Part, mus: Sequence[Any] = ()) -> MuCritTable:
         raise InputError("part", type(part).__name__, "a quasistatic Part")
     if isinstance(mus, (str, int, float)):  # one value given bare
         mus = (mus,)
+    if mus is None:
+        raise InputError("mus", None, "a sequence of friction coefficients (may be empty)")
     parsed = [_mu_key(m) for m in mus]
     edges = part.edges
     foot = np.array([e.foot for e in edges])

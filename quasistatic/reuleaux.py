@@ -172,6 +172,8 @@ class MotionClass:
 
 
 def _as_contacts(contacts: Sequence[Any]) -> list[PointContact]:
+    if contacts is None or isinstance(contacts, (str, bytes)):
+        raise InputError("contacts", contacts, "a sequence of point contacts")
     out = []
     for c in contacts:
         if isinstance(c, PointContact):

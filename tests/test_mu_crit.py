@@ -217,6 +217,10 @@ def test_bad_inputs():
         mu_crit_table(RECT, mus=("-0.5",))
     with pytest.raises(InputError, match="edge"):
         mu_crit(RECT, 4, "left")
+    with pytest.raises(InputError, match="part: got 'NoneType'"):
+        mu_crit(None, 0, "left")
+    with pytest.raises(InputError, match="mus: got None"):
+        mu_crit_table(RECT, mus=None)
 
 
 # ---------------------------------------------------------------- symmetries

@@ -175,6 +175,9 @@ def test_contact_forces_never_do_positive_work(name):
 def test_bad_inputs():
     with pytest.raises(InputError, match="at least one point contact"):
         enumerate_motion_classes([])
+    for bad in (None, "ab"):
+        with pytest.raises(InputError, match="contacts: got"):
+            enumerate_motion_classes(bad)
     with pytest.raises(InputError, match="contact.normal"):
         PointContact.create([0, 0], [0, 0])
     with pytest.raises(InputError, match="contact.point: got 'ab'"):
