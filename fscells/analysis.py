@@ -198,6 +198,8 @@ def analyze(system: ContactSystem) -> FSCellReport:
             reasons.append(f"(30) rank W_Amu = {rank_mu} < {d}")
         if square:
             c_A, tau_II = applicable_forces(system, fm, effort)
+            if c_A is not None:  # + 0.0: no negative zeros in reports (mu = 0: c_finger = -0)
+                c_A = np.asarray(c_A, dtype=float) + 0.0
             q_ok = c_A is not None
             if not q_ok:
                 reasons.append(f"(31) Q_I singular for effort joints {list(system.effort_joints)}"

@@ -150,6 +150,9 @@ def test_frictionless_block_finger():
         np.testing.assert_allclose(cell.c_n, r.contact_forces, atol=EXACT_TOL)
         assert r.theorem == "1" and r.jamming_possible is False and not r.first_order_stable
         assert any("finger" in m and "(26)" in m for m in r.reasons)
+        # an exact zero is reported as 0, not -0 (JSON and the reason line)
+        assert not any(v == 0 and math.copysign(1.0, v) < 0 for v in r.contact_forces)
+        assert not any("c_n = -0 " in m for m in r.reasons)
 
 
 # ---------------------------------------------------------------------------- passive / active
