@@ -71,9 +71,12 @@ def test_example_text_report(capsys):
     assert "first-order stable: YES" in out and "passive" in out
 
 
-def test_export_then_check(capsys, tmp_path):
+@pytest.mark.parametrize("x,stable", [("0.6", True), ("1.5", False), ("0", False)])
+def test_export_then_check(capsys, tmp_path, x, stable):
+    # inside the FS-cell, beyond 3/4 (jamming possible) and at x = 0 (outside the
+    # contact-formation cell: the geometry violation must survive the round trip)
     path = tmp_path / "bf.json"
-    code, out, _ = run(capsys, "example", "block-finger", "--x", "0.6", "--export", str(path),
+    code, out, _ = run(capsys, "example", "block-finger", "--x", x, "--export", str(path),
                        "--json")
     assert code == 0 and path.exists()
     doc = json.loads(path.read_text())
@@ -83,8 +86,9 @@ def test_export_then_check(capsys, tmp_path):
     a, b = json.loads(out), json.loads(out2)
     a.pop("parameters")
     assert a == b
+    assert b["first_order_stable"] is stable and b["geometry_ok"] is (x != "0")
     code3, out3, _ = run(capsys, "check", str(path))
-    assert code3 == 0 and "first-order stable: YES" in out3
+    assert code3 == 0 and ("first-order stable: YES" in out3) is stable
 
 
 def test_sweep_json_list(capsys):
