@@ -100,6 +100,7 @@ __all__ = [
     "check_stable_edge",
     "EVENT_STEP",
     "FLAT_PHI_MARGIN",
+    "MIN_MODEL_OPENING",
     "BALANCE_PROBE",
     "INTERVAL_SAMPLES",
     "MIN_INTERVAL_WIDTH",
@@ -404,6 +405,7 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
     """Event-driven pure tilt in the energy model (exact event tilts from the closed form)."""
     if math.pi - phi <= FLAT_PHI_MARGIN:
         phi = math.pi - FLAT_PHI_MARGIN  # zero-length tilt: the outcome is the limit phi -> pi-
+    phi = max(phi, MIN_MODEL_OPENING)  # a nearly closed cone: the limit phi -> 0+
     s = -1.0 if palm == "left" else 1.0  # direction of beta during the tilt
     d = beta_max(phi)
     b, b_end = -s * d, s * d
@@ -453,6 +455,13 @@ EVENT_STEP = 1e-8
 #: At phi = pi the tilt has zero length; its outcome is taken at pi - FLAT_PHI_MARGIN (the limit).
 #: It stays well above energy.REST_TOL so that the two palms remain distinguishable.
 FLAT_PHI_MARGIN = 1e-5
+
+#: Smallest opening the model tilts at; smaller openings take its outcome (the limit phi -> 0+).
+#: The part then sits ~size/phi from the hinge, and below ~1e-8 the round-off of its contact
+#: positions (~1e-16 size/phi) exceeds CONTACT_TOL (1e-9 size): the rectangle at phi = 1e-10
+#: came out "blocked" although sliding transfers were allowed (Lemma 9: the opposite edge).
+#: 1e-6 is two orders above that and below any device's resolution (cf. MIN_INTERVAL_WIDTH).
+MIN_MODEL_OPENING = 1e-6
 
 #: Openings phi +- BALANCE_PROBE are compared to detect a critical opening (a knife-edge outcome).
 #: Two orders above CRITICAL_TOL, so the probes straddle a critical opening located to that

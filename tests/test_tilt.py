@@ -101,6 +101,20 @@ def test_boundary_openings():
     assert tilt_outcome(rect, 2, "right", math.pi, sliding_transfer=False).to == (2, "right")
 
 
+@pytest.mark.parametrize("phi", [1e-300, 1e-12, 1e-10, 1e-8])
+def test_nearly_closed_cone_is_the_limit_phi_to_zero(phi):
+    """Below MIN_MODEL_OPENING the model takes the limit phi -> 0+ (at phi = 1e-10 it used to
+    report the rectangle "blocked" on its start palm with sliding transfers allowed). Hand
+    values: below the smallest phi*_k the ray from the CG is nearly vertical, so a part flips
+    onto the edge opposite its start edge (rectangle 0 -> 2, square 0 -> 2, hexagon 0 -> 3); the
+    triangle's top vertex is straight above the CG (phi*_2 = 0), so it lands on edge 1."""
+    for name, want in (("rectangle-3x2", 2), ("square", 2), ("hexagon", 3), ("triangle", 1)):
+        part = builtin_part(name)
+        for st in (True, False):
+            o = tilt_outcome(part, 0, "left", phi, sliding_transfer=st)
+            assert (o.kind, o.to) == ("transfer", (want, "right")), (name, st, o)
+
+
 @pytest.mark.parametrize("bad", [0.0, -1.0, math.pi + 1e-3, float("nan"), "wide"])
 def test_bad_openings(bad):
     with pytest.raises(InputError, match="opening"):
