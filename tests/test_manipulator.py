@@ -67,7 +67,7 @@ def test_signs_and_senses():
 
 @pytest.mark.parametrize("bad", [0.0, -0.1, math.pi + 1e-6, float("nan"), float("inf"), "1", True])
 def test_bad_openings(bad):
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=r"opening: got .*expected a cone opening in \(0, pi\]"):
         check_opening(bad)
 
 
