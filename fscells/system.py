@@ -71,6 +71,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.wrench import contact_wrench
 
 __all__ = [
     "Contact",
@@ -134,7 +135,8 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 def unit_wrench(point: Any, direction: Any) -> np.ndarray:
     r"""Wrench :math:`(f, p \times f)` of the force ``direction`` at ``point`` (moment about 0).
 
-    Planar points give :math:`(f_x, f_y, p_x f_y - p_y f_x)`.
+    Planar points give :math:`(f_x, f_y, p_x f_y - p_y f_x)`: ``quasistatic.wrench.contact_wrench``
+    with the world origin as reference and unit length (``cg = 0``, ``rho = 1``).
 
     >>> unit_wrench([2.0, 0.0], [0.0, 1.0]).tolist()
     [0.0, 1.0, 2.0]
@@ -144,7 +146,7 @@ def unit_wrench(point: Any, direction: Any) -> np.ndarray:
     p = np.asarray(point, dtype=float)
     f = np.asarray(direction, dtype=float)
     if p.shape == (2,) and f.shape == (2,):
-        return np.array([f[0], f[1], p[0] * f[1] - p[1] * f[0]]) + 0.0  # no -0.0
+        return contact_wrench(p, f, (0.0, 0.0), 1.0) + 0.0  # + 0.0: no -0.0
     if p.shape == (3,) and f.shape == (3,):
         return np.concatenate([f, np.cross(p, f)]) + 0.0
     raise InputError("point/direction", (p.shape, f.shape), "two 2-vectors or two 3-vectors")
