@@ -157,7 +157,8 @@ def analyze(system: ContactSystem) -> FSCellReport:
         reasons.append(f"(24) P_I singular for effort joints {list(system.effort_joints)}")
     if not p_ok and selections:
         reasons.append("admissible effort-joint selections: "
-                       + "; ".join(str(_names(system, s)) for s in selections))
+                       + "; ".join(str(_names(system, s)) if s else "none (no effort joint)"
+                                   for s in selections))
 
     # --- velocities, (5), sliding directions (27)-(28)
     vel = solve_velocities(system) if square else None

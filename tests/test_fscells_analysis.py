@@ -233,6 +233,10 @@ def test_active_mode_needs_the_right_effort_joints():
     r2 = analyze(block_finger_system().with_joints({"finger": Joint("finger", "effort",
                                                                    effort=-1.0)}))
     assert not r2.rank_ok and any("needs exactly 0" in m for m in r2.reasons)
+    # the only admissible selection is the empty one, and the reason line says so
+    assert r2.admissible_effort_joints == ((),)
+    assert "admissible effort-joint selections: none (no effort joint)" in r2.reasons
+    assert "admissible effort-joint selections: ['finger']" in r.reasons
 
 
 @pytest.mark.parametrize("n_theta", [1, 3])
