@@ -104,11 +104,15 @@ def block_finger_system(
     alpha = _number("alpha", alpha)
     beta = _number("beta", beta)
     mg = _number("mg", mg)
-    block = Part.create(
-        [(x, 0.0), (x + beta, 0.0), (x + beta, alpha), (x, alpha)],
-        cg=(x + beta / 2.0, alpha / 2.0),
-        name="block",
-    )
+    try:
+        block = Part.create(
+            [(x, 0.0), (x + beta, 0.0), (x + beta, alpha), (x, alpha)],
+            cg=(x + beta / 2.0, alpha / 2.0),
+            name="block",
+        )
+    except InputError as err:  # e.g. x = 1e20: x + beta rounds to x, the block degenerates
+        raise InputError("x, alpha, beta", f"{x:g}, {alpha:g}, {beta:g}",
+                         f"a block the part model can represent ({err})") from None
     gamma = math.hypot(x, alpha)
     finger = RevoluteChain(("finger",), (0.0, 0.0), (math.atan2(alpha, x),), (gamma + beta,))
     palm = ((0.0, 0.0), (0.0, 1.0))

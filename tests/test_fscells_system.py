@@ -61,7 +61,9 @@ def test_block_finger_matrices_match_hand_derivation(x, alpha, beta, mg):
 
 
 @pytest.mark.parametrize("kw", [{"mu": -0.1}, {"alpha": 0.0}, {"beta": -2.0}, {"mg": 0.0},
-                                {"x": float("nan")}, {"x": "left"}])
+                                {"x": float("nan")}, {"x": "left"},
+                                {"x": 1e20},        # x + beta rounds to x: a degenerate block
+                                {"beta": 1e-300}])  # likewise, named by the parameters
 def test_block_finger_bad_parameters(kw):
     with pytest.raises(InputError) as err:
         block_finger_system(**kw)
