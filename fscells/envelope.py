@@ -46,6 +46,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.part import COORDINATE_LIMIT
 
 from .grasp import Contact, Hand, _cone3, _cross3, friction_cone
 
@@ -79,12 +80,18 @@ POLE_TOL = 1e-6
 
 
 def _positive(value: Any, name: str) -> float:
+    """A length (m): finite, positive, within the project's coordinate range
+    (``quasistatic.part.COORDINATE_LIMIT``), so that squares and products of lengths neither
+    overflow nor underflow."""
     try:
         v = float(value)
     except (TypeError, ValueError) as err:
         raise InputError(name, value, "a positive number (m)") from err
     if not np.isfinite(v) or v <= 0:
         raise InputError(name, value, "a positive number (m)")
+    if not 1.0 / COORDINATE_LIMIT <= v <= COORDINATE_LIMIT:
+        raise InputError(name, value, f"a length between {1.0 / COORDINATE_LIMIT:g} and "
+                                      f"{COORDINATE_LIMIT:g} m")
     return v
 
 
@@ -391,7 +398,8 @@ class EnvelopingGrasp:
                 p3 = contacts3[k]
                 n_out = (p3 - C3) / rho[:, None]
                 n_out[:, 1] -= drho
-                n_out /= np.linalg.norm(n_out, axis=1, keepdims=True)
+                with np.errstate(invalid="ignore", divide="ignore"):  # rows outside U_G (masked)
+                    n_out /= np.linalg.norm(n_out, axis=1, keepdims=True)
                 n_in, t1 = -n_out, dirs[k]
                 t2 = np.cross(n_in, t1)
                 V = ca * n_in[:, :, None] + sa * (

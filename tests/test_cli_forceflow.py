@@ -70,6 +70,7 @@ def test_plot_file(tmp_path, capsys):
         (["--object", "sphere", "--edges", "2"], "edges"),
         (["--object", "sphere", "--torques", "1", "2", "3"], "torques"),
         (["--object", "sphere", "--alpha", "-0.1"], "alpha"),
+        (["--object", "sphere", "--R", "1e300"], "R:"),
         ([], "--object"),
     ],
 )

@@ -182,6 +182,9 @@ def test_outside_u_g_points_are_o_with_null_bounds():
         {"object": "cube"},
         {"method": "simplex"},
         {"extent": -1.0},
+        {"R": 1e300},  # lengths beyond the coordinate range overflowed (traceback, exit 1)
+        {"R": 1e-300},
+        {"extent": 1e300},
     ],
 )
 def test_bad_input(kwargs):
