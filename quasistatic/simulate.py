@@ -38,8 +38,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from .energy import (
     ANGLE_TOL,
     SLOPE_TOL,
@@ -136,29 +134,40 @@ def _still_resting(geo: _Geometry, cone: _Cone, node: tuple[int, str], theta: fl
     """Is the breakpoint ``theta`` of ``node`` a (weak) minimum of U? Same test as energy._is_min.
 
     The resting palm's active vertices are the edge's two ends; only the other palm needs the
-    support search.
+    support search. This is the executor's hot path (called at every increment and probe), so
+    it runs on plain Python floats (:func:`_vertex_lists`): the same IEEE operations in the same
+    order as the array form, so the verdict is bit-for-bit that of the numpy version, at a
+    fraction of the per-call overhead for the few dozen vertices of a part.
     """
     e, palm = node
+    rl, jl = _vertex_lists(geo)
     c, s = math.cos(theta), math.sin(theta)
     n_p, n_q = (cone.n_l, cone.n_r) if palm == "left" else (cone.n_r, cone.n_l)
     w_p, w_q = (cone.c_l, cone.c_r) if palm == "left" else (cone.c_r, cone.c_l)
     mx, my = c * n_p[0] + s * n_p[1], -s * n_p[0] + c * n_p[1]
-    j1, j2 = geo.jr[e], geo.jr[(e + 1) % geo.m]
+    j1, j2 = jl[e], jl[(e + 1) % geo.m]
     d1, d2 = -(j1[0] * mx + j1[1] * my), -(j2[0] * mx + j2[1] * my)
     dl_p, dr_p = min(d1, d2), max(d1, d2)
     qx, qy = c * n_q[0] + s * n_q[1], -s * n_q[0] + c * n_q[1]
-    g = -(geo.r[:, 0] * qx + geo.r[:, 1] * qy)
-    gmax = g.max()
-    ties = np.flatnonzero(g >= gmax - ANGLE_TOL * geo.size)
-    if ties.size == 1:
-        k = int(ties[0])
-        dq = -(geo.jr[k, 0] * qx + geo.jr[k, 1] * qy)
-        dl_q = dr_q = float(dq)
-    else:
-        dq = -(geo.jr[ties, 0] * qx + geo.jr[ties, 1] * qy)
-        dl_q, dr_q = float(dq.min()), float(dq.max())
+    g = [-(x * qx + y * qy) for x, y in rl]
+    threshold = max(g) - ANGLE_TOL * geo.size
+    dq = [-(j[0] * qx + j[1] * qy) for j, gk in zip(jl, g, strict=True) if gk >= threshold]
+    dl_q, dr_q = min(dq), max(dq)
     tol = SLOPE_TOL * geo.size
     return w_p * dl_p + w_q * dl_q <= tol and w_p * dr_p + w_q * dr_q >= -tol
+
+
+_LISTS: dict[int, tuple[_Geometry, list[list[float]], list[list[float]]]] = {}
+
+
+def _vertex_lists(geo: _Geometry) -> tuple[list[list[float]], list[list[float]]]:
+    """``geo.r`` and ``geo.jr`` as nested Python lists, converted once per geometry object."""
+    hit = _LISTS.get(id(geo))
+    if hit is None or hit[0] is not geo:
+        _LISTS.clear()  # one geometry per execution: keep only the current one
+        hit = (geo, geo.r.tolist(), geo.jr.tolist())
+        _LISTS[id(geo)] = hit
+    return hit[1], hit[2]
 
 
 def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any], *,
