@@ -374,6 +374,15 @@ def _transfer_ahead(geo: _Geometry, cone: _Cone, bps: np.ndarray, theta: float, 
 def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = False
              ) -> tuple[float, bool]:
     """Descend U from theta; returns (final theta, whether a sliding transfer was crossed)."""
+    theta, crossed, _ = _descend_to(geo, cone, theta, forbid_transfer)
+    return theta, crossed
+
+
+def _descend_to(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = False
+                ) -> tuple[float, bool, float | None]:
+    """:func:`_descend`, and the unwrapped orientation where it found ``_is_min`` true (None if
+    it stopped elsewhere): when that equals the returned orientation, ``_is_min`` there is True
+    without recomputing it (the same slopes of the same arguments)."""
     bps = _breakpoints(geo, cone)
     tol = SLOPE_TOL * geo.size
     m = geo.m
@@ -388,12 +397,12 @@ def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = 
         elif down_minus:
             direction = -1
         else:
-            return wrap_angle(theta), crossed
+            return wrap_angle(theta), crossed, (theta if dl <= tol and dr >= -tol else None)
         kl, kr = above if direction > 0 else below
         if _transfer_ahead(geo, cone, bps, theta, direction, kl, kr):
             if forbid_transfer:
                 # the device's obstruction at the hinge holds the part (no sliding transfer)
-                return wrap_angle(theta), crossed
+                return wrap_angle(theta), crossed, None
             crossed = True
         nxt = _next_breakpoint(bps, theta, direction)
         # Appendix A: no interior minimum on a piece (kept as a guard against degenerate input)
@@ -402,7 +411,7 @@ def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = 
         b = u * math.sin(theta) + du * math.cos(theta)
         stop = _interior_min(a, b, theta, nxt)
         if stop is not None:
-            return wrap_angle(stop), crossed
+            return wrap_angle(stop), crossed, None
         theta = nxt
     raise InputError("theta", theta, "an orientation from which U descends to a minimum")
 
@@ -447,7 +456,12 @@ def _flat_edges(geo: _Geometry, cone: _Cone, theta: float, tol: float) -> list[t
 
 def _resting(geo: _Geometry, cone: _Cone, theta: float, prefer: str | None,
              tol: float = REST_TOL) -> tuple[int, str] | None:
-    cands = _flat_edges(geo, cone, theta, tol)
+    return _pick_resting(cone, _flat_edges(geo, cone, theta, tol), prefer)
+
+
+def _pick_resting(cone: _Cone, cands: list[tuple[int, str]], prefer: str | None
+                  ) -> tuple[int, str] | None:
+    """:func:`_resting` given the flat edges ``cands`` (:func:`_flat_edges`)."""
     if not cands:
         return None
     if len(cands) == 1:

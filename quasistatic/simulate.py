@@ -44,13 +44,15 @@ from .energy import (
     TRACK_TOL,
     _Cone,
     _descend,
+    _descend_to,
     _flat_edges,
     _Geometry,
     _is_min,
+    _pick_resting,
     _resting,
 )
 from .errors import InputError
-from .manipulator import check_cone, check_palm
+from .manipulator import FLAT_TOL, check_cone, check_palm
 from .part import Part
 
 __all__ = ["STEP", "ExecutionResult", "execute"]
@@ -130,44 +132,162 @@ def _multi(geo: _Geometry, cone: _Cone, theta: float) -> bool:
     return len({f[0] for f in _flat_edges(geo, cone, theta, _REST_TRACK_TOL)}) > 1
 
 
-def _still_resting(geo: _Geometry, cone: _Cone, node: tuple[int, str], theta: float) -> bool:
-    """Is the breakpoint ``theta`` of ``node`` a (weak) minimum of U? Same test as energy._is_min.
+def _rests_at(rl: list[list[float]], jl: list[list[float]], j1: list[float], j2: list[float],
+              left: bool, alpha: float, tie: float, tol: float, phi: float, beta: float
+              ) -> float | None:
+    """Breakpoint of node ``(e, "left" if left else "right")`` in the cone ``(phi, beta)`` if it
+    is a (weak) minimum of U there, else None. Same test as energy._is_min.
 
-    The resting palm's active vertices are the edge's two ends; only the other palm needs the
-    support search. This is the executor's hot path (called at every increment and probe), so
-    it runs on plain Python floats (:func:`_vertex_lists`): the same IEEE operations in the same
-    order as the array form, so the verdict is bit-for-bit that of the numpy version, at a
-    fraction of the per-call overhead for the few dozen vertices of a part.
+    This is the executor's hot path (every increment and every bisection probe), so it is fused:
+    it computes only what the test needs of :class:`quasistatic.energy._Cone` (palm angles,
+    normals, weights; no object), the breakpoint (``_Cone.breakpoint`` and ``wrap_angle``
+    inlined) and the slopes on plain Python floats (``rl``, ``jl``: ``geo.r``, ``geo.jr`` as
+    lists; or only the candidates of :func:`_support_candidates`, which give the same support
+    and ties). Every value goes through the same IEEE operations in the same order as those
+    functions and the array form of energy._is_min (negations, which are exact, aside), so the
+    verdict and the breakpoint are bit-for-bit theirs. The resting palm's active vertices are
+    the edge's two ends ``j1``, ``j2`` (quarter-turned); only the other palm needs the support
+    search. ``tie`` and ``tol`` are ``ANGLE_TOL * geo.size`` and ``SLOPE_TOL * geo.size``.
     """
-    e, palm = node
-    rl, jl = _vertex_lists(geo)
+    pi = math.pi
+    psi_l = 0.5 * (pi + phi) + beta  # manipulator.palm_angles
+    psi_r = 0.5 * (pi - phi) + beta
+    delta = 0.5 * (pi - phi)
+    if delta <= FLAT_TOL:
+        c_l = c_r = 0.5
+    else:
+        k = 2.0 * math.sin(0.5 * phi) * math.sin(delta)
+        c_l = math.sin(delta + beta) / k
+        c_r = math.sin(delta - beta) / k
+    # inward normals n_L = (sin psi_L, -cos psi_L), n_R = (-sin psi_R, cos psi_R)
+    sl, cl, sr, cr = math.sin(psi_l), math.cos(psi_l), math.sin(psi_r), math.cos(psi_r)
+    if left:
+        x = psi_l + pi - alpha
+        p0, p1, q0, q1, w_p, w_q = sl, -cl, -sr, cr, c_l, c_r
+    else:
+        x = psi_r - alpha
+        p0, p1, q0, q1, w_p, w_q = -sr, cr, sl, -cl, c_r, c_l
+    y = math.fmod(x + pi, 2.0 * pi)  # manipulator.wrap_angle
+    if y <= 0.0:
+        y += 2.0 * pi
+    theta = y - pi
     c, s = math.cos(theta), math.sin(theta)
-    n_p, n_q = (cone.n_l, cone.n_r) if palm == "left" else (cone.n_r, cone.n_l)
-    w_p, w_q = (cone.c_l, cone.c_r) if palm == "left" else (cone.c_r, cone.c_l)
-    mx, my = c * n_p[0] + s * n_p[1], -s * n_p[0] + c * n_p[1]
-    j1, j2 = jl[e], jl[(e + 1) % geo.m]
+    mx, my = c * p0 + s * p1, -s * p0 + c * p1
     d1, d2 = -(j1[0] * mx + j1[1] * my), -(j2[0] * mx + j2[1] * my)
-    dl_p, dr_p = min(d1, d2), max(d1, d2)
-    qx, qy = c * n_q[0] + s * n_q[1], -s * n_q[0] + c * n_q[1]
-    g = [-(x * qx + y * qy) for x, y in rl]
-    threshold = max(g) - ANGLE_TOL * geo.size
-    dq = [-(j[0] * qx + j[1] * qy) for j, gk in zip(jl, g, strict=True) if gk >= threshold]
-    dl_q, dr_q = min(dq), max(dq)
-    tol = SLOPE_TOL * geo.size
-    return w_p * dl_p + w_q * dl_q <= tol and w_p * dr_p + w_q * dr_q >= -tol
+    dl_p = d2 if d2 < d1 else d1  # min(d1, d2)
+    dr_p = d2 if d2 > d1 else d1  # max(d1, d2)
+    qx, qy = c * q0 + s * q1, -s * q0 + c * q1
+    if len(jl) == 1:  # a single candidate: it is the support, and its own only tie
+        jk = jl[0]
+        dl_q = dr_q = -(jk[0] * qx + jk[1] * qy)
+    else:
+        # support of the other palm: g_k = -h_k; g_k >= max(g) - tie  <=>  h_k <= min(h) + tie
+        h = [xk * qx + yk * qy for xk, yk in rl]
+        lim = min(h) + tie
+        dq = [jk[0] * qx + jk[1] * qy for jk, hk in zip(jl, h, strict=True) if hk <= lim]
+        dl_q, dr_q = -max(dq), -min(dq)  # min and max of -(j_k . q)
+    if w_p * dl_p + w_q * dl_q <= tol and w_p * dr_p + w_q * dr_q >= -tol:
+        return theta
+    return None
 
 
-_LISTS: dict[int, tuple[_Geometry, list[list[float]], list[list[float]]]] = {}
+def _locate_event(rl: list[list[float]], jl: list[list[float]], j1: list[float],
+                  j2: list[float], left: bool, alpha: float, tie: float, tol: float,
+                  pa: float, dp: float, ba: float, db: float, lo: float, hi: float) -> float:
+    """Bisect ``_EVENT_BISECTIONS`` times on ``[lo, hi]`` (the node rests at ``lo``, not at
+    ``hi``) in the cones ``(pa + t dp, ba + t db)``; returns the final ``hi``.
+
+    The probe is :func:`_rests_at` inlined (the same operations in the same order, so the
+    verdicts, and ``hi``, are bit-for-bit those of calling it), with the function lookups and
+    the per-call overhead taken out of the loop.
+    """
+    sin, cos, fmod = math.sin, math.cos, math.fmod
+    pi = math.pi
+    two_pi = 2.0 * pi
+    single = len(jl) == 1
+    jk0 = jl[0]
+    for _ in range(_EVENT_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        phi, beta = pa + mid * dp, ba + mid * db
+        psi_l = 0.5 * (pi + phi) + beta
+        psi_r = 0.5 * (pi - phi) + beta
+        delta = 0.5 * (pi - phi)
+        if delta <= FLAT_TOL:
+            c_l = c_r = 0.5
+        else:
+            k = 2.0 * sin(0.5 * phi) * sin(delta)
+            c_l = sin(delta + beta) / k
+            c_r = sin(delta - beta) / k
+        sl, cl, sr, cr = sin(psi_l), cos(psi_l), sin(psi_r), cos(psi_r)
+        if left:
+            x = psi_l + pi - alpha
+            p0, p1, q0, q1, w_p, w_q = sl, -cl, -sr, cr, c_l, c_r
+        else:
+            x = psi_r - alpha
+            p0, p1, q0, q1, w_p, w_q = -sr, cr, sl, -cl, c_r, c_l
+        y = fmod(x + pi, two_pi)
+        if y <= 0.0:
+            y += two_pi
+        theta = y - pi
+        c, s = cos(theta), sin(theta)
+        mx, my = c * p0 + s * p1, -s * p0 + c * p1
+        d1, d2 = -(j1[0] * mx + j1[1] * my), -(j2[0] * mx + j2[1] * my)
+        dl_p = d2 if d2 < d1 else d1
+        dr_p = d2 if d2 > d1 else d1
+        qx, qy = c * q0 + s * q1, -s * q0 + c * q1
+        if single:
+            dl_q = dr_q = -(jk0[0] * qx + jk0[1] * qy)
+        else:
+            h = [xk * qx + yk * qy for xk, yk in rl]
+            lim = min(h) + tie
+            dq = [jk[0] * qx + jk[1] * qy for jk, hk in zip(jl, h, strict=True) if hk <= lim]
+            dl_q, dr_q = -max(dq), -min(dq)
+        if w_p * dl_p + w_q * dl_q <= tol and w_p * dr_p + w_q * dr_q >= -tol:
+            lo = mid
+        else:
+            hi = mid
+    return hi
 
 
-def _vertex_lists(geo: _Geometry) -> tuple[list[list[float]], list[list[float]]]:
-    """``geo.r`` and ``geo.jr`` as nested Python lists, converted once per geometry object."""
-    hit = _LISTS.get(id(geo))
-    if hit is None or hit[0] is not geo:
-        _LISTS.clear()  # one geometry per execution: keep only the current one
-        hit = (geo, geo.r.tolist(), geo.jr.tolist())
-        _LISTS[id(geo)] = hit
-    return hit[1], hit[2]
+#: Opening range (rad) around which the candidate support vertices of the resting node's other
+#: palm are found for the plain increments (:func:`_support_candidates`): a few increments at
+#: the validation step, so one search serves several increments and the candidate set stays small.
+_SUPPORT_WINDOW = 0.1
+
+#: Slack (rad) added to the opening range a candidate set must cover, and (times the part's
+#: size) to its support margin: far above the ~1e-15 round-off of the computed angles and
+#: supports, so no vertex that can be a support or a tie of one inside the range is dropped.
+_CANDIDATE_SLACK = 1e-9
+
+
+def _support_candidates(rl: list[list[float]], jl: list[list[float]], left: bool, alpha: float,
+                        tie: float, size: float, radius: float, phi: float, beta: float,
+                        width: float) -> tuple[list[list[float]], list[list[float]]]:
+    """The other palm's vertices that can support it (or tie) while ``(e, palm)`` rests flat.
+
+    With edge ``e`` flat on one palm, the other palm's normal in the part's frame is at the
+    angle ``alpha_e - phi - pi/2`` (left palm) or ``alpha_e + phi - pi/2`` (right palm): it does
+    not depend on the tilt and turns by ``|phi' - phi|`` between openings. A vertex's support
+    ``h_k = r_k . q`` then changes by at most ``|r_k| |phi' - phi| <= radius * width``, so every
+    vertex that is the support or within ``tie`` of it at some opening within ``width`` of
+    ``phi`` has ``h_k(phi) <= min h(phi) + tie + 2 radius width`` (plus round-off slack). The
+    subsets (in vertex order) hold all of them: :func:`_rests_at` computes the same support,
+    ties and slopes from them as from all vertices, for any cone in that range.
+    """
+    pi = math.pi
+    if left:
+        psi = 0.5 * (pi - phi) + beta
+        q0, q1, x = -math.sin(psi), math.cos(psi), 0.5 * (pi + phi) + beta + pi - alpha
+    else:
+        psi = 0.5 * (pi + phi) + beta
+        q0, q1, x = math.sin(psi), -math.cos(psi), 0.5 * (pi - phi) + beta - alpha
+    c, s = math.cos(x), math.sin(x)
+    qx, qy = c * q0 + s * q1, -s * q0 + c * q1
+    h = [xk * qx + yk * qy for xk, yk in rl]
+    lim = (min(h) + tie + 2.0 * radius * (width + _CANDIDATE_SLACK)
+           + _CANDIDATE_SLACK * size)
+    keep = [k for k, hk in enumerate(h) if hk <= lim]
+    return [rl[k] for k in keep], [jl[k] for k in keep]
 
 
 def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any], *,
@@ -194,65 +314,77 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     if isinstance(step, bool) or not isinstance(step, (int, float)) or not 0 < step <= 0.5:
         raise InputError("step", step, "an increment in (0, 0.5] rad")
     geo = _Geometry(part)
+    rl, jl, al = geo.r.tolist(), geo.jr.tolist(), geo.alpha.tolist()
+    tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
+    radius = max(math.hypot(x, y) for x, y in rl)
+    # candidate support vertices for the plain increments: valid for cand_node, openings within
+    # _SUPPORT_WINDOW of cand_phi
+    cand_node: tuple[int, str] | None = None
+    cand_phi, cand_r, cand_j = 0.0, rl, jl
     forbid = not sliding_transfer
     cone = _Cone(*pts[0])
-    theta = cone.breakpoint(float(geo.alpha[e0]), p0)
+    theta = cone.breakpoint(al[e0], p0)
     start_stable = _is_min(geo, cone, theta)
     theta, crossed = _descend(geo, cone, theta, forbid)
     crossings = int(crossed)
     node = _resting(geo, cone, theta, p0, _REST_TRACK_TOL)
     visited: list[tuple[int, str] | None] = [node]
-    traj = [(cone.phi, cone.beta, theta)]
+    phi_now, beta_now = cone.phi, cone.beta  # the cone the part is in (for the trajectory)
+    traj = [(phi_now, beta_now, theta)]
     multi = _multi(geo, cone, theta)
     held = False  # resting on a node that is not a minimum (pressed into the hinge)
 
     def settle(c: _Cone, start: float) -> None:
-        nonlocal theta, node, multi, crossings, held, cone
-        cone = c
-        theta, crossed = _descend(geo, cone, start, forbid)
+        nonlocal theta, node, multi, crossings, held, phi_now, beta_now
+        phi_now, beta_now = c.phi, c.beta
+        theta, crossed, at_min = _descend_to(geo, c, start, forbid)
         crossings += int(crossed)
         prefer = node[1] if node is not None else None
-        new_node = _resting(geo, cone, theta, prefer, _REST_TRACK_TOL)
-        held = new_node is not None and not _is_min(geo, cone, theta)
+        flats = _flat_edges(geo, c, theta, _REST_TRACK_TOL)  # as _resting and _multi find them
+        new_node = _pick_resting(c, flats, prefer)
+        # _is_min(theta) is known True if descend found it at this very (nonzero) theta
+        held = new_node is not None and not (
+            (at_min == theta and theta != 0.0) or _is_min(geo, c, theta))
         node = new_node
-        multi = _multi(geo, cone, theta)
+        multi = len({f[0] for f in flats}) > 1
         if node != visited[-1]:
             visited.append(node)
 
     for (pa, ba), (pb, bb) in zip(pts[:-1], pts[1:], strict=True):
         n = max(1, math.ceil(max(abs(pb - pa), abs(bb - ba)) / step))
-
-        def at(t: float, pa: float = pa, ba: float = ba, pb: float = pb, bb: float = bb
-               ) -> _Cone:
-            return _Cone(pa + t * (pb - pa), ba + t * (bb - ba))
+        dp, db = pb - pa, bb - ba  # the cone at parameter t is (pa + t * dp, ba + t * db)
 
         t_now = 0.0
         for k in range(1, n + 1):
             t_end = k / n
             for _ in range(_MAX_EVENTS_PER_STEP):
                 if node is None or multi or held:
-                    settle(at(t_end), theta if (node is None or multi) else
-                           at(t_end).breakpoint(float(geo.alpha[node[0]]), node[1]))
+                    c_end = _Cone(pa + t_end * dp, ba + t_end * db)
+                    settle(c_end, theta if (node is None or multi) else
+                           c_end.breakpoint(al[node[0]], node[1]))
                     t_now = t_end
                     break
-                c_end = at(t_end)
-                b_end = c_end.breakpoint(float(geo.alpha[node[0]]), node[1])
-                if _still_resting(geo, c_end, node, b_end):
-                    cone, theta, t_now = c_end, b_end, t_end  # moved with its palm (fast path)
+                e, left = node[0], node[1] == "left"
+                a_e, j1, j2 = al[e], jl[e], jl[(e + 1) % geo.m]
+                phi_end, beta_end = pa + t_end * dp, ba + t_end * db
+                if cand_node != node or not abs(phi_end - cand_phi) <= _SUPPORT_WINDOW:
+                    cand_node, cand_phi = node, phi_end
+                    cand_r, cand_j = _support_candidates(rl, jl, left, a_e, tie, geo.size, radius,
+                                                         phi_end, beta_end, _SUPPORT_WINDOW)
+                b_end = _rests_at(cand_r, cand_j, j1, j2, left, a_e, tie, tol, phi_end,
+                                  beta_end)
+                if b_end is not None:  # moved with its palm (fast path)
+                    phi_now, beta_now, theta, t_now = phi_end, beta_end, b_end, t_end
                     break
                 # the node stops being a minimum inside (t_now, t_end]: locate the event
                 lo, hi = t_now, t_end
-                for _ in range(_EVENT_BISECTIONS):
-                    mid = 0.5 * (lo + hi)
-                    c_mid = at(mid)
-                    if _still_resting(geo, c_mid, node, c_mid.breakpoint(
-                            float(geo.alpha[node[0]]), node[1])):
-                        lo = mid
-                    else:
-                        hi = mid
-                c_hi = at(hi)
+                # all probes have openings between those at t_now and t_end
+                rq, jq = _support_candidates(rl, jl, left, a_e, tie, geo.size, radius, phi_end,
+                                             beta_end, abs(dp) * (t_end - t_now))
+                hi = _locate_event(rq, jq, j1, j2, left, a_e, tie, tol, pa, dp, ba, db, lo, hi)
+                c_hi = _Cone(pa + hi * dp, ba + hi * db)
                 before = node
-                start_hi = c_hi.breakpoint(float(geo.alpha[node[0]]), node[1])
+                start_hi = c_hi.breakpoint(a_e, node[1])
                 settle(c_hi, start_hi)
                 t_now = hi
                 if node == before and not held and abs(theta - start_hi) <= _NO_MOVE:
@@ -261,8 +393,8 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
                     push = _PUSH_FRACTION * (t_end - t_now)
                     while True:
                         t_try = min(t_end, hi + push)
-                        c_try = at(t_try)
-                        settle(c_try, c_try.breakpoint(float(geo.alpha[before[0]]), before[1]))
+                        c_try = _Cone(pa + t_try * dp, ba + t_try * db)
+                        settle(c_try, c_try.breakpoint(al[before[0]], before[1]))
                         t_now = t_try
                         if node != before or held or t_try >= t_end:
                             break
@@ -274,6 +406,6 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
                     continue  # pressed into the hinge: carried on by the held branch above
                 if t_now >= t_end:
                     break
-            traj.append((cone.phi, cone.beta, theta))
+            traj.append((phi_now, beta_now, theta))
     return ExecutionResult((e0, p0), tuple(pts), tuple(visited), node, theta, start_stable,
                            bool(sliding_transfer), crossings, tuple(traj))
