@@ -49,7 +49,6 @@ from .energy import (
     _Geometry,
     _is_min,
     _pick_resting,
-    _resting,
 )
 from .errors import InputError
 from .manipulator import FLAT_TOL, check_cone, check_palm
@@ -127,9 +126,27 @@ def _controls(controls: Any) -> list[tuple[float, float]]:
     return out
 
 
-def _multi(geo: _Geometry, cone: _Cone, theta: float) -> bool:
-    """Whether two different edges lie flat at theta (four-point contact)."""
-    return len({f[0] for f in _flat_edges(geo, cone, theta, _REST_TRACK_TOL)}) > 1
+def _multi(flats: list[tuple[int, str]]) -> bool:
+    """Whether two different edges lie flat (``flats``: :func:`_flat_edges` at
+    ``_REST_TRACK_TOL``): a four-point contact."""
+    return len({f[0] for f in flats}) > 1
+
+
+_GEOMETRY: list[Any] = []
+
+
+def _geometry(part: Part) -> tuple[_Geometry, list[list[float]], list[list[float]], list[float],
+                                   float]:
+    """``_Geometry(part)``, ``geo.r``, ``geo.jr``, ``geo.alpha`` as Python lists and the largest
+    vertex distance from the CG; kept for the last part (a plan executes one part many times;
+    parts are immutable, and the executor only reads these)."""
+    if _GEOMETRY and _GEOMETRY[0] is part:
+        return _GEOMETRY[1]
+    geo = _Geometry(part)
+    rl = geo.r.tolist()
+    hit = (geo, rl, geo.jr.tolist(), geo.alpha.tolist(), max(math.hypot(x, y) for x, y in rl))
+    _GEOMETRY[:] = [part, hit]
+    return hit
 
 
 def _rests_at(rl: list[list[float]], jl: list[list[float]], j1: list[float], j2: list[float],
@@ -313,10 +330,8 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     pts = _controls(controls)
     if isinstance(step, bool) or not isinstance(step, (int, float)) or not 0 < step <= 0.5:
         raise InputError("step", step, "an increment in (0, 0.5] rad")
-    geo = _Geometry(part)
-    rl, jl, al = geo.r.tolist(), geo.jr.tolist(), geo.alpha.tolist()
+    geo, rl, jl, al, radius = _geometry(part)
     tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
-    radius = max(math.hypot(x, y) for x, y in rl)
     # candidate support vertices for the plain increments: valid for cand_node, openings within
     # _SUPPORT_WINDOW of cand_phi
     cand_node: tuple[int, str] | None = None
@@ -327,11 +342,12 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     start_stable = _is_min(geo, cone, theta)
     theta, crossed = _descend(geo, cone, theta, forbid)
     crossings = int(crossed)
-    node = _resting(geo, cone, theta, p0, _REST_TRACK_TOL)
+    flats = _flat_edges(geo, cone, theta, _REST_TRACK_TOL)
+    node = _pick_resting(cone, flats, p0)
     visited: list[tuple[int, str] | None] = [node]
     phi_now, beta_now = cone.phi, cone.beta  # the cone the part is in (for the trajectory)
     traj = [(phi_now, beta_now, theta)]
-    multi = _multi(geo, cone, theta)
+    multi = _multi(flats)
     held = False  # resting on a node that is not a minimum (pressed into the hinge)
 
     def settle(c: _Cone, start: float) -> None:
@@ -346,7 +362,7 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
         held = new_node is not None and not (
             (at_min == theta and theta != 0.0) or _is_min(geo, c, theta))
         node = new_node
-        multi = len({f[0] for f in flats}) > 1
+        multi = _multi(flats)
         if node != visited[-1]:
             visited.append(node)
 
