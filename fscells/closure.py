@@ -23,7 +23,7 @@ import numpy as np
 
 from quasistatic.cone import Cone
 from quasistatic.errors import InputError
-from quasistatic.wrench import friction_cone_edges, tangent_of
+from quasistatic.wrench import as_vec2, friction_cone_edges, tangent_of
 
 __all__ = ["friction_cone", "cones_see_each_other", "omata_apex", "COLLINEAR_TOL"]
 
@@ -33,11 +33,7 @@ __all__ = ["friction_cone", "cones_see_each_other", "omata_apex", "COLLINEAR_TOL
 COLLINEAR_TOL = 1e-12
 
 
-def _v2(v: Any, name: str) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    if a.shape != (2,) or not np.all(np.isfinite(a)):
-        raise InputError(name, v, "a finite 2-vector")
-    return a
+_v2 = as_vec2  # the project's one 2-vector check (quasistatic.wrench)
 
 
 def friction_cone(normal: Any, mu: float) -> np.ndarray:

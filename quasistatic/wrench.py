@@ -43,14 +43,22 @@ __all__ = [
     "friction_cone_edges",
     "cone_combination",
     "gravity_wrench",
+    "as_vec2",
 ]
 
 
-def _vec2(value: Any, field: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
+def as_vec2(value: Any, field: str) -> np.ndarray:
+    """``value`` as a finite 2-vector, else an :class:`InputError` naming ``field``."""
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError(field, value, "a finite 2-vector [x, y]") from err
     if a.shape != (2,) or not np.all(np.isfinite(a)):
         raise InputError(field, value, "a finite 2-vector [x, y]")
     return a
+
+
+_vec2 = as_vec2
 
 
 def _unit(value: Any, field: str) -> np.ndarray:
