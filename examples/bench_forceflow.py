@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
 
-from fscells.forceflow import force_flow  # noqa: E402
+from fscells.grasp.forceflow import force_flow  # noqa: E402
 
 
 def _timed(method: str, args: argparse.Namespace, repeat: int = 1):

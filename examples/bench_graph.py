@@ -36,10 +36,10 @@ import networkx as nx
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from quasistatic.graph import PALMS, Node, transition_graph
+from quasistatic.palms.graph import PALMS, Node, transition_graph
+from quasistatic.palms.plan import plan
+from quasistatic.palms.tilt import lemma9_outcome
 from quasistatic.part import Part
-from quasistatic.plan import plan
-from quasistatic.tilt import lemma9_outcome
 
 GRAPH_TARGET_MS = 50.0
 PLAN_TARGET_MS = 5.0
@@ -78,7 +78,7 @@ def theorem_check(count: int, method: str, seed: int) -> None:
     both device modes.
     """
     from quasistatic.errors import InputError
-    from quasistatic.graph import (
+    from quasistatic.palms.graph import (
         corollary13_premise,
         theorem12_premise,
         theorem14_premise,
@@ -139,7 +139,7 @@ def main() -> None:
         theorem_check(a.theorems, a.method, a.seed)
         return
     rng = np.random.default_rng(a.seed)
-    plan_mod = importlib.import_module("quasistatic.plan")
+    plan_mod = importlib.import_module("quasistatic.palms.plan")
 
     def search_only(part, s, t, g):
         """plan() with the model execution replaced by 'the path was followed' (timing only)."""

@@ -6,9 +6,9 @@ For seeded random convex polygons (uniform density, and with the CG moved toward
 point, which creates unstable edges) and random openings, it compares three routes to the outcome
 of a pure tilt from every stable (edge, palm):
 
-* ``lemma9``: :func:`quasistatic.tilt.lemma9_outcome` (ray test on C_P, Sec. 7.4);
-* ``model``: :func:`quasistatic.tilt.tilt_outcome` (event-driven tilt in the energy model);
-* ``execute``: :func:`quasistatic.simulate.execute` (fine steps of 0.01 rad, energy descent).
+* ``lemma9``: :func:`quasistatic.palms.tilt.lemma9_outcome` (ray test on C_P, Sec. 7.4);
+* ``model``: :func:`quasistatic.palms.tilt.tilt_outcome` (event-driven tilt in the energy model);
+* ``execute``: :func:`quasistatic.palms.simulate.execute` (fine steps of 0.01 rad, energy descent).
 
 It prints the disagreement rates and the time per call of each route (baseline = execute), the
 time of the two opening partitions of one node, and whether the executor's visited nodes depend on
@@ -24,9 +24,9 @@ import time
 import numpy as np
 
 from quasistatic import Part
-from quasistatic.manipulator import beta_max
-from quasistatic.simulate import execute
-from quasistatic.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
+from quasistatic.palms.manipulator import beta_max
+from quasistatic.palms.simulate import execute
+from quasistatic.palms.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
 from tests.polygons import random_controls, random_part
 
 

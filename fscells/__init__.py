@@ -8,34 +8,40 @@ from typing import TYPE_CHECKING, Any
 
 from quasistatic.errors import InputError, QuasistaticError, SolverError
 
-# issue 3 (numeric FS-cells and jamming)
+# FS-cells and jamming (numeric route)
 from .analysis import FSCellReport, analyze
-from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi  # issue 5
 from .example import block_finger_system
-from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
 from .fscell import adjugate, frictionless_fs_cell
-from .grasp import Contact as GraspContact
-from .grasp import Hand, friction_cone, revolute_jacobian
-from .jamming import corollary2_no_jam, jamming_lp
-from .kinematics import admissible_selections, solve_velocities, velocity_constraints
-from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, TipContact, planar_system
-from .sliding import (
+from .grasp import (
     AxisBound,
+    AxisymmetricObject,
+    EnvelopingGrasp,
+    ForceFlowDiagram,
+    ForceFlowPoint,
+    GraspModel,
+    Hand,
     ResultantWrenchSpace,
     SlidingResult,
-    resultant_wrench_space,
-    sliding_condition,
-)
-from .system import Contact, ContactSystem, Joint
-from .transition import (
-    GraspModel,
     TransitionResult,
     VirtualPipe,
     find_stable_pipe,
+    force_flow,
+    force_flow_model,
+    friction_cone,
+    resultant_wrench_space,
+    revolute_jacobian,
+    sliding_condition,
+    sphere,
     transition_stability,
+    tsuzumi,
 )
+from .grasp import Contact as GraspContact
+from .jamming import corollary2_no_jam, jamming_lp
+from .kinematics import admissible_selections, solve_velocities, velocity_constraints
+from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, TipContact, planar_system
+from .system import Contact, ContactSystem, Joint
 
-# issue 3 (symbolic route: sympy derivations, lambdified). Imported on first use through the
+# The symbolic route (sympy derivations, lambdified) is imported on first use through the
 # module ``__getattr__`` below, so that ``import fscells`` (and every CLI call) does not import
 # sympy (~0.5 s); ``from fscells import X`` and ``fscells.X`` work as before for these names.
 if TYPE_CHECKING:
@@ -107,19 +113,19 @@ def __dir__() -> list[str]:
 
 
 __all__ = ["InputError", "QuasistaticError", "SolverError",
-    # issue 3 (numeric FS-cells and jamming)
+    # FS-cells and jamming (numeric route)
     "Contact", "Joint", "ContactSystem", "RevoluteChain", "SurfaceContact", "TipContact",
     "LinkEdgeContact", "planar_system", "block_finger_system", "velocity_constraints",
     "solve_velocities", "admissible_selections", "adjugate", "frictionless_fs_cell",
     "jamming_lp", "corollary2_no_jam", "FSCellReport", "analyze",
-    # issue 3 (symbolic route)
+    # FS-cells and jamming (symbolic route)
     "SymbolicContact", "SymbolicSystem", "applicable_intensities", "symbolic_jamming_matrix",
     "sliding_velocities", "with_sliding_from_velocity", "lambdify_fscell", "LambdifiedFSCell",
     "FSCellClassification", "PlanarContact", "PlanarJoint", "planar_symbolic_system",
     "physical_cfunctions", "PhysicalCFunctions", "passive_sets", "PassiveSets", "tan_half_angle",
     "polynomial_sign_form", "block_finger_symbolic_system", "block_finger_lambdified",
     "derive_block_finger", "compare_with_paper",
-    # issue 5 (enveloping grasps, sliding condition, transition stability, force-flow diagrams)
+    # enveloping grasps (fscells.grasp): sliding, transition stability, force-flow diagrams
     "GraspContact", "Hand", "friction_cone", "revolute_jacobian", "AxisBound", "SlidingResult",
     "ResultantWrenchSpace", "sliding_condition", "resultant_wrench_space", "GraspModel",
     "VirtualPipe", "TransitionResult", "transition_stability", "find_stable_pipe",

@@ -19,27 +19,7 @@ from .cone import (
     contains_lp,
     solve_lp,
 )
-from .energy import (
-    Equilibria,
-    descend,
-    energy_pieces,
-    equilibria,
-    potential_energy,
-    resting_node,
-)
 from .errors import InputError, QuasistaticError, SolverError
-from .graph import (
-    GraphArc,
-    GraphNode,
-    Node,
-    TransitionGraph,
-    corollary13_premise,
-    theorem12_premise,
-    theorem14_premise,
-    theorem15_premise,
-    transition_graph,
-)
-from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
 from .motions import MotionsResult, feasible_motions
 from .mu_crit import (
     MU_CRIT_TOL,
@@ -49,21 +29,48 @@ from .mu_crit import (
     mu_crit,
     mu_crit_table,
 )
-from .part import BUILTIN_PARTS, GEOMETRY_TOL, Edge, Part, builtin_part, load_part, part_from_dict
-from .plan import Plan, PlanStep, plan
-from .regions import MotionStep, RegionShadow, decompose, equivalence_regions, in_region, tilt_range
-from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
-from .simulate import ExecutionResult, execute
-from .tilt import (
+from .palms import (
+    ConeManipulator,
+    ContactPose,
+    Equilibria,
+    ExecutionResult,
+    GraphArc,
+    GraphNode,
+    MotionStep,
+    Node,
+    Plan,
+    PlanStep,
+    RegionShadow,
     TiltInterval,
     TiltOutcome,
+    TransitionGraph,
     circle_arcs,
+    contact_pose,
+    corollary13_premise,
     critical_openings,
+    decompose,
+    descend,
+    energy_pieces,
+    equilibria,
+    equivalence_regions,
+    execute,
+    in_region,
     lemma9_intervals,
     lemma9_outcome,
+    plan,
+    potential_energy,
+    resting_node,
+    resting_orientation,
+    theorem12_premise,
+    theorem14_premise,
+    theorem15_premise,
     tilt_intervals,
     tilt_outcome,
+    tilt_range,
+    transition_graph,
 )
+from .part import BUILTIN_PARTS, GEOMETRY_TOL, Edge, Part, builtin_part, load_part, part_from_dict
+from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
 from .wrench import (
     cone_combination,
     contact_wrench,
@@ -75,7 +82,7 @@ from .wrench import (
 )
 
 __all__ = [
-    # issue 4 (mechanics): cone manipulator, energy, regions, tilts, execution
+    # the two-palm device (quasistatic.palms): manipulator, energy, regions, tilts, execution
     "ConeManipulator",
     "ContactPose",
     "contact_pose",
@@ -102,7 +109,7 @@ __all__ = [
     "circle_arcs",
     "lemma9_outcome",
     "lemma9_intervals",
-    # issue 2: centers of rotation, motions, mu_crit
+    # centers of rotation, motions, mu_crit
     "PointContact",
     "MotionClass",
     "enumerate_motion_classes",
@@ -148,7 +155,7 @@ __all__ = [
     "contains_lp",
     "contains_batch",
     "solve_lp",
-    # transition graph and plans (issue 4)
+    # transition graph and plans (quasistatic.palms)
     "Node",
     "GraphNode",
     "GraphArc",

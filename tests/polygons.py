@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from quasistatic import InputError, Part
-from quasistatic.manipulator import beta_max
+from quasistatic.palms.manipulator import beta_max
 
 
 def random_part(rng: np.random.Generator, n: int, uniform: bool = False) -> Part:

@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from quasistatic.cli import main as quasistatic_main
-from quasistatic.cli.framework import CliUsageError, atomic_write, to_jsonable
+from quasistatic.cli.framework import to_jsonable
+from quasistatic.errors import InputError
+from quasistatic.files import atomic_write
 
 
 def test_atomic_write_leaves_nothing_when_the_writer_fails(tmp_path):
@@ -34,8 +36,8 @@ def test_atomic_write_mode_follows_umask(tmp_path):
     assert stat.S_IMODE(os.stat(target).st_mode) == 0o666 & ~umask
 
 
-def test_atomic_write_missing_directory_is_a_usage_error(tmp_path):
-    with pytest.raises(CliUsageError, match="does not exist"):
+def test_atomic_write_missing_directory_is_an_input_error(tmp_path):
+    with pytest.raises(InputError, match="does not exist"):
         atomic_write(str(tmp_path / "no" / "such.txt"), lambda p: None)
 
 

@@ -10,9 +10,9 @@ import sys
 import pytest
 
 from quasistatic.cli import main
-from quasistatic.graph import transition_graph
+from quasistatic.palms.graph import transition_graph
+from quasistatic.palms.plan import plan
 from quasistatic.part import builtin_part
-from quasistatic.plan import plan
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

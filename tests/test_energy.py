@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quasistatic import InputError, Part, builtin_part
-from quasistatic.energy import (
+from quasistatic.palms.energy import (
     SLOPE_TOL,
     _Cone,
     breakpoints,
@@ -23,7 +23,7 @@ from quasistatic.energy import (
     resting_node,
     symbolic_weights,
 )
-from quasistatic.manipulator import beta_max, contact_pose, resting_orientation
+from quasistatic.palms.manipulator import beta_max, contact_pose, resting_orientation
 from tests.polygons import random_part
 
 

@@ -16,8 +16,8 @@ from fscells import (
     transition_stability,
     tsuzumi,
 )
-from fscells.forceflow import force_flow_model, grid_positions
-from fscells.plot_forceflow import plot_force_flow
+from fscells.grasp.forceflow import force_flow_model, grid_positions
+from fscells.grasp.plot import plot_force_flow
 
 GRID = 5
 

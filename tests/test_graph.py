@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from scipy.spatial import ConvexHull
 
 from quasistatic.errors import InputError
-from quasistatic.graph import (
+from quasistatic.palms.graph import (
     Node,
     corollary13_premise,
     merge_intervals,
@@ -29,7 +29,7 @@ from quasistatic.graph import (
 )
 from quasistatic.part import Part, builtin_part
 
-G = importlib.import_module("quasistatic.graph")
+G = importlib.import_module("quasistatic.palms.graph")
 TI = namedtuple("TI", "lo hi to_edge to_palm sliding_transfer")
 
 #: The reference below and the mechanics module compute the same critical openings phi*_k from
@@ -238,8 +238,8 @@ def test_random_all_stable_polygons_match_lemma9_reference():
 def _executor_disagreements(part, sliding):
     """Arcs of the model graph whose tilt, at the midpoint of the arc's widest interval, ends
     elsewhere in the step-by-step executor (an independent code path)."""
-    from quasistatic.plan import beta_max
-    from quasistatic.simulate import execute
+    from quasistatic.palms.plan import beta_max
+    from quasistatic.palms.simulate import execute
 
     bad = []
     g = transition_graph(part, sliding_transfer=sliding, method="model")

@@ -5,8 +5,8 @@ import pytest
 
 from fscells import GraspContact as Contact
 from fscells import Hand, InputError, friction_cone, revolute_jacobian
-from fscells.envelope import EnvelopingGrasp, sphere, symbolic_normal, tsuzumi
-from fscells.grasp import MIN_CONE_EDGES
+from fscells.grasp.envelope import EnvelopingGrasp, sphere, symbolic_normal, tsuzumi
+from fscells.grasp.grasp import MIN_CONE_EDGES
 
 #: Two closed forms of the same O(1) geometry: round-off ~1e-15.
 EXACT_TOL = 1e-12

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from quasistatic import InputError, builtin_part
-from quasistatic.energy import potential_energy
-from quasistatic.manipulator import (
+from quasistatic.palms.energy import potential_energy
+from quasistatic.palms.manipulator import (
     CONTACT_TOL,
     ConeManipulator,
     baseline_tilt,

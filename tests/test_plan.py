@@ -13,9 +13,8 @@ import pytest
 from scipy.spatial import ConvexHull
 
 from quasistatic.errors import InputError
-from quasistatic.graph import Node, transition_graph
-from quasistatic.part import Part, builtin_part
-from quasistatic.plan import (
+from quasistatic.palms.graph import Node, transition_graph
+from quasistatic.palms.plan import (
     NARROW_MARGIN_FRACTION,
     OPENING_MARGIN,
     beta_max,
@@ -23,10 +22,11 @@ from quasistatic.plan import (
     parse_state,
     plan,
 )
-from quasistatic.simulate import execute
+from quasistatic.palms.simulate import execute
+from quasistatic.part import Part, builtin_part
 
-# the module (the package attribute ``quasistatic.plan`` is the function of that name)
-P = importlib.import_module("quasistatic.plan")
+# the module (the package attribute ``quasistatic.palms.plan`` is the function of that name)
+P = importlib.import_module("quasistatic.palms.plan")
 
 #: Control points are computed from phi by one subtraction and a halving; a step is a pure tilt
 #: or a fixed-theta squeeze if its slope matches to round-off.

@@ -9,10 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from quasistatic.graph import Node, transition_graph
-from quasistatic.part import builtin_part
-from quasistatic.plan import plan
-from quasistatic.plot import (
+from quasistatic.palms.graph import Node, transition_graph
+from quasistatic.palms.plan import plan
+from quasistatic.palms.plot import (
     palm_directions,
     plan_snapshots,
     plot_graph,
@@ -21,6 +20,7 @@ from quasistatic.plot import (
     plot_region_shadows,
     resting_pose,
 )
+from quasistatic.part import builtin_part
 
 pytest.importorskip("matplotlib")
 
@@ -32,7 +32,7 @@ def _written(path) -> bool:
 def test_importing_plot_does_not_import_matplotlib():
     import subprocess
 
-    code = ("import sys, quasistatic.plot, quasistatic.graph, quasistatic.plan;"
+    code = ("import sys, quasistatic.palms.plot, quasistatic.palms.graph, quasistatic.palms.plan;"
             "print('matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from quasistatic import InputError, builtin_part
-from quasistatic.manipulator import baseline_tilt, beta_max, palm_sign, resting_orientation
-from quasistatic.regions import (
+from quasistatic.palms.manipulator import baseline_tilt, beta_max, palm_sign, resting_orientation
+from quasistatic.palms.regions import (
     decompose,
     equivalence_regions,
     in_region,
@@ -22,7 +22,7 @@ from quasistatic.regions import (
     tilt_range,
     vertex_equivalent,
 )
-from quasistatic.simulate import execute
+from quasistatic.palms.simulate import execute
 from tests.polygons import random_part
 
 

@@ -16,8 +16,8 @@ from fscells import (
     revolute_jacobian,
     sliding_condition,
 )
-from fscells.envelope import EnvelopingGrasp, sphere, tsuzumi
-from fscells.sliding import bounds_many
+from fscells.grasp.envelope import EnvelopingGrasp, sphere, tsuzumi
+from fscells.grasp.sliding import bounds_many
 from quasistatic.cone import solve_lp, solve_lp_batch
 
 MU = 0.3

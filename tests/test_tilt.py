@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from quasistatic import InputError, Part, builtin_part
-from quasistatic.energy import descend, resting_node
-from quasistatic.manipulator import beta_max, resting_orientation
-from quasistatic.regions import tilt_range
-from quasistatic.simulate import execute
-from quasistatic.tilt import (
+from quasistatic.palms.energy import descend, resting_node
+from quasistatic.palms.manipulator import beta_max, resting_orientation
+from quasistatic.palms.regions import tilt_range
+from quasistatic.palms.simulate import execute
+from quasistatic.palms.tilt import (
     circle_arcs,
     critical_openings,
     floor_stable_edge,

@@ -12,8 +12,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from quasistatic.cli.framework import atomic_write
 from quasistatic.errors import InputError
+from quasistatic.files import atomic_write
 
 from ..analysis import format_report
 from ..example import (

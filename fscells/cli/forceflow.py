@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..forceflow import AXES, ForceFlowDiagram, force_flow
+from ..grasp.forceflow import AXES, ForceFlowDiagram, force_flow
 
 NAME = "forceflow"
 HELP = "force-flow diagram of a sphere or tsuzumi enveloped by a three-fingered hand"
@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> ForceFlowDiagram:
         hand=hand,
     )
     if args.plot:
-        from ..plot_forceflow import plot_force_flow
+        from ..grasp.plot import plot_force_flow
 
         plot_force_flow(ff, args.plot)
     return ff

@@ -10,7 +10,7 @@ A command is a module with
 With ``--json`` the CLI prints ``json.dumps(result.to_dict())``. Any
 :class:`~quasistatic.errors.QuasistaticError` or :class:`ValueError` becomes one line on stderr
 and exit status 2; argparse's own usage errors are one line with status 2 too. Files are written
-with :func:`atomic_write`, so nothing is ever written half-way.
+with :func:`quasistatic.files.atomic_write`, so nothing is ever written half-way.
 """
 
 from __future__ import annotations
@@ -19,15 +19,13 @@ import argparse
 import importlib
 import json
 import math
-import os
 import sys
-import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from ..errors import QuasistaticError, SolverError
 
-__all__ = ["OneLineParser", "run_cli", "atomic_write", "to_jsonable", "CliUsageError"]
+__all__ = ["OneLineParser", "run_cli", "to_jsonable", "CliUsageError"]
 
 
 class CliUsageError(QuasistaticError, ValueError):
@@ -59,25 +57,6 @@ def to_jsonable(obj: Any) -> Any:
         f = float(obj)
         return f if math.isfinite(f) else None
     return obj
-
-
-def atomic_write(path: str, write: Callable[[str], None]) -> None:
-    """Call ``write(tmp_path)`` on a temporary file beside ``path``, then move it into place."""
-    directory = os.path.dirname(os.path.abspath(path)) or "."
-    if not os.path.isdir(directory):
-        raise CliUsageError(f"output file: directory {directory!r} does not exist")
-    suffix = os.path.splitext(path)[1]
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=suffix, dir=directory)
-    os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def _load_commands(package: str, modules: Sequence[str]) -> list[Any]:

@@ -1,7 +1,7 @@
 """``quasistatic graph PART``: the transition graph of a part in the two-palm cone (Sec. 3.3).
 
 Python equivalent: ``quasistatic.transition_graph(load_part(PART), sliding_transfer=...,
-min_opening=..., mu=...)``; ``--plot FILE`` draws it with :func:`quasistatic.plot.plot_graph`.
+min_opening=..., mu=...)``; ``--plot FILE`` draws it with :func:`quasistatic.palms.plot.plot_graph`.
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..graph import TransitionGraph, check_opening, transition_graph
+from ..palms.graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
 
 NAME = "graph"
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> TransitionGraph:
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
                          min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method)
     if args.plot:
-        from ..plot import plot_graph
+        from ..palms.plot import plot_graph
 
         plot_graph(g, args.plot)
     return g

@@ -1,18 +1,18 @@
 """``quasistatic plan PART --start I:palm --goal J:palm|J:any``: a validated reorientation plan.
 
-Python equivalent: ``quasistatic.plan(load_part(PART), "I:left", "J:any", sliding_transfer=...,
-min_opening=...)``; ``--plot FILE`` draws the plan as a strip of snapshots
-(:func:`quasistatic.plot.plot_plan`). A plan that is not found is ``found: false`` with a reason
-(exit status 0).
+Python equivalent: ``quasistatic.palms.plan(load_part(PART), "I:left", "J:any",
+sliding_transfer=..., min_opening=...)``; ``--plot FILE`` draws the plan as a strip of snapshots
+(:func:`quasistatic.palms.plot.plot_plan`). A plan that is not found is ``found: false`` with a
+reason (exit status 0).
 """
 
 from __future__ import annotations
 
 import argparse
 
-from ..graph import check_opening
+from ..palms.graph import check_opening
+from ..palms.plan import Plan, plan
 from ..part import load_part
-from ..plan import Plan, plan
 
 NAME = "plan"
 HELP = "reorientation plan (palm tilts and squeezes) from one resting state to another"
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> Plan:
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
              min_opening=_min_opening(args.min_opening), method=args.method)
     if args.plot and p.found:
-        from ..plot import plot_plan
+        from ..palms.plot import plot_plan
 
         plot_plan(part, p, args.plot)
     return p

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import argparse
 
+from ..palms.tilt import TiltOutcome, tilt_outcome
 from ..part import load_part
-from ..tilt import TiltOutcome, tilt_outcome
 
 NAME = "tilt"
 HELP = "outcome of a pure tilt of the two-palm cone from a stable edge (frictionless energy model)"

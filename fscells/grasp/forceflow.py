@@ -1,7 +1,7 @@
 r"""Force-flow diagrams (Definition 3 of the enveloping-grasp paper).
 
 At every point :math:`p_G` of a grid of centre-of-gravity positions, and for each axis
-:math:`x \in \{x, y, z\}` of the hand frame, Theorem 1 (:mod:`fscells.sliding`) gives
+:math:`x \in \{x, y, z\}` of the hand frame, Theorem 1 (:mod:`fscells.grasp.sliding`) gives
 :math:`\{f^{min}\}^{min}` and :math:`\{f^{max}\}^{max}` of the resultant force along the axis:
 
 (i)  if :math:`\{f^{min}\}^{min}\{f^{max}\}^{max} > 0`, an arrow at :math:`p_G` pointing to
@@ -9,7 +9,7 @@ At every point :math:`p_G` of a grid of centre-of-gravity positions, and for eac
 (ii) otherwise an "o" (``flow = 0``): the object may stop.
 
 Frame (hand frame, metres): z along the hand's axis *toward the palm*, the axis through the
-origin, which is the nominal CG (see :mod:`fscells.envelope` for the sketch); x across the
+origin, which is the nominal CG (see :mod:`fscells.grasp.envelope` for the sketch); x across the
 fingers (the thumb on the -x side), y along the object's axis of symmetry. The *top view* is
 the plane z = 0 seen from the palm (grid over x, y), the *side view* the plane y = 0 (grid over
 x, z). Grid points run over ``linspace(-extent, extent, grid)`` in both coordinates, the second
@@ -19,7 +19,7 @@ coordinate (y or z) outermost.
 internal forces along the axis) or when the CG is outside :math:`U_G` (the command cannot keep
 every link in contact there; then ``flow`` is 0 on every axis).
 
-``transition_stable`` is Definition 2 (:mod:`fscells.transition`) on coaxial virtual pipes of
+``transition_stable`` is Definition 2 (:mod:`fscells.grasp.transition`) on coaxial virtual pipes of
 radii ``extent * k / 4`` (k = 1..4) from ``z = -extent`` to ``z = +extent`` (toward the palm):
 true iff one of them is stable. It is a property of the grasp, the same for both views.
 
@@ -146,7 +146,7 @@ def force_flow_model(
     method: str = "exact",
 ) -> list[ForceFlowPoint]:
     r"""Definition 3 at each CG of ``positions`` for any model with ``configurations(cg)``,
-    ``torques`` and ``gravity`` (e.g. :class:`fscells.transition.GraspModel`)."""
+    ``torques`` and ``gravity`` (e.g. :class:`fscells.grasp.transition.GraspModel`)."""
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
     P = np.asarray(positions, dtype=float).reshape(-1, 3)
@@ -233,7 +233,7 @@ def force_flow(
     ----------
     object:
         ``"sphere"`` (radius ``R``) or ``"tsuzumi"`` (end radius ``R``, waist ``r``), or an
-        :class:`~fscells.envelope.AxisymmetricObject`.
+        :class:`~fscells.grasp.envelope.AxisymmetricObject`.
     R, r:
         Radii (m), positive; ``r`` defaults to ``R`` (the cylinder) and is unused by the sphere.
     grid:
@@ -247,7 +247,7 @@ def force_flow(
     transition:
         Whether to evaluate ``transition_stable`` (Definition 2); ``False`` reports ``False``.
     hand:
-        Keyword options of :class:`~fscells.envelope.EnvelopingGrasp` (``link_length``,
+        Keyword options of :class:`~fscells.grasp.envelope.EnvelopingGrasp` (``link_length``,
         ``spacing``, ``torques``, ``edges``, ``alpha``, ``weight`` ...).
     """
     Rv = _positive(R, "R")

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from quasistatic.cli.framework import atomic_write
 from quasistatic.errors import InputError
+from quasistatic.files import atomic_write
 
 from .forceflow import ForceFlowDiagram
 

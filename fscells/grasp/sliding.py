@@ -35,7 +35,7 @@ coupled by contacts (one per finger for eq. (15)'s block-diagonal :math:`J^\top`
 many rows as joints, solved for many configurations at once by the vectorized basis
 enumeration :func:`quasistatic.cone.solve_lp_batch`. All three use :mod:`quasistatic.cone`.
 
->>> from fscells.grasp import Contact, Hand, friction_cone
+>>> from fscells.grasp.grasp import Contact, Hand, friction_cone
 >>> V = friction_cone([0.0, 1.0], alpha=0.0, edges=3)       # frictionless push along +y
 >>> c = Contact(0, [1.0, 0.0], V, jacobian=[[0.0], [1.0]])  # tau = f_y * 1 m
 >>> r = sliding_condition(Hand([1], [c]), torques=[2.0], weight=[0.0, -1.0], cg=[1.0, 0.0])
@@ -452,7 +452,7 @@ def sliding_condition(
     Parameters
     ----------
     hand:
-        A :class:`~fscells.grasp.Hand` (contacts with positions, cone edges :math:`V_{ij}`,
+        A :class:`~fscells.grasp.grasp.Hand` (contacts with positions, cone edges :math:`V_{ij}`,
         Jacobians :math:`J_{ij}`), or a list of them -- the configurations the object can
         take (e.g. its orientations) -- for the outer min/max.
     torques:

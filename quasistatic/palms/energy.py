@@ -3,7 +3,7 @@ r"""Potential energy of a part in two-palm contact, its equilibria and frictionl
 Model (Sec. 3.1 of the thesis; frictionless palms, quasistatic motion)
 ------------------------------------------------------------------------
 For a cone :math:`(\phi, \beta)` and a part orientation :math:`\theta` (conventions of
-:mod:`quasistatic.manipulator`) the lowest pose touches both palms, and the CG height is
+:mod:`quasistatic.palms.manipulator`) the lowest pose touches both palms, and the CG height is
 
 .. math::
 
@@ -44,7 +44,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
+from ..part import Part
 from .manipulator import (
     FLAT_TOL,
     check_cone,
@@ -52,7 +53,6 @@ from .manipulator import (
     palm_angles,
     wrap_angle,
 )
-from .part import Part
 
 __all__ = [
     "SLOPE_TOL",

@@ -10,12 +10,12 @@ re-settles the part after every increment:
    that breakpoint is a minimum of :math:`U`;
 2. if it stops being one inside the increment, the place is located by bisection on the
    increment and the part descends the potential :math:`U(\theta)` of that cone to the local
-   minimum of its basin (:func:`quasistatic.energy.descend`; frictionless, quasistatic, no kinetic
-   energy); then the increment is continued from there.
+   minimum of its basin (:func:`quasistatic.palms.energy.descend`; frictionless, quasistatic, no
+   kinetic energy); then the increment is continued from there.
 
 In a four-point contact (two edges flat) step 1 is skipped and the part descends from where it
 was. The executor knows nothing of Lemma 9, regions or the transition graph: it is the
-independent check of plans and of :func:`quasistatic.tilt.tilt_outcome`.
+independent check of plans and of :func:`quasistatic.palms.tilt.tilt_outcome`.
 
 With ``sliding_transfer=False`` the device has an obstruction at the hinge: an edge lying flat on
 one palm with its end vertex at the hinge cannot slide across the hinge until it lies flat on the
@@ -38,6 +38,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from ..errors import InputError
+from ..part import Part
 from .energy import (
     ANGLE_TOL,
     SLOPE_TOL,
@@ -50,9 +52,7 @@ from .energy import (
     _is_min,
     _pick_resting,
 )
-from .errors import InputError
 from .manipulator import FLAT_TOL, check_cone, check_palm
-from .part import Part
 
 __all__ = ["STEP", "ExecutionResult", "execute"]
 
@@ -156,7 +156,7 @@ def _rests_at(rl: list[list[float]], jl: list[list[float]], j1: list[float], j2:
     is a (weak) minimum of U there, else None. Same test as energy._is_min.
 
     This is the executor's hot path (every increment and every bisection probe), so it is fused:
-    it computes only what the test needs of :class:`quasistatic.energy._Cone` (palm angles,
+    it computes only what the test needs of :class:`quasistatic.palms.energy._Cone` (palm angles,
     normals, weights; no object), the breakpoint (``_Cone.breakpoint`` and ``wrap_angle``
     inlined) and the slopes on plain Python floats (``rl``, ``jl``: ``geo.r``, ``geo.jr`` as
     lists; or only the candidates of :func:`_support_candidates`, which give the same support

@@ -17,7 +17,7 @@ the object (outer min over its configurations),
      :math:`\{(n^\top f_o)^{min}\}^{min} > 0` (``n``: inward unit normal of the pipe) -- the
      object is guaranteed to be pushed back inside.
 
-Both are the LPs of Theorem 1 (:mod:`fscells.sliding`) with the axis ``t`` or ``n``; the
+Both are the LPs of Theorem 1 (:mod:`fscells.grasp.sliding`) with the axis ``t`` or ``n``; the
 continuum of CG positions is sampled (``rings`` x ``angles`` on the section, ``angles`` x
 ``heights`` on the boundary). ``sections="all"`` checks (i) on every sampled section, the other
 reading of the garbled definition.
@@ -176,7 +176,7 @@ def transition_stability(
     Parameters
     ----------
     model:
-        E.g. :class:`fscells.envelope.EnvelopingGrasp` or :class:`GraspModel`.
+        E.g. :class:`fscells.grasp.envelope.EnvelopingGrasp` or :class:`GraspModel`.
     pipe:
         The virtual pipe :math:`S_G`.
     rings, angles, heights:
@@ -185,7 +185,7 @@ def transition_stability(
     sections:
         ``"start"`` (condition (i) on the start section) or ``"all"`` (on every sampled section).
     method:
-        LP route of :func:`fscells.sliding.bounds_many`.
+        LP route of :func:`fscells.grasp.sliding.bounds_many`.
     """
     if not isinstance(pipe, VirtualPipe):
         raise InputError("pipe", pipe, "a VirtualPipe")

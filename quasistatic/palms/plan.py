@@ -3,8 +3,8 @@ r"""Reorientation plans for the two-palm cone manipulator (Sec. 3.3, Thm. 8, Fig
 A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, palm)`` or
 ``(edge, any palm)``:
 
-1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.graph`) gives a
-   shortest path of states (to the nearer palm for an "any" goal). If the model refuses an arc
+1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.palms.graph`) gives
+   a shortest path of states (to the nearer palm for an "any" goal). If the model refuses an arc
    at every candidate opening (step 3), that arc is removed and the search repeated, at most
    :data:`MAX_PATHS` times. If the Lemma 9 graph's paths are all refused, the search is run once
    more on the model's own graph (``method="model"``, slower to build).
@@ -21,12 +21,12 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
    and conversely from the right palm (the cone frame of Sec. 3.1: bisector +y, the left palm at
    :math:`\pi/2 + \phi/2 + \beta`, the right palm at :math:`\pi/2 - \phi/2 + \beta`). Between two
    tilts the part rests on the baseline of its region (its palm horizontal); the motion from one
-   opening to the next is found by Thm. 8 (:func:`quasistatic.regions.decompose`: at most two
+   opening to the next is found by Thm. 8 (:func:`quasistatic.palms.regions.decompose`: at most two
    tilts and one fixed-theta squeeze, here a single fixed-theta squeeze along the baseline,
    :math:`d\beta/d\phi = \epsilon/2`). The plan starts with the start palm horizontal at the
    first tilt's opening.
 3. **Validation**: the plan is executed in the frictionless quasistatic model
-   (:func:`quasistatic.simulate.execute`: the part descends the potential energy after every
+   (:func:`quasistatic.palms.simulate.execute`: the part descends the potential energy after every
    small increment of every motion) and the states it visits must be exactly the path, step by
    step. A tilt that leaves the path makes the planner try that arc's next candidate opening
    (and execute the whole plan again), then the next path; a plan that fails is never returned
@@ -47,10 +47,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import InputError
+from ..errors import InputError
+from ..part import Part
 from .graph import PALMS, GraphArc, Node, TransitionGraph, check_opening, transition_graph
 from .manipulator import baseline_tilt, beta_max
-from .part import Part
 
 __all__ = [
     "OPENING_MARGIN",
@@ -221,7 +221,7 @@ def _decompose(part: Part, node: Node, start: tuple[float, float], end: tuple[fl
     """Thm. 8 motions inside ``node``'s region from ``start`` to ``end`` (mechanics module).
 
     Both ends are on the region's baseline here, where Thm. 8's answer is the single fixed-theta
-    squeeze along the baseline; that is also the fallback while :mod:`quasistatic.regions` is
+    squeeze along the baseline; that is also the fallback while :mod:`quasistatic.palms.regions` is
     not available.
     """
     try:
@@ -337,7 +337,7 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
     """Steps and openings for ``path`` that the model executes exactly, or why there are none.
 
     The plan with every arc's first candidate opening is executed as a whole
-    (:func:`quasistatic.simulate.execute` re-settles the part after every small increment and
+    (:func:`quasistatic.palms.simulate.execute` re-settles the part after every small increment and
     reports the visited states). Where the visited states leave the path, that arc's next
     candidate openings are tried on that step alone (the part rests flat on its palm at the
     step's start, so the step's outcome depends only on its own controls) until one follows the
@@ -386,13 +386,13 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
     goal:
         ``"J:left"``, ``"J:right"`` or ``"J:any"`` (either palm), or ``(J, palm | None)``.
     sliding_transfer, min_opening:
-        Device limits as in :func:`quasistatic.graph.transition_graph`
+        Device limits as in :func:`quasistatic.palms.graph.transition_graph`
         (:math:`\phi_{min} \in [0, \pi]`).
     graph:
         A transition graph of ``part`` built with the same options, to save rebuilding it.
     method:
         Tilt outcomes of the graph searched: ``"lemma9"`` (default) or ``"model"`` (see
-        :func:`quasistatic.graph.transition_graph`); plans are validated in the model either
+        :func:`quasistatic.palms.graph.transition_graph`); plans are validated in the model either
         way, so a Lemma 9 arc the model does not follow is never part of a returned plan.
 
     Returns a frozen :class:`Plan`; ``found=False`` with a reason when the goal is unreachable or

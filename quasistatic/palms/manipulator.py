@@ -64,8 +64,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .part import Part
+from ..errors import InputError
+from ..part import Part
 
 __all__ = [
     "PALMS",

@@ -34,9 +34,9 @@ Two routes
 :func:`lemma9_outcome` / :func:`lemma9_intervals` are this closed form (the thesis's prediction).
 :func:`tilt_outcome` / :func:`tilt_intervals` (default ``method="model"``) compute the outcome in
 the project's frictionless quasistatic energy model, event by event (the part stays while the tilt
-is inside its node's region interval, closed form in :mod:`quasistatic.regions`, then descends
-:math:`U`); the step-by-step executor :func:`quasistatic.simulate.execute` agrees with it. The two
-routes coincide on the built-in parts but not always: Lemma 9's proof has gaps (overshoot past
+is inside its node's region interval, closed form in :mod:`quasistatic.palms.regions`, then descends
+:math:`U`); the step-by-step executor :func:`quasistatic.palms.simulate.execute` agrees with it. The
+two routes coincide on the built-in parts but not always: Lemma 9's proof has gaps (overshoot past
 an edge that is not yet stable on the sloped palm, rolling on the start palm, unstable edges of
 the start arc, a blocked part tipping back), documented with numbers in
 ``notes/cone-manipulator.md``.
@@ -75,10 +75,10 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import InputError
+from ..part import Part
 from .energy import TRACK_TOL, _Cone, _descend, _Geometry, _resting
-from .errors import InputError
 from .manipulator import BETA_TOL, beta_max, check_opening, check_palm, other_palm, tilt_sense
-from .part import Part
 from .regions import _stay_interval
 
 __all__ = [
@@ -508,8 +508,8 @@ def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
 
     Computed in the project's frictionless quasistatic model, event by event: the part stays on
     its node while the tilt is inside the node's region interval (closed form,
-    :func:`quasistatic.regions.tilt_range`), then descends :math:`U` to the next minimum
-    (:func:`quasistatic.energy.descend`), until the other palm is horizontal. Lemma 9's
+    :func:`quasistatic.palms.regions.tilt_range`), then descends :math:`U` to the next minimum
+    (:func:`quasistatic.palms.energy.descend`), until the other palm is horizontal. Lemma 9's
     prediction is :func:`lemma9_outcome`; the two agree except where the thesis's argument has a
     gap (``notes/cone-manipulator.md``). ``kind``: ``"transfer"``, ``"sliding-transfer"`` (the
     route slid an edge across the hinge), ``"blocked"`` (the part ends on the start palm, held by

@@ -25,9 +25,9 @@ from typing import Any
 
 import numpy as np
 
-from .cli.framework import atomic_write
+from ..files import atomic_write
+from ..part import Part
 from .graph import Node, TransitionGraph
-from .part import Part
 from .plan import Plan
 
 __all__ = [
@@ -70,7 +70,7 @@ def resting_pose(part: Part, node: Node, phi: float, beta: float) -> np.ndarray:
     """Hull vertices (world frame) of the part resting on ``node`` at cone ``(phi, beta)``.
 
     The edge lies flat on its palm and the part touches the other palm: the two-palm contact
-    pose of Sec. 3.1 (:func:`quasistatic.manipulator.contact_pose` at the edge's resting
+    pose of Sec. 3.1 (:func:`quasistatic.palms.manipulator.contact_pose` at the edge's resting
     orientation).
     """
     from .manipulator import contact_pose, resting_orientation
@@ -84,7 +84,7 @@ def plot_potential(part: Part, phi: float, beta: float, path: str, *,
                    samples: int = 721) -> str:
     r"""Potential energy :math:`U(\theta)` of the part in the cone at fixed :math:`(\phi, \beta)`.
 
-    Uses :func:`quasistatic.energy.potential_energy` on :math:`\theta \in [0, 2\pi)`; U is
+    Uses :func:`quasistatic.palms.energy.potential_energy` on :math:`\theta \in [0, 2\pi)`; U is
     the CG height for unit weight (Fig. 3.3).
     """
     from .energy import potential_energy
@@ -111,10 +111,10 @@ def plot_region_shadows(part: Part, path: str, *, resolution: int = 120,
     r"""Shadows of the stable equivalence regions in the :math:`(\phi, \beta)` plane (Fig. 3.6).
 
     One panel per state (rows: left palm, right palm; columns: stable edges). Per opening the
-    region's tilt interval comes from :func:`quasistatic.regions.region_shadow` (``resolution``
-    openings in :math:`(0, \pi]`); the triangle of valid cones :math:`|\beta| \le (\pi -
-    \phi)/2` (eq. 3.4) is dashed, the region's baseline (its palm horizontal) is the dotted side.
-    """
+    region's tilt interval comes from :func:`quasistatic.palms.regions.region_shadow`
+    (``resolution`` openings in :math:`(0, \pi]`); the triangle of valid cones
+    :math:`|\beta| \le (\pi - \phi)/2` (eq. 3.4) is dashed, the region's baseline (its palm
+    horizontal) is the dotted side. """
     from .regions import region_shadow
 
     if states is None:

@@ -8,7 +8,7 @@ Construction (Sec. 3.3, steps 1-3)
    :math:`\phi`: a pure tilt at any opening of one interval ends in the same region. From the left
    palm the tilt is clockwise (the left palm rises until the right palm is horizontal), from the
    right palm counterclockwise. The intervals come from the mechanics module
-   (:func:`quasistatic.tilt.tilt_intervals`, which honours the device limits: no sliding
+   (:func:`quasistatic.palms.tilt.tilt_intervals`, which honours the device limits: no sliding
    transfer, a minimum opening).
 3. An arc ``(i, P) -> (j, Q)`` carries its tilt direction and the union of the opening intervals
    that lead there; adjacent intervals with the same target are merged.
@@ -55,8 +55,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .part import GEOMETRY_TOL, Part
+from ..errors import InputError
+from ..part import GEOMETRY_TOL, Part
 
 __all__ = [
     "PALMS",
@@ -94,9 +94,9 @@ METHODS = ("lemma9", "model")
 OPENING_MERGE_TOL = 1e-9
 
 #: Opening intervals narrower than this (rad) are not arcs: they are the knife edges around a
-#: critical opening that a bisection to ~1e-9 (quasistatic.tilt.CRITICAL_TOL) leaves behind, far
-#: below the executor's resolution (quasistatic.simulate.STEP = 0.01) and any device's accuracy,
-#: so no plan could ever use them.
+#: critical opening that a bisection to ~1e-9 (quasistatic.palms.tilt.CRITICAL_TOL) leaves behind,
+#: far below the executor's resolution (quasistatic.palms.simulate.STEP = 0.01) and any device's
+#: accuracy, so no plan could ever use them.
 MIN_INTERVAL_WIDTH = 1e-6
 
 #: Slack on relative angles compared with pi in Thm. 12 (condition 2): atan2 of edge directions
@@ -251,8 +251,8 @@ def _tilt_intervals(part: Part, edge: int, palm: str, sliding_transfer: bool,
     """The opening partition of one state from the mechanics module (imported on first use).
 
     ``"model"``: outcomes computed in the frictionless energy model, the same model that
-    validates plans (:func:`quasistatic.tilt.model_intervals`); ``"lemma9"``: the thesis's
-    closed form, Lemma 9 with C_P (:func:`quasistatic.tilt.lemma9_intervals`).
+    validates plans (:func:`quasistatic.palms.tilt.model_intervals`); ``"lemma9"``: the thesis's
+    closed form, Lemma 9 with C_P (:func:`quasistatic.palms.tilt.lemma9_intervals`).
     """
     from .tilt import tilt_intervals
 
@@ -262,7 +262,7 @@ def _tilt_intervals(part: Part, edge: int, palm: str, sliding_transfer: bool,
 
 def _mu_annotation(part: Part, edge: int, palm: str, mu: float | None
                    ) -> tuple[float | None, bool | None]:
-    from .mu_crit import frictionally_unstable, mu_crit
+    from ..mu_crit import frictionally_unstable, mu_crit
 
     crit = mu_crit(part, edge, palm)
     crit_f = None if crit is None else float(crit)
@@ -311,10 +311,11 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         If given (>= 0), each node is flagged frictionally unstable or not (Def. 4.1).
     method:
         Where the tilt outcomes come from: ``"lemma9"`` (default, Sec. 3.3 step 2) -- the
-        thesis's closed-form Lemma 9 / C_P partition (:func:`quasistatic.tilt.lemma9_intervals`);
-        ``"model"`` -- the partition of the project's frictionless energy model
-        (:func:`quasistatic.tilt.model_intervals`), the model plans are validated in, about
-        100-300 times slower. They differ only where the thesis's argument has a gap
+        thesis's closed-form Lemma 9 / C_P partition
+        (:func:`quasistatic.palms.tilt.lemma9_intervals`); ``"model"`` -- the partition of the
+        project's frictionless energy model (:func:`quasistatic.palms.tilt.model_intervals`), the
+        model plans are validated in, about 100-300 times slower. They differ only where the
+        thesis's argument has a gap
         (``notes/graph-and-plans.md``; identical for the built-in parts).
     annotate:
         False skips the mu_crit annotations (``mu_crit`` and ``frictionally_unstable`` None):

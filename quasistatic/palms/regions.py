@@ -2,9 +2,10 @@ r"""Equivalence regions (Def. 3.3), shadows (Fig. 3.6), tilts and fixed-theta sq
 
 The equivalence region of ``(edge, palm)`` is the set of :math:`(\phi, \beta, \theta)` in which the
 part rests stably with ``edge`` flat on ``palm``: :math:`\theta` is that edge's breakpoint (see
-:mod:`quasistatic.manipulator`) and it is a local minimum of :math:`U` (:mod:`quasistatic.energy`).
-Because :math:`\theta = \beta - \tfrac{\epsilon}{2}\phi + \text{const}` there (eq. (3.3) of the
-thesis, :math:`\epsilon = -1` left, +1 right) the region is a piece of a plane, and we work with its
+:mod:`quasistatic.palms.manipulator`) and it is a local minimum of :math:`U`
+(:mod:`quasistatic.palms.energy`). Because
+:math:`\theta = \beta - \tfrac{\epsilon}{2}\phi + \text{const}` there (eq. (3.3) of the thesis,
+:math:`\epsilon = -1` left, +1 right) the region is a piece of a plane, and we work with its
 *shadow* in the :math:`(\phi, \beta)` plane.
 
 Per opening (Thm. 5)
@@ -45,6 +46,8 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import InputError
+from ..part import Part
 from .energy import (
     SLOPE_TOL,
     _breakpoints,
@@ -54,7 +57,6 @@ from .energy import (
     _one_sided,
     _transfer_ahead,
 )
-from .errors import InputError
 from .manipulator import (
     BETA_TOL,
     CONTACT_TOL,
@@ -66,7 +68,6 @@ from .manipulator import (
     check_palm,
     palm_sign,
 )
-from .part import Part
 
 __all__ = [
     "DECOMPOSE_TOL",

@@ -1,0 +1,82 @@
+"""The two-palm device of the thesis: a part between two one-degree-of-freedom palms.
+
+The cone manipulator and its contact poses, the potential energy U(theta) and its equilibria,
+equivalence regions, pure tilts and their outcomes, the frictionless executor, the transition
+graph, plans and their pictures. Builds on the core of :mod:`quasistatic` (part, wrench, cone,
+mu_crit); never on :mod:`quasistatic.dynamics`.
+"""
+
+from .energy import (
+    Equilibria,
+    descend,
+    energy_pieces,
+    equilibria,
+    potential_energy,
+    resting_node,
+)
+from .graph import (
+    GraphArc,
+    GraphNode,
+    Node,
+    TransitionGraph,
+    corollary13_premise,
+    theorem12_premise,
+    theorem14_premise,
+    theorem15_premise,
+    transition_graph,
+)
+from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
+from .plan import Plan, PlanStep, plan
+from .regions import MotionStep, RegionShadow, decompose, equivalence_regions, in_region, tilt_range
+from .simulate import ExecutionResult, execute
+from .tilt import (
+    TiltInterval,
+    TiltOutcome,
+    circle_arcs,
+    critical_openings,
+    lemma9_intervals,
+    lemma9_outcome,
+    tilt_intervals,
+    tilt_outcome,
+)
+
+__all__ = [
+    "Equilibria",
+    "descend",
+    "energy_pieces",
+    "equilibria",
+    "potential_energy",
+    "resting_node",
+    "GraphArc",
+    "GraphNode",
+    "Node",
+    "TransitionGraph",
+    "corollary13_premise",
+    "theorem12_premise",
+    "theorem14_premise",
+    "theorem15_premise",
+    "transition_graph",
+    "ConeManipulator",
+    "ContactPose",
+    "contact_pose",
+    "resting_orientation",
+    "Plan",
+    "PlanStep",
+    "plan",
+    "MotionStep",
+    "RegionShadow",
+    "decompose",
+    "equivalence_regions",
+    "in_region",
+    "tilt_range",
+    "ExecutionResult",
+    "execute",
+    "TiltInterval",
+    "TiltOutcome",
+    "circle_arcs",
+    "critical_openings",
+    "lemma9_intervals",
+    "lemma9_outcome",
+    "tilt_intervals",
+    "tilt_outcome",
+]
