@@ -19,6 +19,18 @@ from .cone import (
     contains_lp,
     solve_lp,
 )
+from .dynamics import (
+    EscapeResult,
+    ImpactResult,
+    cspace_normal,
+    escape_test,
+    impact_angle,
+    kinetic_energy_ratio,
+    part_impact,
+    symbolic_impulse,
+    tumble_barrier,
+    vertex_impact,
+)
 from .errors import InputError, QuasistaticError, SolverError
 from .motions import MotionsResult, feasible_motions
 from .mu_crit import (
@@ -168,4 +180,15 @@ __all__ = [
     "Plan",
     "PlanStep",
     "plan",
+    # impacts (quasistatic.dynamics)
+    "ImpactResult",
+    "EscapeResult",
+    "cspace_normal",
+    "vertex_impact",
+    "part_impact",
+    "impact_angle",
+    "kinetic_energy_ratio",
+    "tumble_barrier",
+    "escape_test",
+    "symbolic_impulse",
 ]
