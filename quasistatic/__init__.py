@@ -78,6 +78,7 @@ from .palms import (
     theorem15_premise,
     tilt_intervals,
     tilt_outcome,
+    tilt_partition,
     tilt_range,
     transition_graph,
 )
@@ -121,6 +122,7 @@ __all__ = [
     "circle_arcs",
     "lemma9_outcome",
     "lemma9_intervals",
+    "tilt_partition",
     # centers of rotation, motions, mu_crit
     "PointContact",
     "MotionClass",

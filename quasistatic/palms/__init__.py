@@ -26,6 +26,7 @@ from .graph import (
     transition_graph,
 )
 from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
+from .partition import tilt_partition
 from .plan import Plan, PlanStep, plan
 from .regions import MotionStep, RegionShadow, decompose, equivalence_regions, in_region, tilt_range
 from .simulate import ExecutionResult, execute
@@ -60,6 +61,7 @@ __all__ = [
     "ContactPose",
     "contact_pose",
     "resting_orientation",
+    "tilt_partition",
     "Plan",
     "PlanStep",
     "plan",

@@ -32,7 +32,7 @@ that contains the orientation it would have if it had been carried rigidly by th
 Two routes
 ----------
 :func:`lemma9_outcome` / :func:`lemma9_intervals` are this closed form (the thesis's prediction).
-:func:`tilt_outcome` / :func:`tilt_intervals` (default ``method="model"``) compute the outcome in
+:func:`tilt_outcome` / :func:`tilt_intervals` (default ``method="exact"``) compute the outcome in
 the project's frictionless quasistatic energy model, event by event (the part stays while the tilt
 is inside its node's region interval, closed form in :mod:`quasistatic.palms.regions`, then descends
 :math:`U`); the step-by-step executor :func:`quasistatic.palms.simulate.execute` agrees with it. The
@@ -407,14 +407,20 @@ def _model_tilt(geo: _Geometry, edge: int, palm: str, phi: float, forbid: bool) 
         phi = math.pi - FLAT_PHI_MARGIN  # zero-length tilt: the outcome is the limit phi -> pi-
     phi = max(phi, MIN_MODEL_OPENING)  # a nearly closed cone: the limit phi -> 0+
     s = -1.0 if palm == "left" else 1.0  # direction of beta during the tilt
-    d = beta_max(phi)
-    b, b_end = -s * d, s * d
+    b = -s * beta_max(phi)
     cone = _Cone(phi, b)
     theta, crossed = _descend(geo, cone, cone.breakpoint(float(geo.alpha[edge]), palm), forbid)
     node = _resting(geo, cone, theta, palm, TRACK_TOL)
-    route = [node]
-    push = EVENT_STEP
-    for _ in range(_MAX_EVENTS_FACTOR * geo.m + 8):
+    return _tilt_events(geo, phi, s, b, node, EVENT_STEP, crossed, forbid, [node],
+                        _MAX_EVENTS_FACTOR * geo.m + 8)
+
+
+def _tilt_events(geo: _Geometry, phi: float, s: float, b: float, node: tuple[int, str] | None,
+                 push: float, crossed: bool, forbid: bool, route: list, events: int) -> _Tilt:
+    """The event loop of :func:`_model_tilt` from the part resting on ``node`` at tilt ``b``
+    (``s``: direction of beta; ``push``: the current re-settling distance past an event)."""
+    b_end = s * beta_max(phi)
+    for _ in range(events):
         if node is None:  # pragma: no cover - a minimum always has an edge flat on a palm
             break
         iv = _stay_interval(geo, node[0], node[1], phi, forbid)
@@ -536,22 +542,29 @@ def tilt_outcome(part: Part, edge: Any, palm: Any, opening: Any,
 
 
 def tilt_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
-                   min_opening: Any = 0.0, method: str = "model") -> tuple[TiltInterval, ...]:
+                   min_opening: Any = 0.0, method: str = "exact") -> tuple[TiltInterval, ...]:
     r"""Partition of the allowed openings :math:`[\phi_{min}, \pi]` into maximal equal-outcome runs.
 
-    ``method="model"`` (default): the runs of equal :func:`tilt_outcome`, i.e. outcomes in the
-    project's frictionless energy model, the model plans are validated in
-    (:func:`model_intervals`). ``method="lemma9"``: the thesis's closed-form partition (Lemma 9
-    with C_P, Sec. 7.4; :func:`lemma9_intervals`), much faster; it differs from the model's where
-    the thesis's argument has a gap (``notes/cone-manipulator.md``; identical for the built-in
-    parts). ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
+    ``method="exact"`` (default): the model's outcomes with the ends at the critical openings
+    (:func:`quasistatic.palms.partition.tilt_partition`). ``method="model"``: the same outcomes
+    by probing (uniform samples, Lemma 9's openings, bisection; :func:`model_intervals`), the
+    slow reference the exact route is tested against; it can step over narrow runs.
+    ``method="lemma9"``: the thesis's closed-form partition (Lemma 9 with C_P, Sec. 7.4;
+    :func:`lemma9_intervals`), fastest; it differs from the model's where the thesis's argument
+    has a gap (``notes/cone-manipulator.md``; identical for the built-in parts).
+    ``min_opening`` (device limit, rad) must be in :math:`[0, \pi)`. A run of ``kind ==
     "blocked"`` leaves the part on its start palm: no arc of the graph.
     """
     if method == "lemma9":
         return lemma9_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
                                 min_opening=min_opening)
+    if method == "exact":
+        from .partition import tilt_partition
+
+        return tilt_partition(part, edge, palm, sliding_transfer=sliding_transfer,
+                              min_opening=min_opening)
     if method != "model":
-        raise InputError("method", method, '"model" or "lemma9"')
+        raise InputError("method", method, '"exact", "model" or "lemma9"')
     return model_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
                            min_opening=min_opening)
 
@@ -579,12 +592,7 @@ def model_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool 
         if x not in cache:
             t = _model_tilt(geo, e, p, x, forbid)
             seen.update(n for n in t.route if n is not None)
-            if t.final is None:  # pragma: no cover
-                cache[x] = (None, None, "balanced")
-            else:
-                q = t.final[1]
-                kind = "blocked" if q == p else ("sliding-transfer" if t.crossed else "transfer")
-                cache[x] = (t.final[0], q, kind)
+            cache[x] = _tilt_key(t, p)
         return cache[x]
 
     def openings_of(nodes: set[tuple[int, str]]) -> set[float]:
@@ -637,8 +645,25 @@ def model_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool 
                 runs.append([c, None, kr])
         prev_x, prev_k = x, k
     runs[-1][1] = math.pi
-    # knife-edge slivers (a third outcome inside a bisection bracket) are not openings a device
-    # can hold: give their width to the neighbours
+    return _finish_runs(runs)
+
+
+def _tilt_key(t: _Tilt, palm: str) -> tuple:
+    """``(to_edge, to_palm, kind)`` of a model tilt from ``palm``."""
+    if t.final is None:  # pragma: no cover
+        return (None, None, "balanced")
+    q = t.final[1]
+    return (t.final[0], q, "blocked" if q == palm else
+            ("sliding-transfer" if t.crossed else "transfer"))
+
+
+def _finish_runs(runs: list[list[Any]]) -> tuple[TiltInterval, ...]:
+    """Runs ``[lo, hi, key]`` covering the openings, in order, as merged :class:`TiltInterval`s.
+
+    Knife-edge slivers (a third outcome inside a bisection bracket, narrower than
+    :data:`MIN_INTERVAL_WIDTH`) are not openings a device can hold: their width goes to the
+    neighbours.
+    """
     i = 0
     while len(runs) > 1 and i < len(runs):
         lo, hi, _ = runs[i]

@@ -1,0 +1,894 @@
+r"""The exact partition of the openings by pure-tilt outcome, and the batched event-driven tilt.
+
+For a node ``(edge, palm)`` the outcome of the pure tilt
+(:func:`quasistatic.palms.tilt.tilt_outcome`) is a piecewise constant function of the opening
+:math:`\phi`. It changes only at *critical openings*, where one discrete decision of the
+event-driven tilt changes:
+
+* a region boundary meets the tilt: the exit tilt :math:`\beta_{exit}(\phi)` of the node the part
+  rests on (the end of its region's tilt interval, closed form per opening, Thm. 5,
+  :func:`quasistatic.palms.regions.tilt_range`) equals a boundary of the region of a breakpoint
+  the descent from there passes (an equilibrium of :math:`U(\theta)` appears or vanishes);
+* the exit reaches the end of the tilt: the part balances on a vertex with the landing palm
+  horizontal, :math:`\phi = \phi^\star_k` of a node of the tilting palm (Lemma 9's opening,
+  :math:`\phi^\star_k = \pi/2 - \gamma_k`, closed form);
+* two breakpoints coincide (a four-point contact: edge i flat on the left palm and edge j on the
+  right), which changes a support vertex and the order of the pieces of :math:`U`:
+  :math:`\phi = \alpha_i - \alpha_j - \pi \pmod{2\pi}` (closed form, independent of the tilt).
+
+The tilt is a chain of *hops*: a part resting on node n (any edge, either palm) stays until the
+exit end of n's region interval, then descends :math:`U` to the next node. Entered inside its
+interval, a node's hop depends only on (n, opening, direction of the tilt), not on where the tilt
+started, so the hops of all 2m nodes are tabulated once per palm on :data:`HOP_GRID` openings and
+every start node's outcome follows by composition. Where an outcome changes between two columns,
+the hops that change there (of the nodes on the two chains) are located by multisection on the
+closed-form conditions (:data:`LOCATE_TOL`) and the chain is composed again between them. Ends
+within :data:`SNAP_TOL` of a closed-form critical opening are put at it. Then ONE model tilt per
+elementary interval (at its midpoint, batched) checks its outcome; a node whose check fails is
+partitioned by the batched tilt on :data:`PARTITION_GRID` openings alone.
+
+:func:`batched_tilt` is the model's event-driven tilt for many openings at once (the decisions
+of :func:`quasistatic.palms.tilt.tilt_outcome` on numpy arrays; a few stragglers finish in the
+scalar code).
+
+>>> from quasistatic.part import builtin_part
+>>> rect = builtin_part("rectangle-3x2")
+>>> [(round(iv.lo, 4), round(iv.hi, 4), iv.to_edge, iv.to_palm)
+...  for iv in tilt_partition(rect, 0, "left")]
+[(0.0, 0.9828, 2, 'right'), (0.9828, 2.1588, 1, 'right'), (2.1588, 3.1416, 0, 'right')]
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..part import Part
+from .energy import (
+    ANGLE_TOL,
+    REST_TOL,
+    SLOPE_TOL,
+    TRACK_TOL,
+    _Cone,
+    _Geometry,
+    _pick_resting,
+)
+from .energy import _descend as _scalar_descend
+from .manipulator import BETA_TOL, check_palm
+
+__all__ = [
+    "PARTITION_GRID",
+    "MULTISECTION_POINTS",
+    "LOCATE_TOL",
+    "SNAP_TOL",
+    "batched_tilt",
+    "closed_form_openings",
+    "tilt_partition",
+]
+
+#: Openings per node at which the batched tilt brackets the changes of outcome (uniform in
+#: [phi_min, pi]): one batched evaluation. A change pair closer than pi / PARTITION_GRID (~0.006
+#: rad) that returns to the same outcome could be stepped over; the plan margin (0.05 rad) is
+#: larger, and the validating executor is the backstop.
+PARTITION_GRID = 512
+
+#: Points per bracket and round of the multisection that locates a change (each round shrinks
+#: every bracket by this factor + 1; all brackets of a node are refined in one batched call).
+MULTISECTION_POINTS = 24
+
+#: A change of outcome is located to this bracket width (rad): below tilt.CRITICAL_TOL (1e-9),
+#: the accuracy of the probing route, and far above the ~1e-15 round-off of the closed forms.
+LOCATE_TOL = 1e-10
+
+#: A located change within this (rad) of a closed-form critical opening (Lemma 9's balance
+#: opening, a four-point contact) is that opening: the multisection brackets it to LOCATE_TOL,
+#: and the model's tolerances (SLOPE_TOL, BETA_TOL, EVENT_STEP ~1e-8 of a push) move the
+#: model's switch by far less than 1e-7 from the exact geometric value.
+SNAP_TOL = 1e-6
+
+_TWO_PI = 2.0 * math.pi
+
+#: Below this many unfinished columns the batched loops hand them to the scalar code (the same
+#: decisions; a handful of columns costs less one by one than as arrays).
+_SCALAR_TAIL = 3
+
+
+class _Batch:
+    """Per-part arrays for the batched tilt (columns are openings/elements)."""
+
+    def __init__(self, part: Part) -> None:
+        geo = _Geometry(part)
+        self.geo = geo
+        self.m = geo.m
+        self.rx, self.ry = geo.r[:, 0][:, None], geo.r[:, 1][:, None]
+        self.jx, self.jy = geo.jr[:, 0][:, None], geo.jr[:, 1][:, None]
+        self.alpha = geo.alpha
+        self.alpha2 = np.concatenate([geo.alpha, geo.alpha])
+        self.size = geo.size
+        self.tie = ANGLE_TOL * geo.size
+        self.tol = SLOPE_TOL * geo.size
+        self.left_code = np.arange(2 * self.m) < self.m
+
+
+def _wrap(x: np.ndarray) -> np.ndarray:
+    y = np.fmod(x + math.pi, _TWO_PI)
+    y = np.where(y <= 0.0, y + _TWO_PI, y)
+    return y - math.pi
+
+
+class _Cones:
+    """Cone arrays: palm angles, normals, weights (energy._Cone for each column)."""
+
+    __slots__ = ("phi", "beta", "psi_l", "psi_r", "nlx", "nly", "nrx", "nry", "c_l", "c_r")
+
+    def __init__(self, phi: np.ndarray, beta: np.ndarray) -> None:
+        self.phi, self.beta = phi, beta
+        self.psi_l = 0.5 * (math.pi + phi) + beta
+        self.psi_r = 0.5 * (math.pi - phi) + beta
+        self.nlx, self.nly = np.sin(self.psi_l), -np.cos(self.psi_l)
+        self.nrx, self.nry = -np.sin(self.psi_r), np.cos(self.psi_r)
+        delta = 0.5 * (math.pi - phi)
+        k = 2.0 * np.sin(0.5 * phi) * np.sin(delta)
+        self.c_l = np.sin(delta + beta) / k
+        self.c_r = np.sin(delta - beta) / k
+
+    def take(self, idx: np.ndarray) -> _Cones:
+        out = _Cones.__new__(_Cones)
+        for name in _Cones.__slots__:
+            setattr(out, name, getattr(self, name)[idx])
+        return out
+
+
+def _bp(b: _Batch, c: _Cones, code: np.ndarray) -> np.ndarray:
+    """Breakpoint of node ``code`` (edge + m * [right palm]) in each cone (wrapped)."""
+    left = code < b.m
+    a = b.alpha2[code]
+    return _wrap(np.where(left, c.psi_l + math.pi - a, c.psi_r - a))
+
+
+def _all_bps(b: _Batch, c: _Cones) -> np.ndarray:
+    raw = np.concatenate([c.psi_l[None, :] + math.pi - b.alpha[:, None],
+                          c.psi_r[None, :] - b.alpha[:, None]])
+    return np.mod(raw + math.pi, _TWO_PI) - math.pi
+
+
+def _one_sided(b: _Batch, nx: np.ndarray, ny: np.ndarray, theta: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """energy._one_sided per column: (s, left/right derivative, active vertex left/right)."""
+    cs, sn = np.cos(theta), np.sin(theta)
+    mx = -(cs * nx + sn * ny)
+    my = -(-sn * nx + cs * ny)
+    g = b.rx * mx + b.ry * my
+    smax = g.max(axis=0)
+    ties = g >= smax - b.tie
+    d = b.jx * mx + b.jy * my
+    dmin = np.where(ties, d, np.inf)
+    dmax = np.where(ties, d, -np.inf)
+    kl = dmin.argmin(axis=0)
+    kr = dmax.argmax(axis=0)
+    cols = np.arange(theta.size)
+    return smax, dmin[kl, cols], dmax[kr, cols], kl, kr
+
+
+def _slopes(b: _Batch, c: _Cones, theta: np.ndarray) -> tuple[np.ndarray, ...]:
+    s_l, dl_l, dr_l, kl_l, kr_l = _one_sided(b, c.nlx, c.nly, theta)
+    s_r, dl_r, dr_r, kl_r, kr_r = _one_sided(b, c.nrx, c.nry, theta)
+    return (c.c_l * s_l + c.c_r * s_r, c.c_l * dl_l + c.c_r * dl_r, c.c_l * dr_l + c.c_r * dr_r,
+            kl_l, kl_r, kr_l, kr_r)
+
+
+def _next_bp(bps: np.ndarray, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    d = np.mod(direction * (bps - theta), _TWO_PI)
+    d = np.where(d > ANGLE_TOL, d, np.inf)
+    dm = d.min(axis=0)
+    return np.where(np.isfinite(dm), theta + direction * dm, theta + direction * _TWO_PI)
+
+
+def _edge_flat(b: _Batch, c: _Cones, edge: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    a = b.alpha[edge]
+    bl = _wrap(c.psi_l + math.pi - a)
+    br = _wrap(c.psi_r - a)
+    return (np.abs(_wrap(theta - bl)) <= REST_TOL) | (np.abs(_wrap(theta - br)) <= REST_TOL)
+
+
+def _transfer_ahead(b: _Batch, c: _Cones, bps: np.ndarray, theta: np.ndarray,
+                    direction: np.ndarray, kl: np.ndarray, kr: np.ndarray) -> np.ndarray:
+    out = (kr == (kl + 1) % b.m) & _edge_flat(b, c, kl, theta)
+    if out.any():
+        i = np.flatnonzero(out)
+        ci = c.take(i)
+        nxt = _next_bp(bps[:, i], theta[i], direction[i])
+        out[i] = _edge_flat(b, ci, kl[i], nxt)
+    return out
+
+
+def _descend(b: _Batch, c: _Cones, theta: np.ndarray, forbid: bool
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """energy._descend per column: (final theta, sliding transfer crossed, ok)."""
+    n = theta.size
+    final = theta.copy()
+    crossed = np.zeros(n, dtype=bool)
+    ok = np.ones(n, dtype=bool)
+    idx = np.arange(n)
+    th = theta.copy()
+    cc = c
+    bps_all = _all_bps(b, c)
+    for _ in range(4 * 2 * b.m + 4):
+        if idx.size <= _SCALAR_TAIL:
+            for j, t in zip(idx.tolist(), th.tolist(), strict=True):  # the scalar descent
+                final[j], cr = _scalar_descend(b.geo, _Cone(float(c.phi[j]), float(c.beta[j])),
+                                               t, forbid)
+                crossed[j] |= cr
+            idx = idx[:0]
+            break
+        bps = bps_all[:, idx]
+        u, dl, dr, kl_l, kl_r, kr_l, kr_r = _slopes(b, cc, th)
+        down_plus, down_minus = dr < -b.tol, dl > b.tol
+        done = ~(down_plus | down_minus)
+        direction = np.where(down_plus & down_minus, np.where(-dr >= dl, 1.0, -1.0),
+                             np.where(down_plus, 1.0, -1.0))
+        kl = np.where(direction > 0, kr_l, kl_l)
+        kr = np.where(direction > 0, kr_r, kl_r)
+        ta = np.zeros(idx.size, dtype=bool)
+        go = ~done
+        if go.any():
+            g = np.flatnonzero(go)
+            ta[g] = _transfer_ahead(b, cc.take(g), bps[:, g], th[g], direction[g], kl[g], kr[g])
+        if forbid:
+            done = done | ta
+        else:
+            crossed[idx] |= ta & go
+        final[idx[done]] = _wrap(th[done])
+        keep = ~done
+        nxt = _next_bp(bps[:, keep], th[keep], direction[keep])
+        idx = idx[keep]
+        th = nxt
+        cc = cc.take(np.flatnonzero(keep))
+    if idx.size:
+        ok[idx] = False  # pragma: no cover - the scalar descent raises here
+    return final, crossed, ok
+
+
+def _resting(b: _Batch, c: _Cones, theta: np.ndarray, prefer_left: np.ndarray) -> np.ndarray:
+    """energy._resting (TRACK_TOL) per column as a node code, -1 for none."""
+    bps = _all_bps(b, c)
+    near = np.abs(np.mod(bps - theta + math.pi, _TWO_PI) - math.pi) <= TRACK_TOL
+    count = near.sum(axis=0)
+    code = np.where(count == 0, -1, near.argmax(axis=0))
+    for j in np.flatnonzero(count > 1):  # four-point contacts: the scalar rule
+        cone = _Cone(float(c.phi[j]), float(c.beta[j]))
+        cands = [(int(k) % b.m, "left" if k < b.m else "right") for k in np.flatnonzero(near[:, j])]
+        pick = _pick_resting(cone, cands, "left" if prefer_left[j] else "right")
+        code[j] = -1 if pick is None else pick[0] + (0 if pick[1] == "left" else b.m)
+    return code
+
+
+def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """regions._nonneg_interval per column: (valid, lo, hi)."""
+    has = (p != 0.0) | (q != 0.0)
+    z0 = -np.arctan2(p, q)
+    z = np.zeros_like(p)
+    found = np.zeros(p.shape, dtype=bool)
+    for k in range(-3, 4):
+        zk = z0 + k * math.pi
+        inside = has & (lo < zk) & (zk < hi) & ~found
+        z = np.where(inside, zk, z)
+        found |= inside
+
+    def f(x: np.ndarray) -> np.ndarray:
+        return p * np.cos(x) + q * np.sin(x) >= -tol
+
+    k1 = np.where(found, f(0.5 * (lo + z)), f(0.5 * (lo + hi)))
+    k2 = np.where(found, f(0.5 * (z + hi)), False)
+    out_lo = np.where(k1, lo, z)
+    out_hi = np.where(found, np.where(k2, hi, z), hi)
+    any_keep = k1 | k2
+    v_lo, v_hi = f(lo), f(hi)
+    out_lo = np.where(any_keep, out_lo, np.where(v_lo, lo, hi))
+    out_hi = np.where(any_keep, out_hi, np.where(v_lo, lo, hi))
+    valid = any_keep | v_lo | v_hi
+    return valid, out_lo, out_hi
+
+
+def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
+    d = 0.5 * (math.pi - phi)
+    c = _Cones(phi, np.zeros_like(phi))
+    th = _bp(b, c, code)
+    _, dl_l, dr_l, bl_l, ab_l = _one_sided(b, c.nlx, c.nly, th)
+    _, dl_r, dr_r, bl_r, ab_r = _one_sided(b, c.nrx, c.nry, th)
+    n = phi.size
+    free_minus = np.zeros(n, dtype=bool)
+    free_plus = np.zeros(n, dtype=bool)
+    if forbid:
+        bps = _all_bps(b, c)
+        free_minus = _transfer_ahead(b, c, bps, th, -np.ones(n), bl_l, bl_r)
+        free_plus = _transfer_ahead(b, c, bps, th, np.ones(n), ab_l, ab_r)
+    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    tol = SLOPE_TOL * b.size * k
+    sd, cd = np.sin(d), np.cos(d)
+    va, a0, a1 = _nonneg(-(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, -d, d, tol)
+    vb, b0, b1 = _nonneg((dr_l + dr_r) * sd, (dr_l - dr_r) * cd, -d, d, tol)
+    va, a0, a1 = va | free_minus, np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
+    vb, b0, b1 = vb | free_plus, np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
+    lo, hi = np.maximum(a0, b0), np.minimum(a1, b1)
+    valid = va & vb & ~(lo > hi + BETA_TOL)
+    return valid, lo, np.maximum(lo, hi)
+
+
+def _batched(b: _Batch, code0: np.ndarray, phis: np.ndarray, forbid: bool
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """tilt._model_tilt per column: (final node code, crossed, ok)."""
+    from .tilt import EVENT_STEP, FLAT_PHI_MARGIN, MIN_MODEL_OPENING, _tilt_events
+
+    phi = np.where(math.pi - phis <= FLAT_PHI_MARGIN, math.pi - FLAT_PHI_MARGIN, phis)
+    phi = np.maximum(phi, MIN_MODEL_OPENING)
+    start_left = code0 < b.m
+    s = np.where(start_left, -1.0, 1.0)
+    d = 0.5 * (math.pi - phi)
+    beta = -s * d
+    b_end = s * d
+    cone = _Cones(phi, beta)
+    theta, crossed, ok = _descend(b, cone, _bp(b, cone, code0), forbid)
+    node = _resting(b, cone, theta, start_left)
+    push = np.full(phi.size, EVENT_STEP)
+    done_scalar = np.zeros(phi.size, dtype=bool)  # finished (and relabelled) by the scalar loop
+    idx = np.flatnonzero(node >= 0)
+    for _ in range(8 * b.m + 8):
+        if idx.size <= _SCALAR_TAIL:
+            for j in idx.tolist():  # the scalar event loop
+                nd0 = int(node[j])
+                t = _tilt_events(b.geo, float(phi[j]), float(s[j]), float(beta[j]),
+                                 (nd0 % b.m, "left" if nd0 < b.m else "right"), float(push[j]),
+                                 bool(crossed[j]), forbid, [], 8 * b.m + 8)
+                crossed[j] = t.crossed
+                node[j] = -1 if t.final is None else t.final[0] + (
+                    0 if t.final[1] == "left" else b.m)
+                done_scalar[j] = True
+            idx = idx[:0]
+            break
+        nd, ph, bb, ss, be = node[idx], phi[idx], beta[idx], s[idx], b_end[idx]
+        valid, lo, hi = _stay(b, nd, ph, forbid)
+        inside = valid & (lo - BETA_TOL <= bb) & (bb <= hi + BETA_TOL)
+        exit_b = np.where(ss < 0, lo, hi)
+        stays = inside & ((exit_b - be) * ss >= 0.0)
+        nb = np.where(inside, exit_b, bb) + ss * push[idx]
+        nb = np.where((nb - be) * ss > 0.0, be, nb)
+        go = ~stays
+        gi = idx[go]
+        if gi.size:
+            cg = _Cones(ph[go], nb[go])
+            th, cr, okg = _descend(b, cg, _bp(b, cg, nd[go]), forbid)
+            crossed[gi] |= cr
+            ok[gi] &= okg
+            new = _resting(b, cg, th, nd[go] < b.m)
+            changed = new != nd[go]
+            push[gi] = np.where(changed, EVENT_STEP, 10.0 * push[gi])
+            node[gi] = new
+            beta[gi] = nb[go]
+            cont = (new >= 0) & (nb[go] != be[go])
+            idx = gi[cont]
+        else:
+            idx = gi
+    if idx.size:
+        ok[idx] = False  # pragma: no cover - more events than the scalar loop allows
+    has = (node >= 0) & ~done_scalar
+    if has.any():
+        i = np.flatnonzero(has)
+        ce = _Cones(phi[i], b_end[i])
+        fin = _resting(b, ce, _bp(b, ce, node[i]), node[i] < b.m)
+        relabel = (fin >= 0) & (fin % b.m != node[i] % b.m)
+        node[i[relabel]] = fin[relabel]
+    return node, crossed, ok
+
+
+def batched_tilt(part: Part, edge: int, palm: str, openings: Any, *,
+                 sliding_transfer: bool = True) -> list[tuple[int | None, str | None, str]]:
+    """The event-driven pure tilt of the model at every opening of ``openings`` (one batch).
+
+    Returns ``(to_edge, to_palm, kind)`` per opening (kind ``"transfer"``,
+    ``"sliding-transfer"`` or ``"blocked"``; ``(None, None, "balanced")`` where the batch is not
+    conclusive), the same decisions as :func:`quasistatic.palms.tilt.tilt_outcome` without its
+    knife-edge probe.
+    """
+    b = _Batch(part)
+    p = check_palm(palm)
+    phis = np.asarray(openings, dtype=float).ravel()
+    code0 = np.full(phis.size, int(edge) + (0 if p == "left" else b.m))
+    return _keys(b, code0, *_batched(b, code0, phis, not sliding_transfer))
+
+
+def _keys(b: _Batch, code0: np.ndarray, node: np.ndarray, crossed: np.ndarray, ok: np.ndarray
+          ) -> list[tuple[int | None, str | None, str]]:
+    out: list[tuple[int | None, str | None, str]] = []
+    for c0, n, cr, good in zip(code0.tolist(), node.tolist(), crossed.tolist(), ok.tolist(),
+                               strict=True):
+        if n < 0 or not good:
+            out.append((None, None, "balanced"))
+            continue
+        q = "left" if n < b.m else "right"
+        p = "left" if c0 < b.m else "right"
+        kind = "blocked" if q == p else ("sliding-transfer" if cr else "transfer")
+        out.append((n % b.m, q, kind))
+    return out
+
+
+def closed_form_openings(part: Part, palm: str) -> np.ndarray:
+    r"""The closed-form critical openings of tilts from ``palm``, sorted, in (0, pi).
+
+    * Lemma 9's :math:`\phi^\star_k` of every edge on the tilting palm (the part balances on
+      vertex k with the landing palm horizontal: the exit of that node reaches the tilt's end);
+    * the four-point contacts :math:`\phi = \alpha_i - \alpha_j - \pi \pmod{2\pi}` (edge i flat
+      on the left palm and edge j on the right: support vertices and piece order change).
+    """
+    from .tilt import lemma9_openings
+
+    p = check_palm(palm)
+    vals: list[float] = []
+    for e in range(len(part.edges)):
+        vals.extend(c.opening for c in lemma9_openings(part, e, p))
+    a = _Geometry(part).alpha
+    four = np.mod(a[:, None] - a[None, :] - math.pi, _TWO_PI).ravel()
+    vals.extend(float(x) for x in four if 0.0 < x < math.pi)
+    return np.unique(np.asarray(vals, dtype=float))
+
+
+def tilt_partition(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
+                   min_opening: Any = 0.0) -> tuple[Any, ...]:
+    r"""The exact partition of :math:`[\phi_{min}, \pi]` into maximal runs of equal tilt outcome.
+
+    Returns the sorted :class:`quasistatic.palms.tilt.TiltInterval` runs (open at their inner
+    ends, the critical openings; runs narrower than ``tilt.MIN_INTERVAL_WIDTH`` given to their
+    neighbours, as the probing route does). The ends are the critical openings of the module
+    docstring: every change of the model's outcome is bracketed on :data:`PARTITION_GRID`
+    openings by the batched event-driven tilt, located by multisection to :data:`LOCATE_TOL` and
+    snapped to a closed-form opening (:func:`closed_form_openings`) within :data:`SNAP_TOL`; each
+    elementary interval's outcome is the model's at the samples inside it.
+
+    Parameters
+    ----------
+    part:
+        The part.
+    edge:
+        Start edge (stable, else :class:`~quasistatic.errors.InputError`).
+    palm:
+        ``"left"`` (clockwise tilt) or ``"right"`` (counterclockwise tilt).
+    sliding_transfer:
+        Whether the device lets an edge slide across the hinge.
+    min_opening:
+        Device limit :math:`\phi_{min} \in [0, \pi)` (rad).
+    """
+    from .tilt import _min_opening, check_stable_edge
+
+    e = check_stable_edge(part, edge)
+    p = check_palm(palm)
+    return tilt_partitions(part, [(e, p)], sliding_transfer=sliding_transfer,
+                           min_opening=_min_opening(min_opening))[(e, p)]
+
+
+def tilt_partitions(part: Part, nodes: Any, *, sliding_transfer: bool = True,
+                    min_opening: float = 0.0) -> dict[tuple[int, str], tuple[Any, ...]]:
+    """:func:`tilt_partition` of several ``(stable edge, palm)`` nodes, computed in one batch
+    (as the transition graph needs them); cached per part."""
+    sliding = bool(sliding_transfer)
+    lo_lim = float(min_opening)
+    b = _batch_of(part)
+    cache = _CACHE[2]
+    want = [(int(e), str(p)) for e, p in nodes]
+    todo = [n for n in dict.fromkeys(want) if (n, sliding, lo_lim) not in cache]
+    if todo:
+        for n, runs in _hop_partitions(part, b, todo, sliding, lo_lim).items():
+            cache[(n, sliding, lo_lim)] = runs
+    return {n: cache[(n, sliding, lo_lim)] for n in want}
+
+
+_CACHE: list[Any] = []
+
+
+def _batch_of(part: Part) -> _Batch:
+    """The batch arrays of ``part`` (kept, with its partitions, for the last part used)."""
+    if _CACHE and _CACHE[0] is part:
+        return _CACHE[1]
+    _CACHE[:] = [part, _Batch(part), {}]
+    return _CACHE[1]
+
+
+def _partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
+                lo_lim: float) -> list[tuple[Any, ...]]:
+    from .tilt import _finish_runs
+
+    forbid = not sliding
+    codes = np.array([e + (0 if p == "left" else b.m) for e, p in nodes])
+    width = math.pi - lo_lim
+    xs = lo_lim + (np.arange(PARTITION_GRID) + 0.5) * (width / PARTITION_GRID)
+    k = xs.size
+    c_all = np.repeat(codes, k)
+    keys = _keys(b, c_all, *_batched(b, c_all, np.tile(xs, codes.size), forbid))
+    # brackets [node, a, b, key at a, key at b] of every change between neighbouring samples
+    brackets = []
+    first_key = []
+    for j in range(codes.size):
+        kj = keys[j * k:(j + 1) * k]
+        first_key.append(kj[0])
+        brackets += [(j, float(xs[i]), float(xs[i + 1]), kj[i], kj[i + 1])
+                     for i in range(k - 1) if kj[i] != kj[i + 1]]
+    changes: list[list[tuple[float, Any, Any]]] = [[] for _ in nodes]
+    q = MULTISECTION_POINTS
+    t = (np.arange(1, q + 1) / (q + 1))[None, :]
+    while brackets:
+        for br in brackets:
+            if br[2] - br[1] <= LOCATE_TOL:
+                changes[br[0]].append((0.5 * (br[1] + br[2]), br[3], br[4]))
+        brackets = [br for br in brackets if br[2] - br[1] > LOCATE_TOL]
+        if not brackets:
+            break
+        lo = np.array([br[1] for br in brackets])[:, None]
+        hi = np.array([br[2] for br in brackets])[:, None]
+        pts = (lo + t * (hi - lo)).ravel()
+        cp = np.repeat(codes[[br[0] for br in brackets]], q)
+        ks = _keys(b, cp, *_batched(b, cp, pts, forbid))
+        nxt = []
+        for j, br in enumerate(brackets):
+            seq_x = [br[1], *pts[j * q:(j + 1) * q].tolist(), br[2]]
+            seq_k = [br[3], *ks[j * q:(j + 1) * q], br[4]]
+            nxt += [(br[0], seq_x[i], seq_x[i + 1], seq_k[i], seq_k[i + 1])
+                    for i in range(q + 1) if seq_k[i] != seq_k[i + 1]]
+        brackets = nxt
+    out = []
+    cands = {p: closed_form_openings(part, p) for p in {p for _, p in nodes}}
+    for j, (_, p) in enumerate(nodes):
+        runs: list[list[Any]] = [[lo_lim, None, first_key[j]]]
+        cf = cands[p]
+        for c, _, key_right in sorted(changes[j], key=lambda x: x[0]):
+            i = int(np.searchsorted(cf, c))
+            near = [float(cf[n]) for n in (i - 1, i) if 0 <= n < cf.size
+                    and abs(float(cf[n]) - c) <= SNAP_TOL]
+            end = min(near, key=lambda x: abs(x - c)) if near else c
+            runs[-1][1] = end
+            runs.append([end, None, key_right])
+        runs[-1][1] = math.pi
+        out.append(_finish_runs([r for r in runs if r[1] > r[0]] or runs[-1:]))
+    return out
+
+
+# --------------------------------------------------------------- the tilt as a chain of hops
+#: Hop values besides a node code: the part stays on its node to the end of the tilt; the hop
+#: depends on more than (node, opening) (the part was not inside its region interval, or a
+#: re-settling that did not move it): such openings are left to the full batched tilt.
+_TERMINAL, _NONE, _UNSURE = -2, -1, -3
+
+
+def _clamp(phis: np.ndarray) -> np.ndarray:
+    from .tilt import FLAT_PHI_MARGIN, MIN_MODEL_OPENING
+
+    phi = np.where(math.pi - phis <= FLAT_PHI_MARGIN, math.pi - FLAT_PHI_MARGIN, phis)
+    return np.maximum(phi, MIN_MODEL_OPENING)
+
+
+def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float, forbid: bool
+          ) -> tuple[np.ndarray, ...]:
+    """One event of the tilt (direction ``s`` of beta) from node ``codes`` entered inside its
+    region interval, at the (clamped) openings ``phi``: the region interval's exit end in closed
+    form, then the descent of U just past it (the event loop of ``tilt._model_tilt``).
+
+    Returns ``(next, crossed, entry, last, valid, lo, hi)``: the next node code (or
+    ``_TERMINAL`` / ``_NONE`` / ``_UNSURE``), whether the descent slid an edge across the hinge,
+    the tilt at which the next node is entered, whether that was the end of the tilt, and the
+    node's region interval ``[lo, hi]`` (``valid`` False where it is empty).
+    """
+    from .tilt import EVENT_STEP
+
+    d = 0.5 * (math.pi - phi)
+    b_end = s * d
+    valid, lo, hi = _stay(b, codes, phi, forbid)
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(codes.size, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(codes.size, dtype=bool)
+    go = np.flatnonzero(valid & ~stays)
+    if go.size:
+        cg = _Cones(phi[go], nb[go])
+        th, cr, ok = _descend(b, cg, _bp(b, cg, codes[go]), forbid)
+        new = _resting(b, cg, th, codes[go] < b.m)
+        new = np.where(new == codes[go], _UNSURE, new)
+        new = np.where(ok, new, _UNSURE)
+        nxt[go] = new
+        crossed[go] = cr
+    return nxt, crossed, nb, last, valid, lo, hi
+
+
+def _relabel(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float) -> np.ndarray:
+    """The node reported at the end of the tilt for a part resting on ``codes`` (the horizontal
+    palm wins a four-point contact), as at the end of ``tilt._model_tilt``."""
+    ce = _Cones(phi, s * 0.5 * (math.pi - phi))
+    fin = _resting(b, ce, _bp(b, ce, codes), codes < b.m)
+    return np.where((fin >= 0) & (fin % b.m != codes % b.m), fin, codes)
+
+
+class _HopTable:
+    """Hops of every node code at a set of openings (columns)."""
+
+    def __init__(self, b: _Batch, phi: np.ndarray, s: float, forbid: bool) -> None:
+        n2 = 2 * b.m
+        k = phi.size
+        codes = np.repeat(np.arange(n2), k)
+        ph = np.tile(phi, n2)
+        out = _hops(b, codes, ph, s, forbid)
+        self.next, self.crossed, self.entry, self.last, self.valid, self.lo, self.hi = (
+            a.reshape(n2, k) for a in out)
+        self.final = _relabel(b, codes, ph, s).reshape(n2, k)
+        self.phi = phi
+
+    def hop(self, code: int, col: int) -> tuple[int, bool, bool]:
+        return (int(self.next[code, col]), bool(self.crossed[code, col]),
+                bool(self.last[code, col]))
+
+
+def _compose(b: _Batch, table: _HopTable, starts: np.ndarray, s: float
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
+    """Follow the hops from each start code at each column of ``table``: (final code, crossed,
+    unsure, visited codes per event)."""
+    n_s, k = starts.size, table.next.shape[1]
+    cols = np.tile(np.arange(k), n_s)
+    node = np.repeat(starts, k)
+    d = 0.5 * (math.pi - table.phi)
+    beta = (-s * d)[cols]
+    final = np.full(node.size, _NONE)
+    crossed = np.zeros(node.size, dtype=bool)
+    unsure = np.zeros(node.size, dtype=bool)
+    hist = [node.copy()]
+    act = np.arange(node.size)
+    for _ in range(8 * b.m + 8):
+        if act.size == 0:
+            break
+        n, c, bb = node[act], cols[act], beta[act]
+        inside = (table.valid[n, c] & (table.lo[n, c] - BETA_TOL <= bb)
+                  & (bb <= table.hi[n, c] + BETA_TOL))
+        nx = table.next[n, c]
+        bad = ~inside | (nx == _UNSURE)
+        unsure[act[bad]] = True
+        term = ~bad & (nx == _TERMINAL)
+        final[act[term]] = table.final[n[term], c[term]]
+        none = ~bad & (nx == _NONE)
+        move = ~bad & ~term & ~none
+        mi = act[move]
+        crossed[mi] |= table.crossed[n[move], c[move]]
+        node[mi] = nx[move]
+        beta[mi] = table.entry[n[move], c[move]]
+        lastm = table.last[n[move], c[move]]
+        final[mi[lastm]] = table.final[nx[move][lastm], c[move][lastm]]
+        act = mi[~lastm]
+        step = np.full(node.size, -1)
+        step[mi] = node[mi]
+        hist.append(step)
+    unsure[act] = True
+    return (final.reshape(n_s, k), crossed.reshape(n_s, k), unsure.reshape(n_s, k),
+            [h.reshape(n_s, k) for h in hist])
+
+
+def _key_of(b: _Batch, start: int, final: int, crossed: bool) -> tuple:
+    if final < 0:
+        return (None, None, "balanced")
+    q = "left" if final < b.m else "right"
+    p = "left" if start < b.m else "right"
+    return (final % b.m, q, "blocked" if q == p else
+            ("sliding-transfer" if crossed else "transfer"))
+
+
+#: Openings per palm at which the hops of every node are tabulated (one batch for all nodes).
+HOP_GRID = 128
+
+
+def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
+              ) -> list[tuple[int, bool, bool]]:
+    nxt, cr, _, last, _, _, _ = _hops(b, codes, _clamp(xs), s, forbid)
+    return list(zip(nxt.tolist(), cr.tolist(), last.tolist(), strict=True))
+
+
+def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: float,
+                 forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+    """Multisection of the hop of node ``code`` on the cell ``[a, z]`` (column ``col``) for each
+    job ``(code, col, a, z, hop at a, hop at z)``: the sorted changes ``[(opening, hop right of
+    it)]`` per ``(code, col)``."""
+    q = _HOP_POINTS
+    t = (np.arange(1, q + 1) / (q + 1))[None, :]
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {(j[0], j[1]): [] for j in jobs}
+    brackets = [j for j in jobs if j[4] != j[5]]
+    while brackets:
+        for br in brackets:
+            if br[3] - br[2] <= LOCATE_TOL:
+                out[(br[0], br[1])].append((0.5 * (br[2] + br[3]), br[5]))
+        brackets = [br for br in brackets if br[3] - br[2] > LOCATE_TOL]
+        if not brackets:
+            break
+        lo = np.array([br[2] for br in brackets])[:, None]
+        hi = np.array([br[3] for br in brackets])[:, None]
+        pts = (lo + t * (hi - lo)).ravel()
+        ks = _hop_keys(b, np.repeat([br[0] for br in brackets], q), pts, s, forbid)
+        nxt = []
+        for j, br in enumerate(brackets):
+            sx = [br[2], *pts[j * q:(j + 1) * q].tolist(), br[3]]
+            sk = [br[4], *ks[j * q:(j + 1) * q], br[5]]
+            sub = [(br[0], br[1], sx[i], sx[i + 1], sk[i], sk[i + 1])
+                   for i in range(q + 1) if sk[i] != sk[i + 1]]
+            if len(sub) > 1 and sub[-1][3] - sub[0][2] <= FLICKER_WIDTH:
+                # the model's tolerances flicker right at the critical opening: one change
+                out[(br[0], br[1])].append((0.5 * (sub[0][2] + sub[-1][3]), sub[-1][5]))
+                continue
+            nxt += sub
+        brackets = nxt
+    for v in out.values():
+        v.sort()
+    return out
+
+
+_HOP_POINTS = 16
+
+#: Several changes of one hop within this width (rad) are one critical opening: right at it the
+#: model's own tolerances (SLOPE_TOL on the slopes, the EVENT_STEP push of 1e-8 rad past an exit)
+#: decide, and the decisions may alternate over ~1e-8 rad. Below MIN_INTERVAL_WIDTH (1e-6), so
+#: no run a device could hold is lost.
+FLICKER_WIDTH = 1e-7
+
+
+def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
+                    lo_lim: float) -> dict[tuple[int, str], tuple[Any, ...]]:
+    """The partitions of ``nodes`` from the tabulated hops (module docstring), each elementary
+    interval checked by one batched model tilt at its midpoint; a node whose check fails is
+    partitioned by the batched tilt alone (:func:`_partitions`)."""
+    from .tilt import _finish_runs
+
+    forbid = not sliding
+    out: dict[tuple[int, str], tuple[Any, ...]] = {}
+    width = math.pi - lo_lim
+    xs = lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID)
+    k = xs.size
+    pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
+    for palm in ("left", "right"):
+        mine = [n for n in nodes if n[1] == palm]
+        if not mine:
+            continue
+        s = -1.0 if palm == "left" else 1.0
+        table = _HopTable(b, _clamp(xs), s, forbid)
+        starts = np.array([e + (0 if palm == "left" else b.m) for e, _ in mine])
+        final, crossed, unsure, hist = _compose(b, table, starts, s)
+        if unsure.any():
+            jj, ii = np.nonzero(unsure)
+            f2, c2, ok2 = _batched(b, starts[jj], xs[ii], forbid)
+            final[jj, ii] = np.where(ok2, f2, _NONE)
+            crossed[jj, ii] = c2
+        keys = [[_key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
+                 for i in range(k)] for j in range(starts.size)]
+        cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
+                 if keys[j][i] != keys[j][i + 1]]
+        refined: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
+
+        def differs(n: int, i: int, table: _HopTable = table) -> bool:
+            return table.hop(n, i) != table.hop(n, i + 1)
+
+        def chain_nodes(j: int, i: int, hist: list = hist) -> set[int]:
+            return {int(h[j, i]) for h in hist if h[j, i] >= 0}
+
+        need = {(n, i) for j, i in cells for n in chain_nodes(j, i) | chain_nodes(j, i + 1)
+                if differs(n, i)}
+        ends: dict[int, list[tuple[float, tuple]]] = {j: [] for j in range(starts.size)}
+        bad_cells: set[tuple[int, int]] = set()
+        todo = list(cells)
+        for _ in range(4 * b.m + 4):
+            jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
+                    for n, i in need if (n, i) not in refined]
+            if jobs:
+                refined.update(_locate_hops(b, jobs, s, forbid))
+            need = set()
+            again = []
+            for j, i in todo:
+                ok, found = _subcells(b, table, refined, int(starts[j]), i, float(xs[i]),
+                                      float(xs[i + 1]), differs, need)
+                if not ok:
+                    again.append((j, i))
+                elif found is None:
+                    bad_cells.add((j, i))
+                else:
+                    ends[j] += found
+            todo = again
+            if not todo:
+                break
+        bad_cells |= set(todo)
+        for j, (e, p) in enumerate(mine):
+            if any(c[0] == j for c in bad_cells):
+                out[(e, p)] = ()  # resolved by the batched tilt below
+                continue
+            runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
+            for c, key_right in sorted(ends[j], key=lambda x: x[0]):
+                runs[-1][1] = c
+                runs.append([c, None, key_right])
+            runs[-1][1] = math.pi
+            pending.append(((e, p), [r for r in runs if r[1] > r[0]] or runs[-1:]))
+    # one model tilt (batched) per elementary interval, at its midpoint
+    mids, owners = [], []
+    for n, runs in pending:
+        for r in runs:
+            mids.append(0.5 * (r[0] + r[1]))
+            owners.append(n)
+    if mids:
+        codes = np.array([e + (0 if p == "left" else b.m) for e, p in owners])
+        kk = _keys(b, codes, *_batched(b, codes, np.array(mids), forbid))
+        pos = 0
+        for n, runs in pending:
+            good = True
+            for r in runs:
+                good &= kk[pos] == r[2]
+                pos += 1
+            if good:
+                out[n] = _finish_runs(_snap(part, runs, n[1]))
+            else:
+                out[n] = ()
+    redo = [n for n in nodes if not out.get(n)]
+    if redo:
+        for n, runs in zip(redo, _partitions(part, b, redo, sliding, lo_lim), strict=True):
+            out[n] = runs
+    return out
+
+
+def _snap(part: Part, runs: list[list[Any]], palm: str) -> list[list[Any]]:
+    """Inner run ends moved to a closed-form critical opening within SNAP_TOL."""
+    cf = closed_form_openings(part, palm)
+    for r, nxt in zip(runs[:-1], runs[1:], strict=True):
+        c = r[1]
+        i = int(np.searchsorted(cf, c))
+        near = [float(cf[n]) for n in (i - 1, i) if 0 <= n < cf.size
+                and abs(float(cf[n]) - c) <= SNAP_TOL]
+        if near:
+            r[1] = nxt[0] = min(near, key=lambda x: abs(x - c))
+    return runs
+
+
+def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a: float,
+              z: float, differs: Any, need: set) -> tuple[bool, list | None]:
+    """The outcome changes of the chain from ``start`` inside the cell ``(a, z)`` (column i to
+    i + 1) from the located hop changes; (False, None) when a node whose hop changes in the cell
+    is not located yet (added to ``need``), (True, None) when the chain is not conclusive."""
+    cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
+    pts = [a, *cuts, z]
+
+    def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
+        if (n, i) not in refined:
+            return table.hop(n, i)
+        val = table.hop(n, i)
+        for c, right in refined[(n, i)]:
+            if c < x:
+                val = right
+        return val
+
+    keys = []
+    for lo, hi in zip(pts[:-1], pts[1:], strict=True):
+        x = 0.5 * (lo + hi)
+        node, crossed, final = start, False, None
+        for _ in range(8 * b.m + 8):
+            if differs(node, i) and (node, i) not in refined:
+                need.add((node, i))
+                return False, None
+            nx, cr, last = hop_at(node, x)
+            if nx == _TERMINAL:
+                final = int(table.final[node, i])
+                break
+            if nx < 0:
+                return True, None
+            crossed |= cr
+            node = nx
+            if last:
+                final = int(table.final[node, i])
+                break
+        if final is None:
+            return True, None
+        keys.append(_key_of(b, start, final, crossed))
+    found = [(pts[n + 1], keys[n + 1]) for n in range(len(keys) - 1) if keys[n] != keys[n + 1]]
+    return True, found
