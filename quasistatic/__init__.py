@@ -32,6 +32,7 @@ from .dynamics import (
     vertex_impact,
 )
 from .errors import InputError, QuasistaticError, SolverError
+from .extras import MissingExtraError, require
 from .motions import MotionsResult, feasible_motions
 from .mu_crit import (
     MU_CRIT_TOL,
@@ -139,6 +140,8 @@ __all__ = [
     # errors
     "QuasistaticError",
     "InputError",
+    "MissingExtraError",
+    "require",
     "SolverError",
     # part
     "Part",

@@ -326,14 +326,22 @@ def part_from_dict(doc: Any, source: str = "part") -> Part:
 
 
 def load_part(spec: str) -> Part:
-    """A built-in part by name, or a part read from a JSON file path."""
+    """A built-in part by name, or a part read from a JSON file path.
+
+    The file holds one JSON object: ``"vertices"`` (required: ``[[x, y], ...]``,
+    counterclockwise), ``"name"`` (default ``"part"``), ``"cg"`` (default: the area centroid) and
+    ``"radius_of_gyration"`` (default: that of a uniform lamina about the CG), as in
+    :func:`part_from_dict`. A missing file is an :class:`InputError` saying "no such file".
+    """
     if spec in BUILTIN_PARTS:
         return builtin_part(spec)
     if not os.path.isfile(spec):
+        why = "not a file" if os.path.exists(spec) else "no such file"
         raise InputError(
             "part",
             spec,
-            "a built-in part name (" + ", ".join(BUILTIN_PARTS) + ") or a JSON file path",
+            f"a part file ({why}: {spec!r}) or a built-in part name ("
+            + ", ".join(BUILTIN_PARTS) + "; `quasistatic parts` lists them)",
         )
     try:
         with open(spec, encoding="utf-8") as fh:

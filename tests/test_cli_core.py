@@ -5,6 +5,7 @@ value and the expectation, and the Python API raises InputError with the same me
 """
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -28,7 +29,12 @@ def test_mu_crit_json_contract(capsys):
                           "--json")
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == {"part", "edges"}
+    assert set(doc) == {"part", "edges", "parameters"}
+    # the resolved inputs: the part with its CG and rho (defaults: centroid, uniform lamina)
+    assert doc.pop("parameters") == {
+        "part": {"name": "rectangle-3x2", "source": "rectangle-3x2", "cg": [1.5, 1.0],
+                 "radius_of_gyration": pytest.approx(math.sqrt(13 / 12))},
+        "mu": ["0.2", "0.9"]}
     assert doc == json.loads(json.dumps(mu_crit_table(load_part("rectangle-3x2"),
                                                       ("0.2", "0.9")).to_dict()))
     e1 = doc["edges"][1]
@@ -60,6 +66,9 @@ def test_motions_json_contract(capsys):
                         "--mu", "0.5", "--json")
     assert code == 0
     doc = json.loads(out)
+    params = doc.pop("parameters")
+    assert (params["edge"], params["tilt"], params["mu"]) == (0, -0.3, 0.5)
+    assert params["part"]["cg"] == [1.5, 1.0]
     assert doc == {"feasible": [{"motion": "stick", "modes": "ff", "center": None,
                                  "sense": None}], "classes_tested": 12}
     code, out, _ = _run(capsys, "motions", "rectangle-3x2", "--edge", "1", "--tilt", "0.8",

@@ -110,6 +110,8 @@ class ForceFlowDiagram:
             "view": self.view,
             "points": [p.to_dict() for p in self.points],
             "transition_stable": bool(self.transition_stable),
+            "parameters": {**self.parameters, "object": self.object, "view": self.view,
+                           "grid": self.grid, "extent": self.extent},
         }
 
 

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.extras import require
 from quasistatic.files import atomic_write
 
 from .forceflow import ForceFlowDiagram
@@ -72,8 +73,7 @@ def plot_force_flow(diagram: ForceFlowDiagram, path: str, axes: str | None = Non
     names = PLANE_AXES[diagram.view] if axes is None else tuple(axes)
     if not names or any(a not in "xyz" for a in names):
         raise InputError("axes", axes, 'letters of "xyz"')
-    import matplotlib
-
+    matplotlib = require("matplotlib", "plot", "plotting")
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 

@@ -5,9 +5,15 @@ A command is a module with
 * ``NAME`` (the sub-command), ``HELP`` (one line);
 * ``add_arguments(parser)`` -- its own options (``--json`` is added for every command);
 * ``run(args)`` -- calls the public Python function and returns its result dataclass;
-* ``format_text(result) -> str`` -- the human-readable report.
+* ``format_text(result) -> str`` -- the human-readable report;
+* optionally ``format_csv(result) -> str`` -- a table; the command then gets ``--csv``;
+* optionally ``parameters(args, result) -> dict`` -- the resolved parameters of the run.
 
-With ``--json`` the CLI prints ``json.dumps(result.to_dict())``. Any
+With ``--json`` the CLI prints ``json.dumps(result.to_dict())``; a JSON object always carries the
+run's resolved parameters under ``"parameters"``: the result's own if ``to_dict()`` has them, else
+the module's ``parameters(args, result)``, else every option of the command line with its default
+filled in, a ``part`` argument replaced by the part's name, source, CG and radius of gyration
+(:func:`part_parameters`). Both CLIs answer ``--version``. Any
 :class:`~quasistatic.errors.QuasistaticError` or :class:`ValueError` becomes one line on stderr
 and exit status 2; argparse's own usage errors are one line with status 2 too. Files are written
 with :func:`quasistatic.files.atomic_write`, so nothing is ever written half-way.
@@ -25,7 +31,15 @@ from typing import Any, NoReturn
 
 from ..errors import QuasistaticError, SolverError
 
-__all__ = ["OneLineParser", "run_cli", "to_jsonable", "CliUsageError"]
+__all__ = [
+    "OneLineParser",
+    "run_cli",
+    "to_jsonable",
+    "CliUsageError",
+    "part_parameters",
+    "resolved_parameters",
+    "warn_angle",
+]
 
 
 class CliUsageError(QuasistaticError, ValueError):
@@ -59,6 +73,79 @@ def to_jsonable(obj: Any) -> Any:
     return obj
 
 
+#: Options of the command line that are not parameters of the run (how it is printed or saved).
+OUTPUT_OPTIONS = ("command", "json", "csv", "plot", "export")
+
+
+def part_parameters(part: Any, source: str | None = None) -> dict[str, Any]:
+    """The resolved part of a run: name, where it came from, its CG and radius of gyration."""
+    return {"name": part.name, "source": source if source is not None else part.name,
+            "cg": [float(c) for c in part.cg],
+            "radius_of_gyration": float(part.radius_of_gyration)}
+
+
+def resolved_parameters(args: argparse.Namespace) -> dict[str, Any]:
+    """Every option of ``args`` (defaults filled in by argparse) except the output options.
+
+    A ``part`` argument (a built-in name or a part file) becomes :func:`part_parameters`.
+    """
+    params = {k: v for k, v in vars(args).items()
+              if k not in OUTPUT_OPTIONS and not k.startswith("_")}
+    if isinstance(params.get("part"), str):
+        from ..part import load_part
+
+        params["part"] = part_parameters(load_part(params["part"]), params["part"])
+    return params
+
+
+#: Angles beyond this magnitude (rad) draw a warning: probably degrees given for radians.
+ANGLE_WARN_RAD = 2 * math.pi
+
+
+def warn_angle(option: str, value: Any) -> None:
+    """One stderr line when an angle in radians lies outside [-2 pi, 2 pi] (degrees meant?)."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return
+    if math.isfinite(x) and abs(x) > ANGLE_WARN_RAD:
+        print(f"warning: {option} {value} rad is outside [-2 pi, 2 pi]; angles are in radians "
+              f"({x:g} deg would be {math.radians(x):.6g} rad)", file=sys.stderr)
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("quasistatic-manipulation")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        return "unknown"
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: the installed distribution's version (looked up only when asked)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str = argparse.SUPPRESS,
+                 default: Any = argparse.SUPPRESS, help: str | None = None) -> None:
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: Any, values: Any,
+                 option_string: str | None = None) -> None:
+        print(f"{parser.prog} {_version()}")
+        parser.exit()
+
+
+def _document(module: Any, args: argparse.Namespace, result: Any) -> Any:
+    doc = result.to_dict() if hasattr(result, "to_dict") else result
+    if isinstance(doc, dict) and "parameters" not in doc:
+        if hasattr(module, "parameters"):
+            params = module.parameters(args, result)
+        else:
+            params = resolved_parameters(args)
+        doc = {**doc, "parameters": params}
+    return doc
+
+
 def _load_commands(package: str, modules: Sequence[str]) -> list[Any]:
     found = []
     for mod in modules:
@@ -80,12 +167,18 @@ def run_cli(
 ) -> int:
     """Build the parser from the command modules and run one command; return the exit status."""
     parser = OneLineParser(prog=prog, description=description)
+    parser.add_argument("--version", action=_VersionAction,
+                        help="print the version of the installed library and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     commands = {}
     for module in _load_commands(package, modules):
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.add_arguments(p)
-        p.add_argument("--json", action="store_true", help="print the result as JSON")
+        out = p.add_mutually_exclusive_group()
+        out.add_argument("--json", action="store_true", help="print the result as JSON")
+        if hasattr(module, "format_csv"):
+            out.add_argument("--csv", action="store_true",
+                             help="print the result as a CSV table (header row first)")
         commands[module.NAME] = module
     try:
         args = parser.parse_args(argv)
@@ -94,8 +187,9 @@ def run_cli(
         module = commands[args.command]
         result = module.run(args)
         if args.json:
-            doc = result.to_dict() if hasattr(result, "to_dict") else result
-            text = json.dumps(to_jsonable(doc), indent=None)
+            text = json.dumps(to_jsonable(_document(module, args, result)), indent=None)
+        elif getattr(args, "csv", False):
+            text = module.format_csv(result)
         else:
             text = module.format_text(result)
     except SolverError as err:

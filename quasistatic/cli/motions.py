@@ -10,6 +10,7 @@ import argparse
 from ..errors import InputError
 from ..motions import MotionsResult, feasible_motions
 from ..part import load_part
+from .framework import part_parameters, warn_angle
 
 NAME = "motions"
 HELP = "feasible motions (stick/slide/roll/other) of a part resting on one edge on a tilted palm"
@@ -38,8 +39,15 @@ def run(args: argparse.Namespace) -> MotionsResult:
         expected = f"an integer edge index in [0, {len(part.edges) - 1}]"
         raise InputError("edge", args.edge, expected) from err
     tilt = _number(args.tilt, "tilt", "a finite angle in radians")
+    warn_angle("--tilt", args.tilt)
     mu = _number(args.mu, "mu", "a friction coefficient >= 0")
     return feasible_motions(part, edge, tilt, mu)
+
+
+def parameters(args: argparse.Namespace, result: MotionsResult) -> dict:
+    """The resolved inputs: the part (CG, rho), the edge, the tilt and mu as numbers."""
+    return {"part": part_parameters(load_part(args.part), args.part), "edge": result.edge,
+            "tilt": result.tilt, "mu": result.mu}
 
 
 def format_text(result: MotionsResult) -> str:

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from ..extras import require
 from ..files import atomic_write
 from ..part import Part
 from .graph import Node, TransitionGraph
@@ -44,6 +45,7 @@ PALM_DRAW_LENGTH = 2.2
 
 
 def _figure(width: float, height: float) -> Any:
+    require("matplotlib", "plot", "plotting")
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), dpi=100)
@@ -150,6 +152,7 @@ def plot_region_shadows(part: Part, path: str, *, resolution: int = 120,
 
 # ---------------------------------------------------------------------------------- graph
 def _colours(n: int) -> list[Any]:
+    require("matplotlib", "plot", "plotting")
     from matplotlib import colormaps
 
     cmap = colormaps["tab10" if n <= 10 else "tab20"]
