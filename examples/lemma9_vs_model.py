@@ -1,6 +1,6 @@
 """Lemma 9 (the thesis's closed form) against the frictionless energy model, and timings.
 
-Run: ``PYTHONPATH=. .venv/bin/python examples/lemma9_vs_model.py [--polygons N] [--seed S]``
+Run: ``.venv/bin/python examples/lemma9_vs_model.py [--polygons N] [--seed S]``
 
 For seeded random convex polygons (uniform density, and with the CG moved toward a random hull
 point, which creates unstable edges) and random openings, it compares three routes to the outcome
@@ -25,9 +25,9 @@ import numpy as np
 
 from quasistatic import Part
 from quasistatic.palms.manipulator import beta_max
+from quasistatic.palms.sampling import random_controls, random_part
 from quasistatic.palms.simulate import execute
 from quasistatic.palms.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
-from tests.polygons import random_controls, random_part
 
 
 def main() -> None:

@@ -1,6 +1,6 @@
 """Regenerate the numbers of notes/mu-crit.md and notes/tables-4.md.
 
-Run:  PYTHONPATH=. .venv/bin/python examples/mu_crit_report.py
+Run:  .venv/bin/python examples/mu_crit_report.py
 
 1. the sympy derivation (roll and slide conditions, mu_crit);
 2. Table 4.3 (rectangle 3:2) reproduced by mu_crit_table;
@@ -12,13 +12,18 @@ Run:  PYTHONPATH=. .venv/bin/python examples/mu_crit_report.py
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 
 from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
 from quasistatic.mu_crit import behavior, derive
-from tests.polygons import random_polygon
-from tests.thesis_tables import TABLE_4_1, TABLE_4_2
+from quasistatic.palms.sampling import random_polygon
+
+# The thesis's printed Tables 4.1-4.2 are the tests' known answers: read them from the checkout.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.thesis_tables import TABLE_4_1, TABLE_4_2  # noqa: E402
 
 
 def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> float | None:

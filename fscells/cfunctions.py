@@ -196,8 +196,13 @@ def tan_half_angle(expr: Any, angles: Sequence[sp.Symbol], u: Sequence[sp.Symbol
 def polynomial_sign_form(expr: Any, angles: Sequence[sp.Symbol],
                          u: Sequence[sp.Symbol] | None = None
                          ) -> tuple[sp.Expr, tuple[sp.Symbol, ...]]:
-    r"""A polynomial in :math:`u = \tan(\phi/2)` with the sign of ``expr`` wherever both are
-    defined (numerator times the odd, not provably positive, factors of the denominator)."""
+    r"""``(p, us)``: a polynomial ``p`` in :math:`u = \tan(\phi/2)` with the sign of ``expr``
+    wherever both are defined, and the tuple ``us`` of its u symbols (one per angle).
+
+    ``p`` is the numerator of ``expr`` in the u variables times the factors of its denominator
+    of odd multiplicity that are not provably positive, so ``sign(p) = sign(expr)``. Unpack it:
+    ``p, (u,) = polynomial_sign_form(expr, [theta])``.
+    """
     r, us = tan_half_angle(expr, angles, u)
     num, den = sp.fraction(sp.cancel(r))
     _, factors = sp.factor_list(den)

@@ -29,6 +29,8 @@ The pages are read in order (README.md, then docs/*.md by name); each fenced blo
 * ```` ```python ```` blocks run in page order in one namespace per page (later blocks may use
   names of earlier ones), in the same directory; they must not raise. ```` ```pycon ```` blocks
   (``>>>`` prompts) are doctests (ELLIPSIS and NORMALIZE_WHITESPACE), in the same namespace.
+* ```` ```py ```` blocks are shown, not run: only for Python that takes more than a few seconds
+  (symbolic derivations), whose functions other tests cover.
 * ```` ```bash ```` blocks are shown, not run: the set-up commands (the first ``bash`` block of
   README.md, whose second line ``.ci/run`` must contain verbatim) and long runs such as full
   benchmarks. Every ``examples/*.py`` script is still run with ``--quick`` by

@@ -7,6 +7,9 @@ from __future__ import annotations
 
 import argparse
 
+from quasistatic.cli.framework import warn_angle
+from quasistatic.extras import require
+
 from ..grasp.forceflow import AXES, ForceFlowDiagram, force_flow
 
 NAME = "forceflow"
@@ -16,23 +19,41 @@ _SYMBOL = {1: "+", -1: "-", 0: "o"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--object", required=True, choices=("sphere", "tsuzumi"))
-    parser.add_argument("--R", type=float, default=0.2, help="(end) radius in m (default 0.2)")
-    parser.add_argument("--r", type=float, default=None, help="tsuzumi waist radius (default R)")
-    parser.add_argument("--grid", type=int, default=21, help="odd points per side (default 21)")
-    parser.add_argument("--view", choices=("top", "side"), default="top")
-    parser.add_argument("--extent", type=float, default=None, help="grid half-width (default R/2)")
-    parser.add_argument("--method", choices=("exact", "clarabel", "cvxpy"), default="exact")
+    parser.add_argument("--object", required=True, choices=("sphere", "tsuzumi"),
+                        help="the enveloped object: a sphere of radius R, or a tsuzumi (an "
+                             "hourglass-shaped drum) of end radius R and waist radius r")
+    parser.add_argument("--radius", "--R", dest="R", type=float, default=0.2, metavar="R",
+                        help="sphere radius / tsuzumi end radius in m (default 0.2; --R is an "
+                             "alias)")
+    parser.add_argument("--waist-radius", "--r", dest="r", type=float, default=None, metavar="r",
+                        help="tsuzumi waist radius in m (default R; --r is an alias)")
+    parser.add_argument("--grid", type=int, default=21, metavar="N",
+                        help="odd number of grid points per side (default 21)")
+    parser.add_argument("--view", choices=("top", "side"), default="top",
+                        help="top: the plane z = 0, grid over x and y (default); side: the plane "
+                             "y = 0, grid over x and z (z along the hand's axis toward the palm)")
+    parser.add_argument("--extent", type=float, default=None, metavar="E",
+                        help="grid half-width in m: points in [-E, E] (default R/2)")
+    parser.add_argument("--method", choices=("exact", "clarabel", "cvxpy"), default="exact",
+                        help="LP route for Theorem 1's bounds, all with the same answers: exact "
+                             "(vectorized vertex enumeration, fastest; default), clarabel "
+                             "(one persistent solver), cvxpy (one problem per LP, slowest)")
     parser.add_argument("--edges", type=int, default=8, help="edges L of each friction cone (>= 3)")
     parser.add_argument("--alpha", type=float, default=None, help="friction angle (rad; pi/18)")
     parser.add_argument(
         "--torques", type=float, nargs="+", default=None, metavar="TAU",
         help="joint torques, finger by finger (thumb first; default 2 2 1 1 1 1 N m)",
     )
-    parser.add_argument("--plot", metavar="FILE", default=None, help="draw it (PNG/SVG/PDF)")
+    parser.add_argument("--plot", metavar="FILE", default=None,
+                        help="draw the diagram into FILE (PNG/SVG/PDF by extension; needs the "
+                             "[plot] extra)")
 
 
 def run(args: argparse.Namespace) -> ForceFlowDiagram:
+    if args.plot:
+        require("matplotlib", "plot", "--plot")
+    if args.alpha is not None:
+        warn_angle("--alpha", args.alpha)
     hand: dict = {"edges": args.edges}
     if args.alpha is not None:
         hand["alpha"] = args.alpha

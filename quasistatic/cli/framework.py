@@ -37,6 +37,8 @@ __all__ = [
     "to_jsonable",
     "CliUsageError",
     "part_parameters",
+    "add_part_argument",
+    "PART_HELP",
     "resolved_parameters",
     "warn_angle",
 ]
@@ -71,6 +73,15 @@ def to_jsonable(obj: Any) -> Any:
         f = float(obj)
         return f if math.isfinite(f) else None
     return obj
+
+
+#: The one help text of a PART argument (every command that takes a part uses it).
+PART_HELP = "a built-in part name ('quasistatic parts' lists them) or a part file (JSON)"
+
+
+def add_part_argument(parser: argparse.ArgumentParser) -> None:
+    """The positional PART argument, with :data:`PART_HELP` (read it with ``load_part``)."""
+    parser.add_argument("part", metavar="PART", help=PART_HELP)
 
 
 #: Options of the command line that are not parameters of the run (how it is printed or saved).

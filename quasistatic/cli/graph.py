@@ -9,17 +9,19 @@ from __future__ import annotations
 import argparse
 import math
 
+from ..extras import require
 from ..palms.graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
+from .framework import add_part_argument, warn_angle
 
 NAME = "graph"
 HELP = "transition graph of a part: states (edge, palm), tilt arcs with opening intervals"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    add_part_argument(parser)
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
-                        help="the device cannot slide the part over the hinge")
+                        help="the device cannot slide the part across the hinge")
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
                         help="smallest cone opening the device reaches, in (0, pi] rad "
                              "(default: no limit)")
@@ -29,7 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
                              "model's own (slower)")
     parser.add_argument("--plot", default=None, metavar="FILE",
-                        help="draw the graph into FILE (needs matplotlib)")
+                        help="draw the graph into FILE (PNG/SVG/PDF by extension; needs the "
+                             "[plot] extra)")
 
 
 def _min_opening(value: float | None) -> float:
@@ -38,6 +41,9 @@ def _min_opening(value: float | None) -> float:
 
 
 def run(args: argparse.Namespace) -> TransitionGraph:
+    if args.plot:
+        require("matplotlib", "plot", "--plot")
+    warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
                          min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method)

@@ -10,14 +10,14 @@ import argparse
 from ..errors import InputError
 from ..motions import MotionsResult, feasible_motions
 from ..part import load_part
-from .framework import part_parameters, warn_angle
+from .framework import add_part_argument, part_parameters, warn_angle
 
 NAME = "motions"
 HELP = "feasible motions (stick/slide/roll/other) of a part resting on one edge on a tilted palm"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="a built-in part name or a part JSON file")
+    add_part_argument(parser)
     parser.add_argument("--edge", required=True, metavar="I", help="the resting edge's index")
     parser.add_argument("--tilt", required=True, metavar="BETA",
                         help="palm tilt in radians, counterclockwise positive")

@@ -9,6 +9,7 @@ import argparse
 
 from ..mu_crit import MuCritTable, mu_crit_table
 from ..part import load_part
+from .framework import add_part_argument
 
 NAME = "mu-crit"
 HELP = "critical friction coefficients (mu_crit) of every edge on the left and right palm"
@@ -20,7 +21,7 @@ _PALM_TITLE = {
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="a built-in part name or a part JSON file")
+    add_part_argument(parser)
     parser.add_argument("--mu", action="append", default=[], metavar="M",
                         help="a friction coefficient to classify (slide/roll); repeatable")
 

@@ -10,22 +10,24 @@ from __future__ import annotations
 
 import argparse
 
+from ..extras import require
 from ..palms.graph import check_opening
 from ..palms.plan import Plan, plan
 from ..part import load_part
+from .framework import add_part_argument, warn_angle
 
 NAME = "plan"
 HELP = "reorientation plan (palm tilts and squeezes) from one resting state to another"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    add_part_argument(parser)
     parser.add_argument("--start", required=True, metavar="I:left|I:right",
                         help="start state: stable edge I resting on that palm")
     parser.add_argument("--goal", required=True, metavar="J:left|J:right|J:any",
                         help="goal state (any: either palm)")
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
-                        help="the device cannot slide the part over the hinge")
+                        help="the device cannot slide the part across the hinge")
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
                         help="smallest cone opening the device reaches, in (0, pi] rad "
                              "(default: no limit)")
@@ -33,7 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
                              "model's own (slower)")
     parser.add_argument("--plot", default=None, metavar="FILE",
-                        help="draw the plan as a strip of snapshots into FILE (needs matplotlib; "
+                        help="draw the plan as a strip of snapshots into FILE (needs the "
+                             "[plot] extra; "
                              "nothing is written when no plan is found)")
 
 
@@ -43,6 +46,9 @@ def _min_opening(value: float | None) -> float:
 
 
 def run(args: argparse.Namespace) -> Plan:
+    if args.plot:
+        require("matplotlib", "plot", "--plot")
+    warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
              min_opening=_min_opening(args.min_opening), method=args.method)

@@ -12,13 +12,14 @@ import argparse
 
 from ..palms.tilt import TiltOutcome, tilt_outcome
 from ..part import load_part
+from .framework import add_part_argument, warn_angle
 
 NAME = "tilt"
 HELP = "outcome of a pure tilt of the two-palm cone from a stable edge (frictionless energy model)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="a built-in part name or a part JSON file")
+    add_part_argument(parser)
     parser.add_argument("--edge", type=int, required=True, metavar="I",
                         help="the stable edge the part rests on")
     parser.add_argument("--palm", choices=("left", "right"), required=True,
@@ -30,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> TiltOutcome:
+    warn_angle("--opening", args.opening)
     return tilt_outcome(load_part(args.part), args.edge, args.palm, args.opening,
                         sliding_transfer=not args.no_sliding_transfer)
 
