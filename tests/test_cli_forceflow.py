@@ -10,8 +10,11 @@ from fscells.cli import main
 def test_json_contract(capsys):
     assert main(["forceflow", "--object", "sphere", "--grid", "3", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert list(doc) == ["object", "view", "points", "transition_stable"]
+    assert list(doc) == ["object", "view", "points", "transition_stable", "parameters"]
     assert doc["object"] == "sphere" and doc["view"] == "top" and len(doc["points"]) == 9
+    # the resolved inputs: R, r, grid and extent (default R/2) among them
+    prm = doc["parameters"]
+    assert (prm["R"], prm["r"], prm["grid"], prm["extent"]) == (0.2, 0.2, 3, 0.1)
     p = doc["points"][0]
     assert list(p) == ["position", "flow", "min", "max"]
     assert set(p["flow"].values()) <= {-1, 0, 1}
@@ -28,6 +31,9 @@ def test_side_view_tsuzumi_and_python_equivalence(capsys):
     doc = json.loads(capsys.readouterr().out)
     ref = force_flow(object="tsuzumi", R=0.2, r=0.1, grid=3, view="side").to_dict()
     assert doc == json.loads(json.dumps(ref))
+    # the descriptive option names are the same options as --R / --r
+    assert main([{"--R": "--radius", "--r": "--waist-radius"}.get(a, a) for a in argv]) == 0
+    assert json.loads(capsys.readouterr().out) == doc
     assert doc["view"] == "side" and doc["transition_stable"] is True
 
 

@@ -27,7 +27,8 @@ def test_graph_json_contract(capsys):
     code, out, err = run(["graph", "rectangle-3x2", "--mu", "0.5", "--json"], capsys)
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == {"nodes", "arcs", "components", "orientable"}
+    assert set(doc) == {"nodes", "arcs", "components", "orientable", "parameters"}
+    assert doc["parameters"]["mu"] == 0.5 and doc["parameters"]["part"]["cg"] == [1.5, 1.0]
     assert {tuple(sorted(n)) for n in doc["nodes"]} == {
         ("edge", "frictionally_unstable", "mu_crit", "palm")}
     assert all(isinstance(n["frictionally_unstable"], bool) for n in doc["nodes"])
@@ -35,6 +36,7 @@ def test_graph_json_contract(capsys):
     assert set(a) == {"from", "to", "tilt", "openings"} and a["tilt"] in ("cw", "ccw")
     # the CLI is a thin layer: same document as the Python call
     py = transition_graph(builtin_part("rectangle-3x2"), mu=0.5).to_dict()
+    doc.pop("parameters")
     assert doc == json.loads(json.dumps(py))
 
 
@@ -56,10 +58,12 @@ def test_plan_json_contract(capsys):
                           "--json"], capsys)
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == {"found", "path", "steps", "reason"}
+    assert set(doc) == {"found", "path", "steps", "reason", "parameters"}
+    assert (doc["parameters"]["start"], doc["parameters"]["goal"]) == ("0:left", "1:any")
     assert doc["found"] is True and doc["reason"] is None
     assert doc["path"][0] == {"edge": 0, "palm": "left"} and doc["path"][-1]["edge"] == 1
     py = plan(builtin_part("rectangle-3x2"), "0:left", "1:any").to_dict()
+    doc.pop("parameters")
     assert doc == json.loads(json.dumps(py))
 
 

@@ -23,6 +23,8 @@ def test_json_contract_keys_and_values(capsys):
                           "--opening", "1.5", "--json"], capsys)
     assert code == 0 and err == ""
     doc = json.loads(out)
+    params = doc.pop("parameters")
+    assert (params["edge"], params["palm"], params["opening"]) == (0, "left", 1.5)
     assert doc == {"from": {"edge": 0, "palm": "left"}, "opening": 1.5, "tilt": "cw",
                    "to": {"edge": 1, "palm": "right"}, "sliding_transfer": False}
 
@@ -92,7 +94,7 @@ def test_console_entry_point_subprocess():
                        capture_output=True, text=True, check=False)
     assert r.returncode == 0
     doc = json.loads(r.stdout)
-    assert set(doc) == {"from", "opening", "tilt", "to", "sliding_transfer"}
+    assert set(doc) == {"from", "opening", "tilt", "to", "sliding_transfer", "parameters"}
     # hexagon on edge 0: v1 - cg points at -60 degrees -> phi*_1 = 90 + 60 = 150 degrees; v2 - cg
     # at 0 degrees -> phi*_2 = 90 degrees; phi = 2.0 (~115 degrees) lies between: edge 1
     assert doc["to"] == {"edge": 1, "palm": "right"}

@@ -42,7 +42,7 @@ def diagrams():
 
 def test_json_contract_exactly(diagrams):
     doc = json.loads(json.dumps(diagrams["sphere"].to_dict()))
-    assert list(doc) == ["object", "view", "points", "transition_stable"]
+    assert list(doc) == ["object", "view", "points", "transition_stable", "parameters"]
     assert doc["object"] == "sphere" and doc["view"] == "top"
     assert isinstance(doc["transition_stable"], bool)
     assert len(doc["points"]) == GRID * GRID

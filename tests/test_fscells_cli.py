@@ -85,6 +85,7 @@ def test_export_then_check(capsys, tmp_path, x, stable):
     assert code2 == 0
     a, b = json.loads(out), json.loads(out2)
     a.pop("parameters")
+    assert b.pop("parameters") == {"system": str(path)}
     assert a == b
     assert b["first_order_stable"] is stable and b["geometry_ok"] is (x != "0")
     code3, out3, _ = run(capsys, "check", str(path))

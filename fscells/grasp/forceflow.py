@@ -25,7 +25,7 @@ true iff one of them is stable. It is a property of the grasp, the same for both
 
 >>> ff = force_flow(object="tsuzumi", R=0.2, r=0.1, grid=3, view="top", transition=False)
 >>> sorted(ff.to_dict()), [p.flow["y"] for p in ff.points][::3]
-(['object', 'points', 'transition_stable', 'view'], [1, 0, -1])
+(['object', 'parameters', 'points', 'transition_stable', 'view'], [1, 0, -1])
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ import math
 from ..extras import require
 from ..palms.graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
-from .framework import add_part_argument, warn_angle
+from .framework import add_part_argument, resolved_parameters, warn_angle
 
 NAME = "graph"
 HELP = "transition graph of a part: states (edge, palm), tilt arcs with opening intervals"
@@ -56,6 +56,11 @@ def run(args: argparse.Namespace) -> TransitionGraph:
 
 def _fmt_mu(x: float | None) -> str:
     return "-" if x is None else ("inf" if math.isinf(x) else f"{x:.4g}")
+
+
+def parameters(args: argparse.Namespace, result: object) -> dict:
+    """The command line's options, ``--min-opening`` resolved (no limit: 0)."""
+    return {**resolved_parameters(args), "min_opening": _min_opening(args.min_opening)}
 
 
 def format_text(g: TransitionGraph) -> str:

@@ -14,7 +14,7 @@ from ..extras import require
 from ..palms.graph import check_opening
 from ..palms.plan import Plan, plan
 from ..part import load_part
-from .framework import add_part_argument, warn_angle
+from .framework import add_part_argument, resolved_parameters, warn_angle
 
 NAME = "plan"
 HELP = "reorientation plan (palm tilts and squeezes) from one resting state to another"
@@ -57,6 +57,11 @@ def run(args: argparse.Namespace) -> Plan:
 
         plot_plan(part, p, args.plot)
     return p
+
+
+def parameters(args: argparse.Namespace, result: object) -> dict:
+    """The command line's options, ``--min-opening`` resolved (no limit: 0)."""
+    return {**resolved_parameters(args), "min_opening": _min_opening(args.min_opening)}
 
 
 def format_text(p: Plan) -> str:
