@@ -15,6 +15,25 @@ from .impact import (
     tumble_barrier,
     vertex_impact,
 )
+from .rotating_palm import (
+    THESIS_GRAVITY,
+    TRANSFER_MODELS,
+    WORKED_EXAMPLE,
+    HingeTransfer,
+    PalmPhase,
+    RotatingPalmResult,
+    hinge_transfer_speed,
+    rotating_palm,
+    worked_example,
+)
+from .speed_limit import (
+    SPEED_TOL,
+    SpeedLimit,
+    StepCheck,
+    max_palm_speed,
+    speed_limit_table,
+    tilt_step_holds,
+)
 
 __all__: list[str] = [
     # impacts (quasistatic.dynamics.impact)
@@ -28,4 +47,21 @@ __all__: list[str] = [
     "tumble_barrier",
     "escape_test",
     "symbolic_impulse",
+    # a point mass on the rotating palms (quasistatic.dynamics.rotating_palm)
+    "THESIS_GRAVITY",
+    "TRANSFER_MODELS",
+    "WORKED_EXAMPLE",
+    "PalmPhase",
+    "HingeTransfer",
+    "RotatingPalmResult",
+    "hinge_transfer_speed",
+    "rotating_palm",
+    "worked_example",
+    # the palm-speed limit of a tilt step (quasistatic.dynamics.speed_limit)
+    "SPEED_TOL",
+    "StepCheck",
+    "SpeedLimit",
+    "tilt_step_holds",
+    "max_palm_speed",
+    "speed_limit_table",
 ]
