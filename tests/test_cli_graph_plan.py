@@ -126,3 +126,27 @@ def test_python_m_entry_point():
                          capture_output=True, text=True, cwd=ROOT, timeout=60,
                          env={**os.environ, "MPLBACKEND": "Agg"})
     assert res.returncode == 0 and json.loads(res.stdout)["orientable"] is True
+
+
+def test_graph_compare_json_contract(tmp_path, capsys):
+    """``--compare`` adds lemma9_differences (from, opening [lo, hi], lemma9, model) and keeps
+    every other key; the plain document has no such key."""
+    f = tmp_path / "pentagon.json"
+    f.write_text(json.dumps({"name": "pentagon", "vertices": [
+        [1.17, 0.625], [0.841, 0.993], [0.329, 0.765], [-0.231, -0.808], [0.002, -0.945]],
+        "cg": [0.551, 0.364]}))
+    code, out, err = run(["graph", str(f), "--compare", "--json"], capsys)
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert set(doc) == {"nodes", "arcs", "components", "orientable", "lemma9_differences"}
+    assert doc["lemma9_differences"]
+    for d in doc["lemma9_differences"]:
+        assert set(d) == {"from", "opening", "lemma9", "model"}
+        assert d["opening"][0] < d["opening"][1]
+        assert d["lemma9"] != d["model"]
+    code, out, _ = run(["graph", str(f), "--compare"], capsys)
+    assert code == 0 and "Lemma 9 vs the model" in out
+    code, out, _ = run(["graph", "square", "--json"], capsys)
+    assert "lemma9_differences" not in json.loads(out)
+    code, out, _ = run(["graph", "square", "--method", "lemma9", "--json"], capsys)
+    assert code == 0 and set(json.loads(out)) == {"nodes", "arcs", "components", "orientable"}

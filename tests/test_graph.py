@@ -469,3 +469,62 @@ def test_arcs_partition_the_allowed_openings(seed, n, jitter, sliding, phi_min):
             assert a.tilt == ("cw" if s.palm == "left" else "ccw")
             assert sliding or not a.sliding_transfer
     assert sorted(n for c in g.components for n in c) == sorted(g.states)
+
+
+OVERSHOOT_PENTAGON = {"name": "overshoot-pentagon",
+                      "vertices": [[1.17, 0.625], [0.841, 0.993], [0.329, 0.765],
+                                   [-0.231, -0.808], [0.002, -0.945]], "cg": [0.551, 0.364]}
+
+
+def test_lemma9_differences_two_routes():
+    """Every listed difference is one: at its midpoint Lemma 9's outcome is the ``lemma9``
+    target and the model's tilt the ``model`` target (None: no arc). The overshoot pentagon
+    (notes/cone-manipulator.md, sec. 7) differs from 0:left at phi = 2.5 (Lemma 9: 1:right,
+    model: 2:right); the built-ins have no difference."""
+    from quasistatic.palms.graph import lemma9_differences
+    from quasistatic.palms.tilt import lemma9_outcome, tilt_outcome
+    from quasistatic.part import part_from_dict
+
+    part = part_from_dict(OVERSHOOT_PENTAGON)
+    for sliding in (True, False):
+        diffs = lemma9_differences(part, sliding_transfer=sliding)
+        assert diffs
+        for d in diffs:
+            x = 0.5 * (d.lo + d.hi)
+            lem = lemma9_outcome(part, d.source.edge, d.source.palm, x, sliding)
+            mod = tilt_outcome(part, d.source.edge, d.source.palm, x, sliding)
+            for want, o in ((d.lemma9, lem), (d.model, mod)):
+                got = (None if o.kind in ("blocked", "balanced") or o.to == (d.source.edge,
+                                                                              d.source.palm)
+                       else Node(*o.to))
+                assert got == want
+            assert d.lemma9 != d.model
+    hit = [d for d in lemma9_differences(part) if d.source == Node(0, "left")
+           and d.lo < 2.5 < d.hi]
+    assert hit and hit[0].lemma9 == Node(1, "right") and hit[0].model == Node(2, "right")
+    doc = hit[0].to_dict()
+    assert set(doc) == {"from", "opening", "lemma9", "model"} and len(doc["opening"]) == 2
+    for name in ("square", "triangle", "hexagon", "rectangle-3x2"):
+        assert lemma9_differences(builtin_part(name)) == ()
+    g = transition_graph(part, compare=True, annotate=False)
+    assert g.lemma9_differences == lemma9_differences(part)
+    assert "lemma9_differences" in g.to_dict()
+    assert "lemma9_differences" not in transition_graph(part, annotate=False).to_dict()
+
+
+def test_default_graph_is_the_exact_model_graph():
+    """The default arcs are the model's (method "exact"): on the overshoot pentagon they equal
+    the probing route's arcs within its accuracy, and differ from Lemma 9's."""
+    from quasistatic.part import part_from_dict
+
+    part = part_from_dict(OVERSHOOT_PENTAGON)
+    g = transition_graph(part, annotate=False)
+    assert g.method == "exact"
+    probe = transition_graph(part, method="model", annotate=False)
+    assert {(a.source, a.target) for a in g.arcs} >= {(a.source, a.target) for a in probe.arcs}
+    for a in probe.arcs:
+        b = g.arc(a.source, a.target)
+        for lo, hi in a.openings:
+            assert any(c - 2e-7 <= lo and hi <= d + 2e-7 for c, d in b.openings)
+    lem = transition_graph(part, method="lemma9", annotate=False)
+    assert g.arc(Node(0, "left"), Node(2, "right")) != lem.arc(Node(0, "left"), Node(2, "right"))

@@ -86,9 +86,12 @@ def assert_openings_inside_with_margin(part, p, **opts) -> None:
         phi = s.start[0]
         ok = False
         for lo, hi in arc.openings:
-            m = min(OPENING_MARGIN, NARROW_MARGIN_FRACTION * (hi - lo))
-            ok |= lo + m - 1e-12 <= phi <= hi - m + 1e-12
+            ok |= lo + OPENING_MARGIN - 1e-12 <= phi <= hi - OPENING_MARGIN + 1e-12
         assert ok, (phi, arc.openings)
+        # the reported margin is the distance to the nearest end of that interval
+        assert s.margin == pytest.approx(max(min(phi - lo, hi - phi) for lo, hi in arc.openings
+                                             if lo <= phi <= hi), abs=1e-12)
+        assert s.margin >= OPENING_MARGIN - 1e-12
         # the tilt runs between the two baselines: start palm horizontal -> other palm horizontal
         sign = 1.0 if p.path[k].palm == "left" else -1.0
         assert s.start[1] == pytest.approx(sign * beta_max(phi))
@@ -240,7 +243,9 @@ def test_to_dict_is_exactly_the_contract():
     doc = json.loads(json.dumps(plan(builtin_part("square"), "0:left", "2:any").to_dict()))
     assert set(doc) == {"found", "path", "steps", "reason"}
     assert set(doc["path"][0]) == {"edge", "palm"}
-    assert set(doc["steps"][0]) == {"motion", "start", "end"}
+    assert set(doc["steps"][0]) == {"motion", "start", "end", "margin"}
+    # one tilt to the opposite edge 2:right at the midpoint of its interval (0, pi/4)
+    assert doc["steps"][0]["margin"] == pytest.approx(math.pi / 8)
     assert set(doc["steps"][0]["start"]) == {"opening", "tilt"}
     assert doc["reason"] is None
     miss = plan(builtin_part("triangle"), "0:left", "0:right", sliding_transfer=False).to_dict()
@@ -249,13 +254,18 @@ def test_to_dict_is_exactly_the_contract():
 
 # ---------------------------------------------------------------------------------- planner logic
 def test_candidate_openings_keep_the_margin():
+    """Widest margin first (the midpoint of the widest interval); intervals narrower than twice
+    the plan margin are not used; a smaller margin admits them."""
     arc = SimpleNamespace(openings=((0.2, 1.0), (1.5, 1.52)))
     c = candidate_openings(arc, previous=0.1)
-    assert c[0] == pytest.approx(0.6)               # midpoint of the widest interval first
+    assert c[0] == pytest.approx(0.6)
     assert 0.2 + OPENING_MARGIN in c and 1.0 - OPENING_MARGIN in c
-    narrow = [x for x in c if x > 1.4]
-    assert all(1.5 + NARROW_MARGIN_FRACTION * 0.02 - 1e-12 <= x
-               <= 1.52 - NARROW_MARGIN_FRACTION * 0.02 + 1e-12 for x in narrow)
+    assert not [x for x in c if x > 1.4]
+    small = candidate_openings(arc, margin=0.005)
+    assert any(1.505 - 1e-12 <= x <= 1.515 + 1e-12 for x in small)
+    assert P.opening_margin(arc, 0.6) == pytest.approx(0.4)
+    assert P.opening_margin(arc, 1.2) == 0.0
+    assert NARROW_MARGIN_FRACTION == 0.25
 
 
 def _fake_model(part, refuse=lambda phi: False):
@@ -314,19 +324,32 @@ def test_whole_plan_revalidation(monkeypatch):
     assert not p.found and p.steps == () and "survived re-execution" in p.reason
 
 
-def test_fallback_to_the_model_graph(monkeypatch):
-    """If the model refuses every Lemma 9 path, the model's own graph is searched."""
+def test_arcs_narrower_than_the_plan_margin(monkeypatch):
+    """A part whose only route needs an arc narrower than twice the plan margin: found false,
+    the reason names that narrowest interval; a smaller margin finds the plan (the square's arc
+    0:left -> 1:right is (pi/4, 3pi/4), 1.571 rad wide)."""
     sq = builtin_part("square")
-    built = {"model": 0}
+    p = plan(sq, "0:left", "1:right", margin=0.8)
+    assert not p.found and "plan margin 0.8" in p.reason
+    assert "0:left -> 1:right (0.785398, 2.35619)" in p.reason
+    ok = plan(sq, "0:left", "1:right", margin=0.7)
+    assert ok.found and ok.steps[0].margin == pytest.approx(math.pi / 4)
+    with pytest.raises(InputError, match="margin"):
+        plan(sq, "0:left", "1:right", margin=0.0)
+
+
+def test_no_fallback_graph_is_built(monkeypatch):
+    """The plan searches the exact graph only: no second (model-route) graph."""
+    sq = builtin_part("square")
+    built = []
     real = P.transition_graph
 
     def counting(part, **kw):
-        built["model"] += kw.get("method") == "model"
+        built.append(kw.get("method"))
         return real(part, **kw)
 
     monkeypatch.setattr(P, "transition_graph", counting)
-    monkeypatch.setattr(P, "_execute", _fake_model(sq, refuse=lambda phi: built["model"] == 0))
+    monkeypatch.setattr(P, "_execute", _fake_model(sq, refuse=lambda phi: True))
     monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
     p = plan(sq, "0:left", "1:right")
-    assert p.found and p.graph_method == "model" and built["model"] == 1
-    assert p.paths_tried > 1
+    assert not p.found and built == ["exact"] and p.graph_method == "exact"

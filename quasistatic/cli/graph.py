@@ -1,7 +1,8 @@
 """``quasistatic graph PART``: the transition graph of a part in the two-palm cone (Sec. 3.3).
 
 Python equivalent: ``quasistatic.transition_graph(load_part(PART), sliding_transfer=...,
-min_opening=..., mu=...)``; ``--plot FILE`` draws it with :func:`quasistatic.palms.plot.plot_graph`.
+min_opening=..., mu=..., method=..., compare=...)`` (``--compare``:
+:func:`quasistatic.palms.graph.lemma9_differences`); ``--plot FILE`` draws it with :func:`quasistatic.palms.plot.plot_graph`.
 """
 
 from __future__ import annotations
@@ -27,9 +28,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default: no limit)")
     parser.add_argument("--mu", type=float, default=None, metavar="MU",
                         help="friction coefficient: flag frictionally unstable states")
-    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
-                        help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
-                             "model's own (slower)")
+    parser.add_argument("--method", choices=("exact", "lemma9", "model"), default="exact",
+                        help="tilt outcomes: the energy model's, ends at the critical openings "
+                             "(exact, default); the thesis's Lemma 9 (lemma9); the model's by "
+                             "probing (model, slow reference)")
+    parser.add_argument("--compare", action="store_true",
+                        help="also list where Lemma 9's arcs differ from the model's "
+                             "(JSON key lemma9_differences)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw the graph into FILE (PNG/SVG/PDF by extension; needs the "
                              "[plot] extra)")
@@ -46,7 +51,8 @@ def run(args: argparse.Namespace) -> TransitionGraph:
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
-                         min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method)
+                         min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method,
+                         compare=args.compare)
     if args.plot:
         from ..palms.plot import plot_graph
 
@@ -85,4 +91,11 @@ def format_text(g: TransitionGraph) -> str:
     lines.append("strongly connected components:")
     for c in g.components:
         lines.append("  {" + ", ".join(str(n) for n in c) + "}")
+    if g.lemma9_differences is not None:
+        lines.append(f"Lemma 9 vs the model: {len(g.lemma9_differences)} difference(s) "
+                     "(from, openings, Lemma 9 -> model; '-' = no arc):")
+        for d in g.lemma9_differences:
+            lines.append(f"  {str(d.source):<8} ({d.lo:.4f}, {d.hi:.4f})  "
+                         f"{str(d.lemma9) if d.lemma9 else '-'} -> "
+                         f"{str(d.model) if d.model else '-'}")
     return "\n".join(lines)

@@ -31,9 +31,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
                         help="smallest cone opening the device reaches, in (0, pi] rad "
                              "(default: no limit)")
-    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
-                        help="tilt outcomes: the thesis's Lemma 9 (default) or the energy "
-                             "model's own (slower)")
+    parser.add_argument("--method", choices=("exact", "lemma9", "model"), default="exact",
+                        help="tilt outcomes: the energy model's, ends at the critical openings "
+                             "(exact, default); the thesis's Lemma 9 (lemma9); the model's by "
+                             "probing (model, slow reference)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw the plan as a strip of snapshots into FILE (needs the "
                              "[plot] extra; "
@@ -71,8 +72,9 @@ def format_text(p: Plan) -> str:
         return f"{head}: not found\nreason: {p.reason}"
     lines = [f"{head}: found, {len(p.path) - 1} transition(s), {len(p.steps)} palm motion(s)",
              "path: " + " -> ".join(str(n) for n in p.path),
-             "steps (opening phi, tilt beta in rad):"]
+             "steps (opening phi, tilt beta in rad; margin: rad from the interval's ends):"]
     for k, s in enumerate(p.steps, 1):
+        margin = "" if s.margin is None else f"  margin {s.margin:.4f}"
         lines.append(f"  {k:>2}. {s.motion:<8} ({s.start[0]:.4f}, {s.start[1]:+.4f}) -> "
-                     f"({s.end[0]:.4f}, {s.end[1]:+.4f})")
+                     f"({s.end[0]:.4f}, {s.end[1]:+.4f}){margin}")
     return "\n".join(lines)

@@ -4,12 +4,13 @@ Construction (Sec. 3.3, steps 1-3)
 ----------------------------------
 1. Nodes are the equivalence regions of the *stable* edges: one node ``(i, palm)`` per stable edge
    ``i`` and palm (``"left"`` or ``"right"``); the part rests on edge ``i`` on that palm.
-2. The boundary of a region is cut, by Lemma 9, into intervals of cone openings
-   :math:`\phi`: a pure tilt at any opening of one interval ends in the same region. From the left
-   palm the tilt is clockwise (the left palm rises until the right palm is horizontal), from the
-   right palm counterclockwise. The intervals come from the mechanics module
-   (:func:`quasistatic.palms.tilt.tilt_intervals`, which honours the device limits: no sliding
-   transfer, a minimum opening).
+2. The boundary of a region is cut into intervals of cone openings :math:`\phi` (the thesis uses
+   Lemma 9; by default the cuts here are the critical openings of the frictionless model itself,
+   :func:`quasistatic.palms.partition.tilt_partition`): a pure tilt at any opening of one interval
+   ends in the same region. From the left palm the tilt is clockwise (the left palm rises until
+   the right palm is horizontal), from the right palm counterclockwise. The intervals come from
+   the mechanics module (:func:`quasistatic.palms.tilt.tilt_intervals`, which honours the device
+   limits: no sliding transfer, a minimum opening).
 3. An arc ``(i, P) -> (j, Q)`` carries its tilt direction and the union of the opening intervals
    that lead there; adjacent intervals with the same target are merged.
 
@@ -68,8 +69,10 @@ __all__ = [
     "GraphNode",
     "GraphArc",
     "TransitionGraph",
+    "Lemma9Difference",
     "SubPolygon",
     "transition_graph",
+    "lemma9_differences",
     "check_opening",
     "check_mu",
     "relative_angle",
@@ -85,7 +88,7 @@ __all__ = [
 PALMS = ("left", "right")
 
 #: Sources of tilt outcomes for the graph (see :func:`transition_graph`).
-METHODS = ("lemma9", "model")
+METHODS = ("exact", "lemma9", "model")
 
 #: Two opening intervals of one partition (from ``tilt_intervals``) are "adjacent" when the end of
 #: one and the start of the next differ by at most this much: both are the same critical opening
@@ -194,7 +197,8 @@ class TransitionGraph:
     components: tuple[tuple[Node, ...], ...]
     orientable: bool
     digraph: Any = field(repr=False, compare=False)
-    method: str = "lemma9"
+    method: str = "exact"
+    lemma9_differences: tuple[Lemma9Difference, ...] | None = None
 
     @property
     def states(self) -> tuple[Node, ...]:
@@ -212,12 +216,33 @@ class TransitionGraph:
         return tuple(a for a in self.arcs if a.source == source)
 
     def to_dict(self) -> dict[str, Any]:
-        return {
+        out = {
             "nodes": [n.to_dict() for n in self.nodes],
             "arcs": [a.to_dict() for a in self.arcs],
             "components": [[n.to_dict() for n in comp] for comp in self.components],
             "orientable": self.orientable,
         }
+        if self.lemma9_differences is not None:
+            out["lemma9_differences"] = [d.to_dict() for d in self.lemma9_differences]
+        return out
+
+
+@dataclass(frozen=True)
+class Lemma9Difference:
+    """Openings ``lo < phi < hi`` at which the tilt from ``source`` ends elsewhere in the model
+    (``model``) than Lemma 9 says (``lemma9``); None: the tilt gives no arc there (the part stays
+    on its start node, or a sliding transfer the device forbids)."""
+
+    source: Node
+    lo: float
+    hi: float
+    lemma9: Node | None
+    model: Node | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"from": self.source.to_dict(), "opening": [self.lo, self.hi],
+                "lemma9": None if self.lemma9 is None else self.lemma9.to_dict(),
+                "model": None if self.model is None else self.model.to_dict()}
 
 
 # ---------------------------------------------------------------------------------- checks
@@ -247,12 +272,14 @@ def check_mu(value: Any) -> float | None:
 
 # ---------------------------------------------------------------------------------- mechanics
 def _tilt_intervals(part: Part, edge: int, palm: str, sliding_transfer: bool,
-                    min_opening: float, method: str = "lemma9") -> Sequence[Any]:
+                    min_opening: float, method: str = "exact") -> Sequence[Any]:
     """The opening partition of one state from the mechanics module (imported on first use).
 
-    ``"model"``: outcomes computed in the frictionless energy model, the same model that
-    validates plans (:func:`quasistatic.palms.tilt.model_intervals`); ``"lemma9"``: the thesis's
-    closed form, Lemma 9 with C_P (:func:`quasistatic.palms.tilt.lemma9_intervals`).
+    ``"exact"``: the frictionless energy model's outcomes (the model that validates plans) with
+    the ends at the critical openings (:func:`quasistatic.palms.partition.tilt_partition`);
+    ``"model"``: the same outcomes by probing (:func:`quasistatic.palms.tilt.model_intervals`);
+    ``"lemma9"``: the thesis's closed form, Lemma 9 with C_P
+    (:func:`quasistatic.palms.tilt.lemma9_intervals`).
     """
     from .tilt import tilt_intervals
 
@@ -290,8 +317,8 @@ def merge_intervals(intervals: Iterable[tuple[float, float]],
 
 # ---------------------------------------------------------------------------------- graph
 def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0,
-                     mu: float | None = None, method: str = "lemma9",
-                     annotate: bool = True) -> TransitionGraph:
+                     mu: float | None = None, method: str = "exact",
+                     annotate: bool = True, compare: bool = False) -> TransitionGraph:
     r"""Build the transition graph G of ``part`` (Sec. 3.3, steps 1-3).
 
     .. math::
@@ -310,16 +337,19 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     mu:
         If given (>= 0), each node is flagged frictionally unstable or not (Def. 4.1).
     method:
-        Where the tilt outcomes come from: ``"lemma9"`` (default, Sec. 3.3 step 2) -- the
-        thesis's closed-form Lemma 9 / C_P partition
-        (:func:`quasistatic.palms.tilt.lemma9_intervals`); ``"model"`` -- the partition of the
-        project's frictionless energy model (:func:`quasistatic.palms.tilt.model_intervals`), the
-        model plans are validated in, about 100-300 times slower. They differ only where the
-        thesis's argument has a gap
-        (``notes/graph-and-plans.md``; identical for the built-in parts).
+        Where the tilt outcomes come from: ``"exact"`` (default) -- the project's frictionless
+        energy model, the model plans are validated in, with the interval ends at the critical
+        openings (:func:`quasistatic.palms.partition.tilt_partition`); ``"lemma9"`` -- the
+        thesis's closed-form Lemma 9 / C_P partition (Sec. 3.3 step 2,
+        :func:`quasistatic.palms.tilt.lemma9_intervals`), wrong for a few percent of tilts
+        (``notes/graph-and-plans.md``; identical for the built-in parts); ``"model"`` -- the
+        model's outcomes by probing (:func:`quasistatic.palms.tilt.model_intervals`), the slow
+        reference of the exact route.
     annotate:
         False skips the mu_crit annotations (``mu_crit`` and ``frictionally_unstable`` None):
         planning needs only the arcs.
+    compare:
+        True adds :func:`lemma9_differences` (``"lemma9_differences"`` in ``to_dict()``).
 
     Returns a frozen :class:`TransitionGraph`. Dropped from the mechanics' partition: targets
     that are not stable states (never reported), "blocked" runs (the part stays put), sliding
@@ -351,6 +381,11 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         nodes.append(GraphNode(s, crit, flag))
         dg.add_node(s)
 
+    if method == "exact" and phi_min < math.pi:
+        from .partition import tilt_partitions
+
+        tilt_partitions(part, [(n.edge, n.palm) for n in states], sliding_transfer=sliding,
+                        min_opening=phi_min)  # all nodes in one batch (cached for the loop)
     arcs: list[GraphArc] = []
     for s in states if phi_min < math.pi else ():  # at phi_min = pi no opening is left
         by_target: dict[Node, list[tuple[float, float]]] = {}
@@ -378,8 +413,66 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     comps = [tuple(sorted(c)) for c in nx.strongly_connected_components(dg)]
     comps.sort(key=lambda c: (-len(c), c[0]))
     orientable = len(states) > 0 and len(comps) == 1
+    diffs = (lemma9_differences(part, sliding_transfer=sliding, min_opening=phi_min)
+             if compare else None)
     return TransitionGraph(part.name, sliding, phi_min, mu_f, tuple(nodes), tuple(arcs),
-                           tuple(comps), orientable, dg, method)
+                           tuple(comps), orientable, dg, method, diffs)
+
+
+def _arc_target(iv: Any, start: Node, sliding: bool) -> Node | None:
+    """The graph arc's target of one partition run (None: no arc)."""
+    if iv.to_edge is None or iv.kind == "blocked" or (iv.sliding_transfer and not sliding):
+        return None
+    t = Node(int(iv.to_edge), str(iv.to_palm))
+    return None if t == start else t
+
+
+def lemma9_differences(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0
+                       ) -> tuple[Lemma9Difference, ...]:
+    """Where Lemma 9's arcs differ from the model's (the exact partition), per stable node.
+
+    The two partitions of each node are overlaid; every run of openings (wider than
+    :data:`MIN_INTERVAL_WIDTH`) on which the arc targets differ is one :class:`Lemma9Difference`
+    (adjacent runs with the same pair merged), in node order, then by opening.
+
+    >>> from quasistatic.part import builtin_part
+    >>> lemma9_differences(builtin_part("rectangle-3x2"))     # identical on the built-ins
+    ()
+    """
+    from .partition import tilt_partitions
+    from .tilt import lemma9_intervals
+
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    sliding = bool(sliding_transfer)
+    states = [Node(i, p) for i in part.stable_edges for p in PALMS]
+    if phi_min >= math.pi:
+        return ()
+    exact = tilt_partitions(part, [(n.edge, n.palm) for n in states], sliding_transfer=sliding,
+                            min_opening=phi_min)
+    out: list[Lemma9Difference] = []
+    for s in states:
+        lem = lemma9_intervals(part, s.edge, s.palm, sliding_transfer=sliding,
+                               min_opening=phi_min)
+        mod = exact[(s.edge, s.palm)]
+        cuts = sorted({phi_min, math.pi, *(iv.hi for iv in lem), *(iv.hi for iv in mod)})
+        runs: list[list[Any]] = []
+        for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
+            if hi - lo < MIN_INTERVAL_WIDTH:
+                continue
+            x = 0.5 * (lo + hi)
+            a = next(iv for iv in lem if iv.lo <= x <= iv.hi)
+            b = next(iv for iv in mod if iv.lo <= x <= iv.hi)
+            pair = (_arc_target(a, s, sliding), _arc_target(b, s, sliding))
+            if pair[0] == pair[1]:
+                continue
+            if runs and runs[-1][2] == pair and abs(runs[-1][1] - lo) <= MIN_INTERVAL_WIDTH:
+                runs[-1][1] = hi
+            else:
+                runs.append([lo, hi, pair])
+        out += [Lemma9Difference(s, lo, hi, p[0], p[1]) for lo, hi, p in runs]
+    return tuple(out)
 
 
 # ---------------------------------------------------------------------------------- theorems

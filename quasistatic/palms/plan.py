@@ -3,14 +3,16 @@ r"""Reorientation plans for the two-palm cone manipulator (Sec. 3.3, Thm. 8, Fig
 A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, palm)`` or
 ``(edge, any palm)``:
 
-1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.palms.graph`) gives
-   a shortest path of states (to the nearer palm for an "any" goal). If the model refuses an arc
-   at every candidate opening (step 3), that arc is removed and the search repeated, at most
-   :data:`MAX_PATHS` times. If the Lemma 9 graph's paths are all refused, the search is run once
-   more on the model's own graph (``method="model"``, slower to build).
+1. **Search**: breadth-first search over the transition graph (:mod:`quasistatic.palms.graph`,
+   by default the model's exact arcs) gives a shortest path of states (to the nearer palm for an
+   "any" goal) using only arcs with an opening interval at least ``2 * margin`` wide. If the
+   model refuses an arc at every candidate opening (step 3), that arc is removed and the search
+   repeated, at most :data:`MAX_PATHS` times.
 2. **Instantiation**: each arc is a pure tilt at one opening :math:`\phi_k` chosen inside the
-   arc's opening intervals, at least :data:`OPENING_MARGIN` from their ends (less only for
-   intervals narrower than ``2 * OPENING_MARGIN``, see :func:`candidate_openings`). A tilt from
+   arc's opening intervals with the widest margin from their ends first (the midpoint of the
+   widest interval; the margin, in radians from the nearest end, is reported per step), and at
+   least ``margin`` (:data:`OPENING_MARGIN` by default) from the ends for every candidate
+   (:func:`candidate_openings`). A tilt from
    the left palm runs from the left palm horizontal to the right palm horizontal,
 
    .. math::
@@ -43,6 +45,7 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -63,6 +66,7 @@ __all__ = [
     "parse_state",
     "beta_max",
     "candidate_openings",
+    "opening_margin",
 ]
 
 #: Distance (rad, ~2.9 deg) kept between a chosen tilt opening and the ends of its interval: the
@@ -70,8 +74,8 @@ __all__ = [
 #: positioning error must not carry the plan across one (Ch. 8.1.2 asks for "a little slack").
 OPENING_MARGIN = 0.05
 
-#: For an interval narrower than 2 * OPENING_MARGIN the margin is this fraction of its width (the
-#: interval is still usable, just with less slack; the midpoint is then the first candidate).
+#: Kept for compatibility: intervals narrower than twice the plan margin are no longer used
+#: (a plan needs an opening ``margin`` from both ends), so no fraction of a width is taken.
 NARROW_MARGIN_FRACTION = 0.25
 
 #: How many graph paths are tried (each search drops the arcs the model refused) before the
@@ -96,18 +100,22 @@ class PlanStep:
     """One palm motion from ``start`` to ``end`` (each ``(phi, beta)``, radians).
 
     ``motion`` is "tilt" (phi fixed) or "squeeze" (a fixed-theta squeeze, the resting palm fixed,
-    :math:`d\\beta/d\\phi = \\epsilon/2`).
+    :math:`d\\beta/d\\phi = \\epsilon/2`). ``margin`` (tilts only, else None) is the distance
+    (rad) of the tilt's opening from the nearest end of its arc's opening interval: an opening
+    error smaller than that keeps the outcome.
     """
 
     motion: str
     start: tuple[float, float]
     end: tuple[float, float]
+    margin: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "motion": self.motion,
             "start": {"opening": self.start[0], "tilt": self.start[1]},
             "end": {"opening": self.end[0], "tilt": self.end[1]},
+            "margin": self.margin,
         }
 
 
@@ -130,7 +138,7 @@ class Plan:
     sliding_transfer: bool = True
     min_opening: float = 0.0
     paths_tried: int = field(default=0, compare=False)
-    graph_method: str = "lemma9"
+    graph_method: str = "exact"
 
     @property
     def controls(self) -> tuple[tuple[float, float], ...]:
@@ -191,20 +199,20 @@ def _baseline(phi: float, palm: str) -> tuple[float, float]:
     return (phi, baseline_tilt(palm, phi))
 
 
-def candidate_openings(arc: GraphArc, previous: float | None = None) -> list[float]:
-    r"""Tilt openings to try for ``arc``, best first, each inside an interval with a margin.
+def candidate_openings(arc: GraphArc, previous: float | None = None,
+                       margin: float = OPENING_MARGIN) -> list[float]:
+    r"""Tilt openings to try for ``arc``, widest margin first, each ``margin`` inside its interval.
 
-    For an interval :math:`[lo, hi)` of width :math:`w`, the margin is
-    :math:`m = \min(\text{OPENING\_MARGIN}, \text{NARROW\_MARGIN\_FRACTION}\cdot w)` and the
-    candidates are the midpoint, the point of :math:`[lo + m, hi - m]` nearest the previous
-    opening (Ch. 8.1.2: small changes of opening between tilts), and the two ends
-    :math:`lo + m`, :math:`hi - m`; wider intervals first.
+    Only intervals :math:`[lo, hi)` of width :math:`w \ge 2\,\text{margin}` are used; their
+    candidates are the midpoint (margin :math:`w/2`, the widest interval first), the point of
+    :math:`[lo + \text{margin}, hi - \text{margin}]` nearest the previous opening (Ch. 8.1.2:
+    small changes of opening between tilts), and the two ends of that range.
     """
     out: list[float] = []
     for lo, hi in sorted(arc.openings, key=lambda iv: -(iv[1] - iv[0])):
-        w = hi - lo
-        m = min(OPENING_MARGIN, NARROW_MARGIN_FRACTION * w)
-        a, b = lo + m, hi - m
+        if hi - lo < 2.0 * margin:
+            continue
+        a, b = lo + margin, hi - margin
         picks = [0.5 * (lo + hi)]
         if previous is not None:
             picks.append(min(max(previous, a), b))
@@ -213,6 +221,17 @@ def candidate_openings(arc: GraphArc, previous: float | None = None) -> list[flo
             if all(abs(x - y) > ANGLE_MATCH_TOL for y in out):
                 out.append(x)
     return out
+
+
+def opening_margin(arc: GraphArc, phi: float) -> float:
+    """Distance (rad) of ``phi`` from the nearest end of the ``arc`` interval holding it (0 if
+    none holds it)."""
+    return max((min(phi - lo, hi - phi) for lo, hi in arc.openings if lo <= phi <= hi),
+               default=0.0)
+
+
+def _usable(arc: GraphArc, margin: float) -> bool:
+    return any(hi - lo >= 2.0 * margin for lo, hi in arc.openings)
 
 
 # ---------------------------------------------------------------------------------- mechanics
@@ -279,11 +298,18 @@ def _dedup(seq: Sequence[Node]) -> tuple[Node, ...]:
 
 # ---------------------------------------------------------------------------------- planner
 def _shortest_path(graph: TransitionGraph, start: Node, targets: Sequence[Node],
-                   bad: set[tuple[Node, Node]]) -> list[Node] | None:
-    """A BFS shortest path from ``start`` to the nearest target avoiding the arcs in ``bad``."""
+                   bad: set[tuple[Node, Node]], margin: float | None = None
+                   ) -> list[Node] | None:
+    """A BFS shortest path from ``start`` to the nearest target avoiding the arcs in ``bad``
+    (and, given ``margin``, the arcs with no interval ``2 * margin`` wide)."""
     import networkx as nx
 
-    view = nx.subgraph_view(graph.digraph, filter_edge=lambda u, v: (u, v) not in bad)
+    dg = graph.digraph
+
+    def keep(u: Node, v: Node) -> bool:
+        return (u, v) not in bad and (margin is None or _usable(dg[u][v]["arc"], margin))
+
+    view = nx.subgraph_view(dg, filter_edge=keep)
     best: list[Node] | None = None
     for t in targets:
         try:
@@ -295,7 +321,8 @@ def _shortest_path(graph: TransitionGraph, start: Node, targets: Sequence[Node],
     return best
 
 
-def _build(part: Part, path: Sequence[Node], openings: Sequence[float]) -> list[PlanStep]:
+def _build(part: Part, path: Sequence[Node], openings: Sequence[float],
+           margins: Sequence[float | None] | None = None) -> list[PlanStep]:
     """The palm motions for ``path`` with the tilt openings ``openings`` (no execution)."""
     steps: list[PlanStep] = []
     here: tuple[float, float] | None = None  # the current cone configuration
@@ -304,7 +331,7 @@ def _build(part: Part, path: Sequence[Node], openings: Sequence[float]) -> list[
         t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
         if here is not None:
             steps += _decompose(part, src, here, t0)
-        steps.append(PlanStep("tilt", t0, t1))
+        steps.append(PlanStep("tilt", t0, t1, None if margins is None else margins[k]))
         here = t1
     return steps
 
@@ -332,7 +359,8 @@ def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings:
     return final == dst and _dedup(visited) == (src, dst)
 
 
-def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
+def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
+               margin: float = OPENING_MARGIN
                ) -> tuple[list[PlanStep], list[float]] | tuple[int, str]:
     """Steps and openings for ``path`` that the model executes exactly, or why there are none.
 
@@ -348,11 +376,15 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
     cands: list[list[float]] = []
     for arc in arcs:
         assert arc is not None
-        cands.append(candidate_openings(arc, cands[-1][0] if cands else None))
+        cands.append(candidate_openings(arc, cands[-1][0] if cands else None, margin))
+        if not cands[-1]:
+            return len(cands) - 1, (f"the arc {path[len(cands) - 1]} -> {path[len(cands)]} has "
+                                    f"no opening interval {2 * margin:.6g} rad wide")
     choice = [0] * len(arcs)
     openings = [c[0] for c in cands]
     for _ in range(sum(len(c) for c in cands) + 1):
-        steps = _build(part, path, openings)
+        margins = [opening_margin(a, x) for a, x in zip(arcs, openings, strict=True)]
+        steps = _build(part, path, openings, margins)
         controls = [steps[0].start] + [s.end for s in steps]
         final, visited = _execute(part, path[0], controls, graph.sliding_transfer)
         seen = _dedup(visited)
@@ -373,7 +405,7 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node]
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
          min_opening: float = 0.0, graph: TransitionGraph | None = None,
-         method: str = "lemma9") -> Plan:
+         method: str = "exact", margin: float = OPENING_MARGIN) -> Plan:
     r"""A validated reorientation plan from ``start`` to ``goal`` (Sec. 3.3, Thm. 8).
 
     Parameters
@@ -391,9 +423,14 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
     graph:
         A transition graph of ``part`` built with the same options, to save rebuilding it.
     method:
-        Tilt outcomes of the graph searched: ``"lemma9"`` (default) or ``"model"`` (see
-        :func:`quasistatic.palms.graph.transition_graph`); plans are validated in the model either
-        way, so a Lemma 9 arc the model does not follow is never part of a returned plan.
+        Tilt outcomes of the graph searched: ``"exact"`` (default, the model's own arcs),
+        ``"lemma9"`` or ``"model"`` (see :func:`quasistatic.palms.graph.transition_graph`);
+        plans are validated in the model either way, so a Lemma 9 arc the model does not follow
+        is never part of a returned plan.
+    margin:
+        Plan margin (rad, > 0): every tilt opening is at least this far from the ends of its
+        arc's interval (the outcome survives an opening error below it); arcs with no interval
+        ``2 * margin`` wide are not used.
 
     Returns a frozen :class:`Plan`; ``found=False`` with a reason when the goal is unreachable or
     no path survives re-execution. Bad input raises :class:`~quasistatic.errors.InputError`: an
@@ -413,6 +450,10 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("start", start, "a stable edge (stable edges: "
                          + ", ".join(str(i) for i in part.stable_edges) + ")")
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    if (isinstance(margin, bool) or not isinstance(margin, (int, float))
+            or not 0.0 < float(margin) < 0.5 * math.pi):
+        raise InputError("margin", margin, "a plan margin in (0, pi/2) rad")
+    margin = float(margin)
     sliding = bool(sliding_transfer)
     assert s_palm is not None
     src = Node(s_edge, s_palm)
@@ -436,29 +477,38 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("graph", "options differ", "a graph built with the same "
                          "sliding_transfer, min_opening and method")
 
-    result = _search(part, graph, src, targets)
-    used = graph.method
-    if isinstance(result, tuple) and graph.method == "lemma9" and result[0] > 0:
-        # Lemma 9 promised paths the model refused: search the model's own graph once more
-        model_graph = transition_graph(part, sliding_transfer=sliding, min_opening=phi_min,
-                                       method="model", annotate=False)
-        again = _search(part, model_graph, src, targets)
-        if isinstance(again, _Found):
-            again = _Found(again.path, again.steps, again.openings, again.tried + result[0])
-            used = "model"
-        else:
-            again = (result[0] + again[0], again[1] or result[1])
-        result = again
+    result = _search(part, graph, src, targets, margin)
     if isinstance(result, _Found):
         return Plan(True, tuple(result.path), tuple(result.steps), None,
                     openings=tuple(result.openings), paths_tried=result.tried,
-                    graph_method=used, **common)
+                    graph_method=graph.method, **common)
     tried, failure = result
     if tried == 0:
-        return Plan(False, (), (), _no_path_reason(graph, src, targets, goal_txt), **common)
+        narrow = _narrow_reason(graph, src, targets, goal_txt, margin)
+        return Plan(False, (), (), narrow or _no_path_reason(graph, src, targets, goal_txt),
+                    graph_method=graph.method, **common)
     return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
                 f"frictionless model ({tried} graph path(s) tried; last failure: {failure})",
-                paths_tried=tried, **common)
+                paths_tried=tried, graph_method=graph.method, **common)
+
+
+def _narrow_reason(graph: TransitionGraph, src: Node, targets: Sequence[Node], goal_txt: str,
+                   margin: float) -> str | None:
+    """Why there is no path with the plan margin although the graph has one (None if it has
+    none): the narrowest interval on a shortest path of the whole graph."""
+    path = _shortest_path(graph, src, targets, set(), None)
+    if path is None:
+        return None
+    arcs = [graph.arc(path[k], path[k + 1]) for k in range(len(path) - 1)]
+    narrow = [(hi - lo, lo, hi, a) for a in arcs if a is not None and not _usable(a, margin)
+              for lo, hi in a.openings]
+    if not narrow:  # pragma: no cover - a path of usable arcs would have been searched
+        return None
+    w, lo, hi, a = min(narrow, key=lambda t: t[0])
+    return (f"No path between {src} and {goal_txt} with the plan margin {margin:.6g} rad: "
+            f"every path needs an arc whose opening intervals are all narrower than "
+            f"{2 * margin:.6g} rad; the narrowest on a shortest path is {a.source} -> {a.target} "
+            f"({lo:.6g}, {hi:.6g}), {w:.3g} rad wide")
 
 
 @dataclass(frozen=True)
@@ -471,18 +521,19 @@ class _Found:
     tried: int
 
 
-def _search(part: Part, graph: TransitionGraph, src: Node, targets: Sequence[Node]
-            ) -> _Found | tuple[int, str]:
-    """BFS + validation, dropping refused arcs; a :class:`_Found` or (paths tried, failure)."""
+def _search(part: Part, graph: TransitionGraph, src: Node, targets: Sequence[Node],
+            margin: float = OPENING_MARGIN) -> _Found | tuple[int, str]:
+    """BFS over the arcs usable with ``margin`` + validation, dropping refused arcs; a
+    :class:`_Found` or (paths tried, failure)."""
     tried = 0
     failure = ""
     bad: set[tuple[Node, Node]] = set()  # arcs the model follows at none of their candidates
     while tried < MAX_PATHS:
-        path = _shortest_path(graph, src, targets, bad)
+        path = _shortest_path(graph, src, targets, bad, margin)
         if path is None:
             break
         tried += 1
-        res = _validated(part, graph, path)
+        res = _validated(part, graph, path, margin)
         if isinstance(res[0], int):
             k, failure = res  # type: ignore[misc]
             bad.add((path[k], path[k + 1]))
