@@ -2,7 +2,8 @@
 
 Python equivalent: ``quasistatic.transition_graph(load_part(PART), sliding_transfer=...,
 min_opening=..., mu=..., method=..., compare=...)`` (``--compare``:
-:func:`quasistatic.palms.graph.lemma9_differences`); ``--plot FILE`` draws it with :func:`quasistatic.palms.plot.plot_graph`.
+:func:`quasistatic.palms.graph.lemma9_differences`); ``--plot FILE`` draws it with
+:func:`quasistatic.palms.plot.plot_graph`.
 """
 
 from __future__ import annotations
