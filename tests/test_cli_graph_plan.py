@@ -138,7 +138,8 @@ def test_graph_compare_json_contract(tmp_path, capsys):
     code, out, err = run(["graph", str(f), "--compare", "--json"], capsys)
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == {"nodes", "arcs", "components", "orientable", "lemma9_differences"}
+    assert set(doc) == {"nodes", "arcs", "components", "orientable", "parameters",
+                        "lemma9_differences"}
     assert doc["lemma9_differences"]
     for d in doc["lemma9_differences"]:
         assert set(d) == {"from", "opening", "lemma9", "model"}
@@ -149,4 +150,5 @@ def test_graph_compare_json_contract(tmp_path, capsys):
     code, out, _ = run(["graph", "square", "--json"], capsys)
     assert "lemma9_differences" not in json.loads(out)
     code, out, _ = run(["graph", "square", "--method", "lemma9", "--json"], capsys)
-    assert code == 0 and set(json.loads(out)) == {"nodes", "arcs", "components", "orientable"}
+    assert code == 0 and set(json.loads(out)) == {"nodes", "arcs", "components", "orientable",
+                                                  "parameters"}
