@@ -35,7 +35,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from quasistatic.errors import InputError
 
@@ -319,4 +318,6 @@ def null_space(A: np.ndarray) -> np.ndarray:
     """Orthonormal basis of the null space of ``A`` (relative threshold SINGULAR_TOL)."""
     if A.shape[0] == 0:
         return np.eye(A.shape[1])
+    import scipy.linalg  # heavy: imported on first use, never by ``import fscells``
+
     return scipy.linalg.null_space(A, rcond=SINGULAR_TOL)

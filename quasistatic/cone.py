@@ -63,8 +63,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.optimize
-import scipy.sparse as sp
 
 from .errors import InputError, SolverError
 
@@ -203,6 +201,8 @@ def _residual_ok(residual: float, x: np.ndarray, M: np.ndarray) -> bool:
 # ============================================================================ routes
 def _containment_highs(M: np.ndarray, x: np.ndarray, first_status: str | None) -> ContainmentResult:
     """Exact fallback: HiGHS simplex on the LP of Sec. 2.4."""
+    import scipy.optimize  # heavy: imported on first use, never by ``import quasistatic``
+
     res = scipy.optimize.linprog(
         np.ones(M.shape[1]), A_eq=M, b_eq=x, bounds=(0, None), method="highs"
     )
@@ -274,6 +274,7 @@ class PersistentLP:
         nonneg: bool = True,
     ) -> None:
         import clarabel
+        import scipy.sparse as sp
 
         if n < 1:
             raise InputError("n", n, "at least one variable")
@@ -323,6 +324,8 @@ class PersistentLP:
         The hot path of :class:`ConeLP` and of the motion LPs (no per-call validation).
         """
         if self._solver is None:
+            import scipy.sparse as sp
+
             A = sp.csc_matrix((data, self._indices, self._indptr), shape=(self._nrows, self.n))
             self._solver = self._clarabel.DefaultSolver(
                 self._P, q, A, b, self._cones, self._settings
@@ -373,6 +376,8 @@ class PersistentLP:
 
 
 def _lp_highs(q, A_eq, b_eq, A_ub, b_ub, nonneg, first_status) -> LPResult:
+    import scipy.optimize  # heavy: imported on first use, never by ``import quasistatic``
+
     res = scipy.optimize.linprog(
         q,
         A_eq=A_eq if len(b_eq) else None,

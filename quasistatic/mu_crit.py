@@ -80,6 +80,8 @@ __all__ = [
     "derive",
     "mu_crit_function",
     "roll_window_function",
+    "lambdified_source",
+    "write_lambdified",
     "mu_crit",
     "mu_crit_arrays",
     "frictionally_unstable",
@@ -182,28 +184,79 @@ def derive() -> MuCritDerivation:
     )
 
 
-@functools.lru_cache(maxsize=1)
-def mu_crit_function():
-    """``f(w, h)`` = mu_crit, lambdified from :func:`derive` (vectorized over numpy arrays)."""
-    import sympy as sp
+#: The expressions of :func:`derive` that the numeric API evaluates, and their arguments; the
+#: generated module :mod:`quasistatic._mu_crit_lambdified` holds them as plain Python functions.
+_LAMBDIFIED = (
+    ("mu_crit", ("w", "h"), "mu_crit"),
+    ("roll_max_tan", ("w", "h", "rho", "mu"), "roll_max_tan"),
+)
 
-    d = derive()
-    s = d.symbols
-    return sp.lambdify((s["w"], s["h"]), d.mu_crit, "numpy")
+_CACHE_MODULE = "_mu_crit_lambdified.py"
 
 
-@functools.lru_cache(maxsize=1)
-def roll_window_function():
-    """``f(w, h, rho, mu)`` = the largest tan(tilt) at which rolling about D is feasible.
+def lambdified_source() -> str:
+    """The text of :mod:`quasistatic._mu_crit_lambdified`, generated from :func:`derive`.
 
-    Valid for mu > mu_crit (rolling feasible for w/h < tan(tilt) <= f); a value <= 0 (the
-    denominator rho^2 + w^2 - mu h w <= 0) means no upper bound.
+    The symbolic derivation stays the source of truth: the numeric API evaluates these generated
+    functions so that it needs no sympy (and no derivation) at run time, and the test suite checks
+    that the stored module equals this text. :func:`write_lambdified` rewrites it.
     """
     import sympy as sp
 
     d = derive()
-    s = d.symbols
-    return sp.lambdify((s["w"], s["h"], s["rho"], s["mu"]), d.roll_max_tan, "numpy")
+    lines = [
+        '"""mu_crit expressions lambdified from :func:`quasistatic.mu_crit.derive` (generated).',
+        "",
+        "Do not edit: ``quasistatic.mu_crit.write_lambdified()`` regenerates this module from the",
+        "sympy derivation, and the test suite checks that it equals the derivation.",
+        '"""',
+        "",
+        '__all__ = ["mu_crit", "roll_max_tan"]',
+    ]
+    for name, args, attr in _LAMBDIFIED:
+        expr = getattr(d, attr)
+        lines += ["", "", f"def {name}({', '.join(args)}):",
+                  f"    return {sp.pycode(expr)}"]
+    return "\n".join(lines) + "\n"
+
+
+def write_lambdified() -> str:
+    """Regenerate :mod:`quasistatic._mu_crit_lambdified` from :func:`derive`; return its path."""
+    import os
+
+    from .files import atomic_write
+
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), _CACHE_MODULE)
+    text = lambdified_source()
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+    atomic_write(path, write)
+    return path
+
+
+def mu_crit_function():
+    """``f(w, h)`` = mu_crit, lambdified from :func:`derive` (vectorized over numpy arrays).
+
+    Served from the generated module :mod:`quasistatic._mu_crit_lambdified` (no sympy import).
+    """
+    from ._mu_crit_lambdified import mu_crit as f
+
+    return f
+
+
+def roll_window_function():
+    """``f(w, h, rho, mu)`` = the largest tan(tilt) at which rolling about D is feasible.
+
+    Valid for mu > mu_crit (rolling feasible for w/h < tan(tilt) <= f); a value <= 0 (the
+    denominator rho^2 + w^2 - mu h w <= 0) means no upper bound. Lambdified from :func:`derive`
+    and served from the generated module :mod:`quasistatic._mu_crit_lambdified`.
+    """
+    from ._mu_crit_lambdified import roll_max_tan as f
+
+    return f
 
 
 # ============================================================================ numeric API
@@ -371,3 +424,4 @@ def mu_crit_table(part: Part, mus: Sequence[Any] = ()) -> MuCritTable:
         beh = {key: {"left": behavior(ml, val), "right": behavior(mr, val)} for key, val in parsed}
         rows.append(EdgeMuCrit(e.index, e.vertices, True, ml, mr, beh))
     return MuCritTable(part.name, tuple(rows), tuple(k for k, _ in parsed))
+

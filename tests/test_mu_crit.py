@@ -25,7 +25,17 @@ from quasistatic import (
     mu_crit,
     mu_crit_table,
 )
-from quasistatic.mu_crit import behavior, derive, downhill_vertex, mu_crit_arrays
+from quasistatic.mu_crit import (
+    _CACHE_MODULE,
+    _LAMBDIFIED,
+    behavior,
+    derive,
+    downhill_vertex,
+    lambdified_source,
+    mu_crit_arrays,
+    mu_crit_function,
+    roll_window_function,
+)
 from tests.polygons import random_polygon
 from tests.thesis_tables import TABLE_4_1, TABLE_4_2
 
@@ -79,6 +89,34 @@ def test_symbolic_derivation():
     assert rho not in d.mu_crit.free_symbols  # independent of the radius of gyration
     # at mu = mu_crit the roll window closes: T_max = tan(tau_roll)
     assert sp.simplify(d.roll_max_tan.subs(mu, w / h) - w / h) == 0
+
+
+def test_stored_lambdified_module_equals_the_derivation():
+    """The numeric API evaluates the generated module; it must be the derivation's text."""
+    import pathlib
+
+    import quasistatic
+
+    stored = pathlib.Path(quasistatic.__file__).with_name(_CACHE_MODULE).read_text("utf-8")
+    assert stored == lambdified_source(), (
+        "quasistatic/_mu_crit_lambdified.py is stale: run "
+        "python -c 'from quasistatic.mu_crit import write_lambdified; write_lambdified()'"
+    )
+
+
+#: the generated functions and sympy's own lambdify evaluate the same rational expressions
+#: (operations in possibly different order): a few ulps of round-off
+LAMBDIFY_RTOL = 1e-12
+
+
+def test_generated_functions_agree_with_sympy_lambdify_on_seeded_inputs():
+    d = derive()
+    rng = np.random.default_rng(12)
+    funcs = {"mu_crit": mu_crit_function(), "roll_max_tan": roll_window_function()}
+    for name, args, attr in _LAMBDIFIED:
+        ref = sp.lambdify([d.symbols[a] for a in args], getattr(d, attr), "numpy")
+        x = rng.uniform(0.1, 3.0, size=(len(args), 200))
+        np.testing.assert_allclose(funcs[name](*x), ref(*x), rtol=LAMBDIFY_RTOL)
 
 
 def test_roll_twist_matches_the_lp_witness():

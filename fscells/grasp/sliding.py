@@ -51,8 +51,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from quasistatic.cone import PersistentLP, solve_lp, solve_lp_batch
 from quasistatic.errors import InputError
@@ -252,6 +250,9 @@ def _components(A: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
 def _components_uncached(A: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     nr, nc = A.shape
     rr, cc = np.nonzero(A)
+    from scipy.sparse import csr_matrix  # heavy: imported on first use
+    from scipy.sparse.csgraph import connected_components
+
     adj = csr_matrix((np.ones(len(rr)), (rr, nr + cc)), shape=(nr + nc, nr + nc))
     _, labels = connected_components(adj, directed=False)
     out = []

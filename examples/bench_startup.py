@@ -1,0 +1,60 @@
+"""Start-up time of the console scripts against the interpreter and ``import numpy``.
+
+Run:  .venv/bin/python examples/bench_startup.py [--repeat 9] [--quick]
+
+Each command runs in a fresh interpreter ``--repeat`` times; the table gives the minimum (the
+figure least inflated by other load on the machine) and the median wall time, and the ratio of
+the minimum to that of ``import numpy`` (the floor of any command: every one needs numpy).
+Targets: ``quasistatic --help`` under 0.5 s, ``quasistatic mu-crit rectangle-3x2`` under 0.8 s.
+The load average is printed with the figures. ``--quick`` runs each command 3 times (CI).
+The commands run with byte-code caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
+environment) after one warm-up run each, as an installed library runs: without cached byte code
+every start compiles the sources again (about 0.15 s more).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+COMMANDS = {
+    "python -c pass": ["-c", "pass"],
+    "import numpy": ["-c", "import numpy"],
+    "import quasistatic": ["-c", "import quasistatic"],
+    "quasistatic --help": ["-m", "quasistatic", "--help"],
+    "quasistatic mu-crit rectangle-3x2": ["-m", "quasistatic", "mu-crit", "rectangle-3x2"],
+    "fscells --help": ["-m", "fscells", "--help"],
+}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=9, help="runs per command (default 9)")
+    ap.add_argument("--quick", action="store_true", help="3 runs per command")
+    args = ap.parse_args()
+    repeat = 3 if args.quick else max(1, args.repeat)
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {repeat} runs each")
+    print(f"{'command':<36}{'min s':>8}{'median s':>10}{'min / numpy':>13}")
+    numpy_min = None
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    for name, argv in COMMANDS.items():
+        subprocess.run([sys.executable, *argv], stdout=subprocess.DEVNULL, check=True, env=env)
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, *argv], stdout=subprocess.DEVNULL, check=True,
+                           env=env)
+            times.append(time.perf_counter() - t0)
+        best = min(times)
+        if name == "import numpy":
+            numpy_min = best
+        ratio = f"{best / numpy_min:.2f}" if numpy_min else "-"
+        print(f"{name:<36}{best:>8.3f}{statistics.median(times):>10.3f}{ratio:>13}")
+
+
+if __name__ == "__main__":
+    main()
