@@ -37,6 +37,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import real_number
 from quasistatic.part import Part
 
 from .analysis import FSCellReport, analyze
@@ -131,8 +132,9 @@ def block_finger_system(
     return system
 
 
-#: Largest number of points of one sweep (a guard against a typo such as STEP = 1e-9).
-SWEEP_MAX_POINTS = 1_000_000
+#: Largest number of points of one sweep (a guard against a typo such as STEP = 1e-9): each
+#: point is one full analysis (~10-70 ms), so 10,000 points take minutes, not hours.
+SWEEP_MAX_POINTS = 10_000
 
 #: Relative slack when counting sweep points, so that STOP is included despite round-off in
 #: (STOP - START) / STEP (e.g. 0.3 / 0.1 = 2.9999999999999996).
@@ -199,9 +201,12 @@ def parse_sweep(spec: str) -> tuple[str, tuple[float, ...]]:
         raise InputError("--sweep", spec, want) from None
     if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
         raise InputError("--sweep", spec, want)
-    count = int(math.floor((stop - start) / step * (1 + SWEEP_COUNT_TOL) + SWEEP_COUNT_TOL)) + 1
+    span = (stop - start) / step  # inf when STOP - START overflows (-1e308:1e308)
+    if not span < SWEEP_MAX_POINTS:
+        raise InputError("--sweep", spec, f"at most {SWEEP_MAX_POINTS} points (SWEEP_MAX_POINTS)")
+    count = int(math.floor(span * (1 + SWEEP_COUNT_TOL) + SWEEP_COUNT_TOL)) + 1
     if count > SWEEP_MAX_POINTS:
-        raise InputError("--sweep", spec, f"at most {SWEEP_MAX_POINTS} points")
+        raise InputError("--sweep", spec, f"at most {SWEEP_MAX_POINTS} points (SWEEP_MAX_POINTS)")
     values = tuple(round(start + k * step, 12) for k in range(count))
     return name, values
 
@@ -210,6 +215,8 @@ def block_finger_sweep(parameter: str, values: Any, **fixed: float) -> SweepResu
     """Reports of the block-finger example at each value of ``parameter`` (others ``fixed``)."""
     if parameter not in BLOCK_FINGER_DEFAULTS:
         raise InputError("parameter", parameter, f"one of {sorted(BLOCK_FINGER_DEFAULTS)}")
-    vals = tuple(float(v) for v in values)
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise InputError("values", values, "a sequence of numbers")
+    vals = tuple(real_number(v, f"values ({parameter})", "a finite number") for v in values)
     results = tuple(block_finger_report(**{**fixed, parameter: v}) for v in vals)
     return SweepResult(parameter, vals, results)

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from .cone import PersistentLP, _lp_highs, contains
-from .errors import InputError
+from .errors import InputError, SolverError
 from .part import Part
 from .reuleaux import (
     MotionClass,
@@ -60,6 +60,7 @@ from .reuleaux import (
 from .wrench import normal_wrench, tangent_wrench
 
 __all__ = [
+    "MAX_MU",
     "MOTION_TOL",
     "CERT_TOL",
     "ClassFeasibility",
@@ -120,12 +121,25 @@ class ClassFeasibility:
         }
 
 
+#: Largest friction coefficient of the motion LPs. The cone edges N +- mu T grow with mu; past
+#: ~1e9 the LPs lose their certificates (Clarabel's NumericalError, then no class certified at
+#: all). Above 1e6 the cone's edges are within 1e-6 rad of the contact tangent, so a larger mu
+#: describes no different contact.
+MAX_MU = 1e6
+
+
 def _check_mu(mu: Any) -> float:
     if isinstance(mu, bool) or not isinstance(mu, (int, float, np.integer, np.floating)):
         raise InputError("mu", mu, "a friction coefficient >= 0")
-    if not math.isfinite(float(mu)) or float(mu) < 0:
+    try:
+        value = float(mu)
+    except OverflowError:
+        value = math.inf
+    if not math.isfinite(value) or value < 0:
         raise InputError("mu", mu, "a friction coefficient >= 0")
-    return float(mu)
+    if value > MAX_MU:
+        raise InputError("mu", mu, f"a friction coefficient of at most {MAX_MU:g} (MAX_MU)")
+    return value
 
 
 def class_feasibility(
@@ -412,5 +426,10 @@ def feasible_motions(part: Part, edge: Any, tilt: float, mu: float) -> MotionsRe
         out.append(FeasibleMotion(motion_label(c), c.modes,
                                   None if center is None else center.copy(),
                                   _SENSE[c.sense], c.kind, v.margin))
+    if not out:  # some motion (sticking included) always satisfies eq. (2.3): never say none
+        methods = sorted({v.method for v in verdicts})
+        raise SolverError("/".join(methods), "no motion class certified",
+                          f"edge {int(edge)}, tilt {float(tilt):g}, mu {mu:g}: the LPs are too "
+                          "ill-conditioned for this part")
     return MotionsResult(part.name, int(edge), float(tilt), mu, tuple(out), len(verdicts),
                          verdicts)

@@ -28,7 +28,6 @@ Example
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -37,6 +36,8 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError
+from .files import read_json_file
+from .numbers import real_array, real_number
 
 __all__ = [
     "Edge",
@@ -47,6 +48,8 @@ __all__ = [
     "part_from_dict",
     "GEOMETRY_TOL",
     "COORDINATE_LIMIT",
+    "MAX_VERTICES",
+    "MIN_RADIUS_RATIO",
 ]
 
 #: Relative tolerance for geometric predicates (zero area, duplicate vertices, collinear hull
@@ -58,6 +61,18 @@ GEOMETRY_TOL = 1e-9
 #: and the self-intersection test multiply four coordinate differences, which overflow a double
 #: (1.8e308) or underflow it (2.2e-308) beyond about 1e+-77; 1e70 keeps a margin on both sides.
 COORDINATE_LIMIT = 1e70
+
+#: Most vertices of a part. Validation compares every pair of vertices and edges (quadratic), and
+#: the analyses grow with the hull's size; at GEOMETRY_TOL the convex hull of a regular n-gon of
+#: size 2 keeps every vertex up to n ~ 2000 (the turn at a vertex, ~(2 pi / n)^3, must exceed
+#: GEOMETRY_TOL times the size squared), so 1,000 leaves a margin of 8 in that turn.
+MAX_VERTICES = 1000
+
+#: Smallest radius of gyration, relative to the part's size. The motion LPs divide moments by
+#: rho: below ~1e-7 of the size their constraints span more than 14 orders of magnitude and the
+#: solvers certify no motion at all; 1e-4 keeps a margin (a lamina's rho is at least ~0.2 of its
+#: size).
+MIN_RADIUS_RATIO = 1e-4
 
 
 @dataclass(frozen=True)
@@ -171,25 +186,23 @@ class Part:
         if cg is None:
             g = centroid
         else:
-            try:
-                g = np.asarray(cg, dtype=float)
-            except (TypeError, ValueError) as err:
-                raise InputError("part.cg", cg, "a finite point [x, y]") from err
-            if g.shape != (2,) or not np.all(np.isfinite(g)):
+            g = real_array(cg, "part.cg", "a finite point [x, y]", COORDINATE_LIMIT)
+            if g.shape != (2,):
                 raise InputError("part.cg", cg, "a finite point [x, y]")
         if radius_of_gyration is None:
             # Uniform lamina: polar moment about the CG by the parallel-axis theorem.
             rho2 = polar / area + float(np.dot(g - centroid, g - centroid))
             rho = math.sqrt(rho2)
         else:
-            try:
-                rho = float(radius_of_gyration)
-            except (TypeError, ValueError) as err:
-                raise InputError("part.radius_of_gyration", radius_of_gyration,
-                                 "a finite number > 0") from err
-            if not math.isfinite(rho) or rho <= 0:
+            rho = real_number(radius_of_gyration, "part.radius_of_gyration",
+                              "a finite number > 0")
+            if rho <= 0:
                 raise InputError("part.radius_of_gyration", radius_of_gyration,
                                  "a finite number > 0")
+            if rho < MIN_RADIUS_RATIO * scale:
+                raise InputError("part.radius_of_gyration", radius_of_gyration,
+                                 f"at least {MIN_RADIUS_RATIO:g} times the part's size {scale:g} "
+                                 "(MIN_RADIUS_RATIO)")
         hv = v[list(hull)]
         if not _strictly_inside_convex(hv, g, scale):
             raise InputError(
@@ -343,30 +356,19 @@ def load_part(spec: str) -> Part:
             f"a part file ({why}: {spec!r}) or a built-in part name ("
             + ", ".join(BUILTIN_PARTS) + "; `quasistatic parts` lists them)",
         )
-    try:
-        with open(spec, encoding="utf-8") as fh:
-            doc = json.load(fh)
-    except json.JSONDecodeError as err:
-        raise InputError(
-            "part file " + spec, f"invalid JSON ({err.msg} at line {err.lineno})", "a JSON object"
-        ) from err
-    except OSError as err:
-        raise InputError("part file", spec, f"a readable file ({err.strerror})") from err
-    return part_from_dict(doc)
+    return part_from_dict(read_json_file(spec, "part file"))
 
 
 # ---------------------------------------------------------------------- geometry helpers
 def _as_vertices(vertices: Any) -> np.ndarray:
-    try:
-        v = np.array(vertices, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise InputError("part.vertices", vertices, "a list of [x, y] number pairs") from err
+    if isinstance(vertices, (list, tuple, np.ndarray)) and len(vertices) > MAX_VERTICES:
+        raise InputError("part.vertices", f"{len(vertices)} vertices",
+                         f"at most {MAX_VERTICES} vertices (MAX_VERTICES)")
+    v = real_array(vertices, "part.vertices", "a list of [x, y] number pairs")
     if v.ndim != 2 or v.shape[1] != 2:
         raise InputError("part.vertices", vertices, "a list of [x, y] number pairs")
     if v.shape[0] < 3:
         raise InputError("part.vertices", f"{v.shape[0]} vertices", "at least 3 vertices")
-    if not np.all(np.isfinite(v)):
-        raise InputError("part.vertices", vertices, "finite coordinates")
     return v
 
 

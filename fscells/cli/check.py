@@ -8,9 +8,8 @@ block-finger --export FILE`` writes one).
 from __future__ import annotations
 
 import argparse
-import json
 
-from quasistatic.errors import InputError
+from quasistatic.files import read_json_file
 
 from ..analysis import FSCellReport, analyze, format_report
 from ..system import ContactSystem
@@ -25,16 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load_system(path: str) -> ContactSystem:
     """Read and validate a system file (InputError for unreadable or malformed files)."""
-    try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as err:
-        raise InputError("SYSTEM.json", path, f"a readable file ({err.strerror})") from None
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise InputError("SYSTEM.json", f"{path}: line {err.lineno} column {err.colno}",
-                         f"valid JSON ({err.msg})") from None
+    doc = read_json_file(path, "SYSTEM.json")
     return ContactSystem.from_dict(doc)
 
 

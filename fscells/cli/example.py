@@ -13,7 +13,7 @@ import argparse
 import json
 
 from quasistatic.errors import InputError
-from quasistatic.files import atomic_write
+from quasistatic.files import atomic_write, check_output_path
 
 from ..analysis import format_report
 from ..example import (
@@ -52,6 +52,8 @@ def run(args: argparse.Namespace) -> ExampleResult | SweepResult:
         if name in fixed:
             raise InputError("--sweep", args.sweep, f"a parameter other than --{name} (given)")
         return block_finger_sweep(name, values, **fixed)
+    if args.export is not None:  # checked before the work: '' or a directory fails at once
+        check_output_path(args.export, "--export")
     result = block_finger_report(**fixed)
     if args.export is not None:
         doc = result.system.to_dict()
@@ -61,7 +63,7 @@ def run(args: argparse.Namespace) -> ExampleResult | SweepResult:
                 json.dump(doc, fh, indent=2)
                 fh.write("\n")
 
-        atomic_write(args.export, write)
+        atomic_write(args.export, write, "--export")
     return result
 
 

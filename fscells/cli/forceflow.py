@@ -9,6 +9,7 @@ import argparse
 
 from quasistatic.cli.framework import warn_angle
 from quasistatic.extras import require
+from quasistatic.files import check_output_path
 
 from ..grasp.forceflow import AXES, ForceFlowDiagram, force_flow
 
@@ -50,7 +51,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> ForceFlowDiagram:
-    if args.plot:
+    if args.plot is not None:  # checked before the work: '' or a directory fails at once
+        check_output_path(args.plot, "--plot")
         require("matplotlib", "plot", "--plot")
     if args.alpha is not None:
         warn_angle("--alpha", args.alpha)
@@ -69,7 +71,7 @@ def run(args: argparse.Namespace) -> ForceFlowDiagram:
         method=args.method,
         hand=hand,
     )
-    if args.plot:
+    if args.plot is not None:
         from ..grasp.plot import plot_force_flow
 
         plot_force_flow(ff, args.plot)

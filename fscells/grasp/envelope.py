@@ -46,6 +46,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import real_number
 from quasistatic.part import COORDINATE_LIMIT
 
 from .grasp import Contact, Hand, _cone3, _cross3, friction_cone
@@ -83,11 +84,8 @@ def _positive(value: Any, name: str) -> float:
     """A length (m): finite, positive, within the project's coordinate range
     (``quasistatic.part.COORDINATE_LIMIT``), so that squares and products of lengths neither
     overflow nor underflow."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as err:
-        raise InputError(name, value, "a positive number (m)") from err
-    if not np.isfinite(v) or v <= 0:
+    v = real_number(value, name, "a positive number (m)")
+    if v <= 0:
         raise InputError(name, value, "a positive number (m)")
     if not 1.0 / COORDINATE_LIMIT <= v <= COORDINATE_LIMIT:
         raise InputError(name, value, f"a length between {1.0 / COORDINATE_LIMIT:g} and "

@@ -50,6 +50,8 @@ __all__ = [
     "force_flow",
     "force_flow_model",
     "grid_positions",
+    "MAX_GRID",
+    "MAX_CONE_EDGES",
 ]
 
 AXES = ("x", "y", "z")
@@ -115,16 +117,39 @@ class ForceFlowDiagram:
         }
 
 
+#: Most grid points per side of a diagram (MAX_GRID**2 = 160,801 CG positions, a few minutes of
+#: LPs on two cores; the paper's diagrams use 21).
+MAX_GRID = 401
+
+#: Most edges L of each polyhedral friction cone (the LPs grow linearly in L; the paper uses 8,
+#: and 64 edges approximate the circular cone to 0.1 % of its radius).
+MAX_CONE_EDGES = 64
+
+
 def _grid(grid: Any) -> int:
     if isinstance(grid, bool):
         raise InputError("grid", grid, "an odd positive integer")
     try:
         n = int(grid)
-    except (TypeError, ValueError) as err:
+    except (TypeError, ValueError, OverflowError) as err:
         raise InputError("grid", grid, "an odd positive integer") from err
     if n != grid or n < 1 or n % 2 == 0:
         raise InputError("grid", grid, "an odd positive integer (the origin is a grid point)")
+    if n > MAX_GRID:
+        raise InputError("grid", grid, f"at most {MAX_GRID} points per side (MAX_GRID)")
     return n
+
+
+def _hand_options(hand: Any) -> dict[str, Any]:
+    """The ``hand`` keyword options, with the cone's ``edges`` within :data:`MAX_CONE_EDGES`."""
+    if hand is None:
+        return {}
+    if not isinstance(hand, dict):
+        raise InputError("hand", hand, "a dict of EnvelopingGrasp options")
+    edges = hand.get("edges")
+    if (isinstance(edges, int) and not isinstance(edges, bool) and edges > MAX_CONE_EDGES):
+        raise InputError("edges", edges, f"at most {MAX_CONE_EDGES} cone edges (MAX_CONE_EDGES)")
+    return dict(hand)
 
 
 def grid_positions(view: str, grid: int, extent: float) -> np.ndarray:
@@ -268,7 +293,7 @@ def force_flow(
     e = obj.R / 2 if extent is None else _positive(extent, "extent")
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
-    model = EnvelopingGrasp(obj, **(hand or {}))
+    model = EnvelopingGrasp(obj, **_hand_options(hand))
     points = force_flow_model(model, grid_positions(view, n, e), method)
     found = None
     if transition:

@@ -25,6 +25,7 @@ import argparse
 import importlib
 import json
 import math
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
@@ -48,8 +49,22 @@ class CliUsageError(QuasistaticError, ValueError):
     """A malformed command line (raised by :class:`OneLineParser`)."""
 
 
+#: Option values that are numbers although they start with "-": argparse's own pattern takes
+#: only ``-1`` and ``-1.5``, so ``--mu -inf`` or ``--tilt -1e-3`` read as an unknown option.
+_NEGATIVE_NUMBER = re.compile(
+    r"^-(?:(?:\d[\d_]*(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE
+)
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose errors are a single line (no usage block) with status 2."""
+    """An ``ArgumentParser`` whose errors are a single line (no usage block) with status 2.
+
+    A value such as ``-inf`` or ``-1e-3`` after an option is read as that option's number.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         raise CliUsageError(f"{self.prog}: {message}")
@@ -204,11 +219,26 @@ def run_cli(
         else:
             text = module.format_text(result)
     except SolverError as err:
-        print(f"{prog}: solver failure: {err}", file=sys.stderr)
+        _write(sys.stderr, f"{prog}: solver failure: {err}\n")
         return 1
     except (QuasistaticError, ValueError) as err:
         msg = " ".join(str(err).split())
-        print(msg if msg.startswith(prog) else f"{prog}: error: {msg}", file=sys.stderr)
+        _write(sys.stderr, (msg if msg.startswith(prog) else f"{prog}: error: {msg}") + "\n")
         return 2
-    sys.stdout.write(text + ("" if text.endswith("\n") else "\n"))
+    except (RecursionError, MemoryError, OverflowError) as err:
+        # a safety net: inputs are checked against named limits before they get here
+        what = type(err).__name__
+        _write(sys.stderr, f"{prog}: error: the input is too large to compute ({what})\n")
+        return 2
+    _write(sys.stdout, text + ("" if text.endswith("\n") else "\n"))
     return 0
+
+
+def _write(stream: Any, text: str) -> None:
+    """Write ``text``; characters the stream cannot encode (a lone surrogate in a file name typed
+    on the command line, say) are written as backslash escapes instead of failing."""
+    encoding = getattr(stream, "encoding", None) or "utf-8"
+    try:
+        stream.write(text)
+    except UnicodeEncodeError:
+        stream.write(text.encode(encoding, "backslashreplace").decode(encoding, "replace"))

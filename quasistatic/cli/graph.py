@@ -12,6 +12,7 @@ import argparse
 import math
 
 from ..extras import require
+from ..files import check_output_path
 from ..palms.graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
 from .framework import add_part_argument, resolved_parameters, warn_angle
@@ -47,14 +48,15 @@ def _min_opening(value: float | None) -> float:
 
 
 def run(args: argparse.Namespace) -> TransitionGraph:
-    if args.plot:
+    if args.plot is not None:  # checked before the work: '' or a directory fails at once
+        check_output_path(args.plot, "--plot")
         require("matplotlib", "plot", "--plot")
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,
                          min_opening=_min_opening(args.min_opening), mu=args.mu, method=args.method,
                          compare=args.compare)
-    if args.plot:
+    if args.plot is not None:
         from ..palms.plot import plot_graph
 
         plot_graph(g, args.plot)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from ..extras import require
+from ..files import check_output_path
 from ..palms.graph import check_opening
 from ..palms.plan import Plan, plan
 from ..part import load_part
@@ -47,13 +48,14 @@ def _min_opening(value: float | None) -> float:
 
 
 def run(args: argparse.Namespace) -> Plan:
-    if args.plot:
+    if args.plot is not None:  # checked before the work: '' or a directory fails at once
+        check_output_path(args.plot, "--plot")
         require("matplotlib", "plot", "--plot")
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,
              min_opening=_min_opening(args.min_opening), method=args.method)
-    if args.plot and p.found:
+    if args.plot is not None and p.found:
         from ..palms.plot import plot_plan
 
         plot_plan(part, p, args.plot)
