@@ -33,6 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from quasistatic.errors import InputError
+
 from .fscell import (
     applicable_forces,
     contact_count_ok,
@@ -52,7 +54,7 @@ from .kinematics import (
     sliding_directions,
     solve_velocities,
 )
-from .system import ContactSystem
+from .system import ContactSystem, Joint
 
 __all__ = ["FSCellReport", "analyze", "format_report"]
 
@@ -131,7 +133,15 @@ class FSCellReport:
 
 
 def analyze(system: ContactSystem) -> FSCellReport:
-    """Evaluate Theorem 3 (Theorem 1 if frictionless) for ``system`` (see the module docstring)."""
+    """Evaluate Theorem 3 (Theorem 1 if frictionless) for ``system`` (see the module docstring).
+
+    Only the direction of the planned joint velocities matters (eq. (4)-(5) are linear in them):
+    they are scaled so that the largest magnitude is 1 before the analysis, and
+    ``object_velocity`` and the sliding velocities are reported for the scaled plan.
+    """
+    if not isinstance(system, ContactSystem):
+        raise InputError("system", type(system).__name__, "a fscells ContactSystem")
+    system = _unit_planned_velocities(system)
     d = system.dof
     nj = len(system.joints)
     W, J = constraint_matrices(system)
@@ -328,6 +338,15 @@ def format_report(report: FSCellReport) -> str:
     for r in report.reasons:
         lines.append(f"  - {r}")
     return "\n".join(lines) + "\n"
+
+
+def _unit_planned_velocities(system: ContactSystem) -> ContactSystem:
+    """``system`` with its planned joint velocities divided by the largest magnitude among them."""
+    top = max((abs(j.velocity) for j in system.joints if j.mode == "position"), default=0.0)
+    if top in (0.0, 1.0):
+        return system
+    return system.with_joints({j.name: Joint(j.name, "position", velocity=j.velocity / top)
+                               for j in system.joints if j.mode == "position"})
 
 
 def _no_velocity():

@@ -64,15 +64,12 @@ FINGER_SPEED = -1.0
 
 
 def _finite(name: str, value: float) -> float:
-    if isinstance(value, bool):
-        raise InputError(name, value, "a finite number")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "a finite number") from None
-    if not math.isfinite(v):
-        raise InputError(name, value, "a finite number")
-    return v
+    if isinstance(value, str):  # a number typed as text (the CLI's values are floats already)
+        try:
+            value = float(value)
+        except ValueError:
+            raise InputError(name, value, "a finite number") from None
+    return real_number(value, name, "a finite number")
 
 
 def _number(name: str, value: float, positive: bool = True) -> float:

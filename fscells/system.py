@@ -56,14 +56,18 @@ joint is a zero entry)::
                    "j_t": {"finger": 0.0}}, ...],
      "g_obj": [0.0, -1.0, -1.5], "g_man": {"finger": 0.0}}
 
-``w_*`` may be omitted when ``point`` and the frame are given (they are then computed as above).
+Required keys (:data:`REQUIRED_KEYS`): ``format``, ``version``, ``dimension``, ``joints``,
+``contacts``, ``g_obj``; per contact ``name``, ``interaction``, ``mu``; per joint ``name``,
+``mode`` (and its ``velocity`` or ``effort``). Numbers are JSON numbers (never strings or
+booleans) of magnitude at most :data:`MAGNITUDE_LIMIT`; a 3D frame is right-handed
+(``o = n x t``). ``w_*`` may be omitted when ``point`` and the frame are given (they are then
+computed as above).
 An optional ``"geometry_violations": ["..."]`` lists failed geometric C-functions (the
 configuration is then outside the contact-formation cell, eq. (1)).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -71,6 +75,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import real_array, real_number
 from quasistatic.wrench import contact_wrench
 
 __all__ = [
@@ -82,6 +87,8 @@ __all__ = [
     "FRAME_TOL",
     "unit_wrench",
     "SYSTEM_FORMAT",
+    "MAGNITUDE_LIMIT",
+    "REQUIRED_KEYS",
 ]
 
 INTERACTIONS = ("rolling", "sliding", "breaking")
@@ -93,34 +100,36 @@ SYSTEM_FORMAT = "fscells-system"
 #: frames that are wrong rather than rounded.
 FRAME_TOL = 1e-6
 
+#: Largest magnitude of any number in a system (wrench columns, Jacobian rows, points, loads,
+#: velocities, efforts). The analysis takes determinants and adjugates of up to 6 x 6 matrices,
+#: products of six entries: 1e50 keeps those below the largest double (1.8e308).
+MAGNITUDE_LIMIT = 1e50
+
+#: Keys a system file must have (top level, per contact, per joint); the others are optional.
+REQUIRED_KEYS = {
+    "system": ("format", "version", "dimension", "joints", "contacts", "g_obj"),
+    "contact": ("name", "interaction", "mu"),
+    "joint": ("name", "mode"),
+}
+
 
 def _finite_vector(value: Any, field_name: str, length: int | None = None) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(field_name, value, "a list of numbers") from None
+    a = real_array(value, field_name, "a list of numbers", MAGNITUDE_LIMIT)
     if a.ndim == 0:
         a = a.reshape(1)
     if a.ndim != 1 or (length is not None and a.shape[0] != length):
         want = f"a vector of length {length}" if length is not None else "a vector"
         raise InputError(field_name, value, want)
-    if not np.all(np.isfinite(a)):
-        raise InputError(field_name, value, "finite numbers")
     return a
 
 
 def _finite_matrix(value: Any, field_name: str, shape: tuple[int, int]) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        want = f"a {shape[0]} x {shape[1]} matrix of numbers"
-        raise InputError(field_name, value, want) from None
+    a = real_array(value, field_name, f"a {shape[0]} x {shape[1]} matrix of numbers",
+                   MAGNITUDE_LIMIT)
     if a.size == 0 and shape[0] * shape[1] == 0:
         a = np.zeros(shape)
     if a.shape != shape:
         raise InputError(field_name, f"shape {a.shape}", f"shape {shape}")
-    if not np.all(np.isfinite(a)):
-        raise InputError(field_name, value, "finite numbers")
     out = a.copy()
     out.setflags(write=False)
     return out
@@ -187,12 +196,10 @@ class Contact:
         if not isinstance(self.name, str) or not self.name:
             raise InputError("contact.name", self.name, "a non-empty string")
         where = f"contacts[{self.name}]"
-        mu = self.mu
-        if isinstance(mu, bool) or not isinstance(mu, (int, float, np.floating, np.integer)):
-            raise InputError(f"{where}.mu", mu, "a number >= 0")
-        if not math.isfinite(float(mu)) or float(mu) < 0:
-            raise InputError(f"{where}.mu", mu, "a friction coefficient >= 0")
-        object.__setattr__(self, "mu", float(mu))
+        mu = real_number(self.mu, f"{where}.mu", "a friction coefficient >= 0", MAGNITUDE_LIMIT)
+        if mu < 0:
+            raise InputError(f"{where}.mu", self.mu, "a friction coefficient >= 0")
+        object.__setattr__(self, "mu", mu)
         if self.interaction not in INTERACTIONS:
             raise InputError(f"{where}.interaction", self.interaction, " | ".join(INTERACTIONS))
         if self.interaction == "rolling" and self.mu == 0.0:
@@ -243,12 +250,10 @@ class Joint:
             raise InputError(f"{where}.mode", self.mode, " | ".join(JOINT_MODES))
         key = "velocity" if self.mode == "position" else "effort"
         value = getattr(self, key)
-        if (value is None or isinstance(value, bool)
-                or not isinstance(value, (int, float, np.floating, np.integer))
-                or not math.isfinite(float(value))):
-            what = "planned velocity" if key == "velocity" else "effort"
-            raise InputError(f"{where}.{key}", value, f"a finite {what} for a {self.mode} joint")
-        object.__setattr__(self, key, float(value))
+        what = "planned velocity" if key == "velocity" else "effort"
+        number = real_number(value, f"{where}.{key}", f"a finite {what} for a {self.mode} joint",
+                             MAGNITUDE_LIMIT)
+        object.__setattr__(self, key, number)
         other = "effort" if key == "velocity" else "velocity"
         if getattr(self, other) is not None:
             raise InputError(f"{where}.{other}", getattr(self, other),
@@ -366,6 +371,11 @@ class ContactSystem:
                 if abs(float(frame[a] @ frame[b])) > FRAME_TOL:
                     raise InputError(f"{where}.frame", [f.tolist() for f in frame],
                                      "orthonormal n, t (, o)")
+        if c.o is not None and c.n is not None and c.t is not None:
+            n_x_t = np.cross(np.asarray(c.n), np.asarray(c.t))
+            if float(np.max(np.abs(n_x_t - np.asarray(c.o)))) > FRAME_TOL:
+                raise InputError(f"{where}.o", list(c.o),
+                                 f"n x t = {n_x_t.round(6).tolist()} (a right-handed frame)")
 
     def _wrenches_from_frames(self, comp: str) -> np.ndarray:
         cols = []
@@ -509,10 +519,12 @@ class ContactSystem:
         extra = sorted(set(doc) - known)
         if extra:
             raise InputError("system", extra, f"only the keys {sorted(known)}")
-        if "format" in doc and doc["format"] != SYSTEM_FORMAT:
+        _require(doc, "system", "system")
+        if doc["format"] != SYSTEM_FORMAT:
             raise InputError("format", doc["format"], repr(SYSTEM_FORMAT))
-        if doc.get("version", 1) != 1:
-            raise InputError("version", doc.get("version"), "1")
+        version = doc["version"]
+        if isinstance(version, bool) or version != 1:
+            raise InputError("version", version, "1")
         dim = doc.get("dimension")
         if dim not in (2, 3) or isinstance(dim, bool):
             raise InputError("dimension", dim, "2 (planar) or 3 (spatial)")
@@ -526,6 +538,7 @@ class ContactSystem:
             bad = sorted(set(jd) - {"name", "mode", "velocity", "effort"})
             if bad:
                 raise InputError(f"joints[{k}]", bad, "only name, mode, velocity, effort")
+            _require(jd, "joint", f"joints[{k}]")
             jname: Any = jd.get("name")  # validated by Joint
             joints.append(Joint(jname, jd.get("mode", "position"), jd.get("velocity"),
                                 jd.get("effort")))
@@ -548,6 +561,7 @@ class ContactSystem:
                 raise InputError(f"contacts[{k}]", bad, f"only the keys {sorted(allowed)}")
             if "mu" not in cd:
                 raise InputError(f"contacts[{k}].mu", None, "a friction coefficient >= 0")
+            _require(cd, "contact", f"contacts[{k}]")
             cname: Any = cd.get("name")  # validated by Contact
             c = Contact(cname, cd["mu"], cd.get("interaction", "sliding"),
                         cd.get("point"), cd.get("n"), cd.get("t"), cd.get("o"), cd.get("sliding"))
@@ -579,6 +593,14 @@ class ContactSystem:
             raise InputError("geometry_violations", gv, "a list of non-empty strings")
         return cls(dim, tuple(contacts), tuple(joints), g_obj=doc["g_obj"], g_man=gm,
                    geometry_violations=tuple(gv), **kw)
+
+
+def _require(doc: Mapping[str, Any], kind: str, where: str) -> None:
+    """Every key of :data:`REQUIRED_KEYS` ``[kind]`` is present in ``doc``."""
+    for key in REQUIRED_KEYS[kind]:
+        if key not in doc:
+            raise InputError(f"{where}.{key}" if kind != "system" else key, None,
+                             f"the key {key!r} (required by the {SYSTEM_FORMAT!r} format)")
 
 
 def _joint_row(value: Any, names: Sequence[str], field_name: str) -> list[float]:

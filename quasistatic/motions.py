@@ -49,6 +49,7 @@ import numpy as np
 
 from .cone import PersistentLP, _lp_highs, contains
 from .errors import InputError, SolverError
+from .numbers import real_number
 from .part import Part
 from .reuleaux import (
     MotionClass,
@@ -326,10 +327,7 @@ def palm_gravity(part: Part, edge: Any, tilt: float) -> np.ndarray:
     :math:`F_A = -(\sin\beta\, d + \cos\beta\, n,\ 0)` (applied at the CG: no torque).
     """
     e = part.edge(edge)
-    if isinstance(tilt, bool) or not isinstance(tilt, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(float(tilt)):
-        raise InputError("tilt", tilt, "a finite angle in radians")
-    b = float(tilt)
+    b = real_number(tilt, "tilt", "a finite angle in radians")
     up = math.sin(b) * e.direction + math.cos(b) * e.inward_normal
     return np.array([-up[0], -up[1], 0.0])
 
@@ -413,6 +411,8 @@ def feasible_motions(part: Part, edge: Any, tilt: float, mu: float) -> MotionsRe
     >>> sorted(m.modes for m in feasible_motions(builtin_part("square"), 0, 0.6, 0.2).feasible)
     ['ll']
     """
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic Part")
     mu = _check_mu(mu)
     contacts = palm_contacts(part, edge)
     F = palm_gravity(part, edge, tilt)

@@ -269,7 +269,7 @@ def _check_palm(palm: Any) -> str:
 def _check_mu(mu: Any, field: str = "mu") -> float:
     try:
         ok = not isinstance(mu, bool) and math.isfinite(float(mu)) and float(mu) >= 0
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
         raise InputError(field, mu, "a friction coefficient >= 0")

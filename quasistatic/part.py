@@ -346,6 +346,8 @@ def load_part(spec: str) -> Part:
     ``"radius_of_gyration"`` (default: that of a uniform lamina about the CG), as in
     :func:`part_from_dict`. A missing file is an :class:`InputError` saying "no such file".
     """
+    if not isinstance(spec, str):
+        raise InputError("part", spec, "a built-in part name or a JSON file path (a string)")
     if spec in BUILTIN_PARTS:
         return builtin_part(spec)
     if not os.path.isfile(spec):

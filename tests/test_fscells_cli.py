@@ -198,7 +198,8 @@ def test_check_hand_written_spatial_file(capsys, tmp_path):
     for k, (p, n) in enumerate(pts):
         t = n[-1:] + n[:-1]
         o = [n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2], n[0] * t[1] - n[1] * t[0]]
-        contacts.append({"name": f"c{k}", "mu": 0.0, "point": p, "n": n, "t": t, "o": o})
+        contacts.append({"name": f"c{k}", "interaction": "sliding", "mu": 0.0, "point": p,
+                         "n": n, "t": t, "o": o})
     g, cg = [-0.2, -0.3, -1.0], [0.5, 0.5, 0.5]
     moment = [cg[1] * g[2] - cg[2] * g[1], cg[2] * g[0] - cg[0] * g[2],
               cg[0] * g[1] - cg[1] * g[0]]

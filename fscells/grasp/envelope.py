@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
-from quasistatic.numbers import real_number
+from quasistatic.numbers import real_array, real_number
 from quasistatic.part import COORDINATE_LIMIT
 
 from .grasp import Contact, Hand, _cone3, _cross3, friction_cone
@@ -267,10 +267,8 @@ class EnvelopingGrasp:
         if self.torques is None:
             tau = np.array([[2.0] * n, [1.0] * n, [1.0] * n])
         else:
-            try:
-                tau = np.array(self.torques, dtype=float)
-            except (TypeError, ValueError) as err:
-                raise InputError("torques", self.torques, f"{3 * n} joint torques") from err
+            tau = real_array(self.torques, "torques", f"{3 * n} joint torques",
+                             COORDINATE_LIMIT)
         if tau.size != 3 * n or not np.all(np.isfinite(tau)):
             raise InputError("torques", self.torques, f"{3 * n} finite joint torques (3 x {n})")
         object.__setattr__(self, "torques", tau.reshape(-1))

@@ -49,6 +49,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import real_number
 from quasistatic.wrench import tangent_of
 
 __all__ = [
@@ -332,13 +333,15 @@ def friction_cone(
     if (alpha is None) == (mu is None):
         raise InputError("alpha/mu", (alpha, mu), "exactly one of the friction angle or mu")
     if alpha is None:
-        mu_v = float(mu) if mu is not None else np.nan
-        if not np.isfinite(mu_v) or mu_v < 0:
+        mu_v = real_number(mu, "mu", "a finite coefficient of friction >= 0")
+        if mu_v < 0:
             raise InputError("mu", mu, "a finite coefficient of friction >= 0")
         alpha = float(np.arctan(mu_v))
-    if not np.isfinite(alpha) or not 0 <= alpha < np.pi / 2:
+    alpha = real_number(alpha, "alpha", "a friction angle in [0, pi/2)")
+    if not 0 <= alpha < np.pi / 2:
         raise InputError("alpha", alpha, "a friction angle in [0, pi/2)")
-    if isinstance(edges, bool) or int(edges) != edges or edges < MIN_CONE_EDGES:
+    if (isinstance(edges, bool) or not isinstance(edges, (int, np.integer))
+            or edges < MIN_CONE_EDGES):
         raise InputError("edges", edges, f"an integer >= {MIN_CONE_EDGES}")
     L = int(edges)
     if n.shape[0] == 2:

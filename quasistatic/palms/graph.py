@@ -57,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import real_number
 from ..part import GEOMETRY_TOL, Part
 
 __all__ = [
@@ -75,6 +76,8 @@ __all__ = [
     "lemma9_differences",
     "check_opening",
     "check_mu",
+    "MAX_GRAPH_EDGES",
+    "check_graph_size",
     "relative_angle",
     "theorem12_condition2",
     "theorem12_premise",
@@ -248,9 +251,7 @@ class Lemma9Difference:
 # ---------------------------------------------------------------------------------- checks
 def check_opening(value: Any, field_name: str = "min_opening", *, allow_zero: bool = True) -> float:
     """A cone opening in (0, pi] (or [0, pi] with ``allow_zero``, for a *minimum* opening)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError(field_name, value, "an angle in radians in (0, pi]")
-    phi = float(value)
+    phi = real_number(value, field_name, "an angle in radians in (0, pi]")
     lo_ok = phi >= 0.0 if allow_zero else phi > 0.0
     if not (math.isfinite(phi) and lo_ok and phi <= math.pi):
         raise InputError(field_name, value, ("[0, pi]" if allow_zero else "(0, pi]")
@@ -258,14 +259,26 @@ def check_opening(value: Any, field_name: str = "min_opening", *, allow_zero: bo
     return phi
 
 
+#: Most hull edges of a part whose transition graph (and plan) is computed. The graph has up to
+#: two states per edge and the tilt outcomes of every state are computed over its whole opening
+#: range: a regular 64-gon takes tens of seconds, and the time grows about quadratically.
+MAX_GRAPH_EDGES = 64
+
+
+def check_graph_size(part: Part) -> None:
+    """Refuse a part with more than :data:`MAX_GRAPH_EDGES` hull edges (InputError)."""
+    if len(part.edges) > MAX_GRAPH_EDGES:
+        raise InputError("part", f"{part.name!r} with {len(part.edges)} hull edges",
+                         f"at most {MAX_GRAPH_EDGES} hull edges for a transition graph or plan "
+                         "(MAX_GRAPH_EDGES)")
+
+
 def check_mu(value: Any) -> float | None:
     """A friction coefficient: None or a finite number >= 0."""
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError("mu", value, "a friction coefficient >= 0")
-    mu = float(value)
-    if not (math.isfinite(mu) and mu >= 0.0):
+    mu = real_number(value, "mu", "a friction coefficient >= 0")
+    if not mu >= 0.0:
         raise InputError("mu", value, "a finite friction coefficient >= 0")
     return mu
 
@@ -366,6 +379,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
 
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    check_graph_size(part)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     mu_f = check_mu(mu)
     sliding = bool(sliding_transfer)

@@ -65,6 +65,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import real_number
 from ..part import Part
 
 __all__ = [
@@ -142,10 +143,8 @@ def tilt_sense(palm: str) -> str:
 
 def check_opening(phi: Any, field: str = "opening") -> float:
     r"""A cone opening :math:`\phi \in (0, \pi]` as a float (up to PI_INPUT_TOL above pi -> pi)."""
-    if isinstance(phi, bool) or not isinstance(phi, (int, float, np.integer, np.floating)):
-        raise InputError(field, phi, "a cone opening in (0, pi] (radians)")
-    x = float(phi)
-    if not math.isfinite(x) or x <= 0.0 or x > math.pi + PI_INPUT_TOL:
+    x = real_number(phi, field, "a cone opening in (0, pi] (radians)")
+    if x <= 0.0 or x > math.pi + PI_INPUT_TOL:
         raise InputError(field, phi, "a cone opening in (0, pi] (radians)")
     return min(x, math.pi)
 

@@ -52,7 +52,15 @@ from typing import Any
 
 from ..errors import InputError
 from ..part import Part
-from .graph import PALMS, GraphArc, Node, TransitionGraph, check_opening, transition_graph
+from .graph import (
+    PALMS,
+    GraphArc,
+    Node,
+    TransitionGraph,
+    check_graph_size,
+    check_opening,
+    transition_graph,
+)
 from .manipulator import baseline_tilt, beta_max
 
 __all__ = [
@@ -439,6 +447,7 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
     """
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    check_graph_size(part)
     s_edge, s_palm = parse_state(start, "start")
     g_edge, g_palm = parse_state(goal, "goal", allow_any=True)
     m = len(part.edges)

@@ -115,6 +115,8 @@ TILT_KINDS = ("transfer", "sliding-transfer", "blocked", "balanced")
 
 def check_stable_edge(part: Part, edge: Any, field: str = "edge") -> int:
     """``edge`` if it is an in-range *stable* edge of ``part``, else :class:`InputError`."""
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic Part")
     e = part.edge(edge)
     if not e.stable:
         raise InputError(
