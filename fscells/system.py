@@ -88,6 +88,8 @@ __all__ = [
     "unit_wrench",
     "SYSTEM_FORMAT",
     "MAGNITUDE_LIMIT",
+    "MAX_CONTACTS",
+    "MAX_JOINTS",
     "REQUIRED_KEYS",
 ]
 
@@ -104,6 +106,11 @@ FRAME_TOL = 1e-6
 #: velocities, efforts). The analysis takes determinants and adjugates of up to 6 x 6 matrices,
 #: products of six entries: 1e50 keeps those below the largest double (1.8e308).
 MAGNITUDE_LIMIT = 1e50
+
+#: Most contacts and joints of a system. The analysis tries every selection of m - dof effort
+#: joints (eq. (24)), C(n_theta, m - dof) of them: 16 joints give at most C(16, 8) = 12,870.
+MAX_CONTACTS = 64
+MAX_JOINTS = 16
 
 #: Keys a system file must have (top level, per contact, per joint); the others are optional.
 REQUIRED_KEYS = {
@@ -299,6 +306,12 @@ class ContactSystem:
             raise InputError("dimension", self.dimension, "2 (planar) or 3 (spatial)")
         contacts = tuple(self.contacts)
         joints = tuple(self.joints)
+        if len(contacts) > MAX_CONTACTS:
+            raise InputError("contacts", f"{len(contacts)} contacts",
+                             f"at most {MAX_CONTACTS} contacts (MAX_CONTACTS)")
+        if len(joints) > MAX_JOINTS:
+            raise InputError("joints", f"{len(joints)} joints",
+                             f"at most {MAX_JOINTS} joints (MAX_JOINTS)")
         if not contacts:
             raise InputError("contacts", [], "at least one contact")
         for c in contacts:
@@ -531,6 +544,9 @@ class ContactSystem:
         jdocs = doc.get("joints", [])
         if not isinstance(jdocs, list):
             raise InputError("joints", jdocs, "a list of joint objects")
+        if len(jdocs) > MAX_JOINTS:
+            raise InputError("joints", f"{len(jdocs)} joints",
+                             f"at most {MAX_JOINTS} joints (MAX_JOINTS)")
         joints = []
         for k, jd in enumerate(jdocs):
             if not isinstance(jd, Mapping):
@@ -547,6 +563,9 @@ class ContactSystem:
         cdocs = doc.get("contacts")
         if not isinstance(cdocs, list) or not cdocs:
             raise InputError("contacts", cdocs, "a non-empty list of contact objects")
+        if len(cdocs) > MAX_CONTACTS:
+            raise InputError("contacts", f"{len(cdocs)} contacts",
+                             f"at most {MAX_CONTACTS} contacts (MAX_CONTACTS)")
         comps = ("n", "t") if dim == 2 else ("n", "t", "o")
         contacts = []
         wcols: dict[str, list[Any]] = {c: [] for c in comps}

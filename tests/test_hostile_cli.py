@@ -25,6 +25,7 @@ from fscells import ContactSystem, analyze, block_finger_system, force_flow
 from fscells.cli import main as fscells_main
 from fscells.example import SWEEP_MAX_POINTS, block_finger_report, block_finger_sweep, parse_sweep
 from fscells.grasp.forceflow import MAX_CONE_EDGES, MAX_GRID, _grid, _hand_options
+from fscells.system import MAX_CONTACTS, MAX_JOINTS
 from quasistatic import (
     InputError,
     Part,
@@ -80,6 +81,10 @@ SYSTEM_FILES = {
     "g_obj-1e308": _mutated(lambda d: d.update(g_obj=[0, -1e308, -1.5])),
     "w_t-1e300": _mutated(lambda d: d["contacts"][1].update(w_t=[1e300, 0, 0])),
     "velocity-1e300": _mutated(lambda d: d["joints"][0].update(velocity=-1e300)),
+    "contacts-65": _mutated(lambda d: d.update(contacts=[
+        {**d["contacts"][0], "name": f"c{k}"} for k in range(MAX_CONTACTS + 1)])),
+    "joints-17": _mutated(lambda d: d.update(joints=[
+        {"name": f"j{k}", "mode": "position", "velocity": 1.0} for k in range(MAX_JOINTS + 1)])),
 }
 
 
@@ -195,6 +200,8 @@ CLI_CASES = [
     ("f", "check", "{d}/system-w_t-1e300.json", r"w_t: .*magnitudes at most 1e\+50"),
     ("f", "check", "{d}/system-velocity-1e300.json", r"velocity: .*magnitude at most 1e\+50"),
     ("f", "check", "{d}/left-handed.json", r"contacts\[c0\]\.o: .*right-handed frame"),
+    ("f", "check", "{d}/system-contacts-65.json", r"contacts: got '65 contacts'.*MAX_CONTACTS"),
+    ("f", "check", "{d}/system-joints-17.json", r"joints: got '17 joints'.*MAX_JOINTS"),
 ]
 
 
