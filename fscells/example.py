@@ -42,7 +42,7 @@ from quasistatic.part import Part
 
 from .analysis import FSCellReport, analyze
 from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, planar_system
-from .system import ContactSystem, Joint
+from .system import MAGNITUDE_LIMIT, ContactSystem, Joint
 
 __all__ = [
     "block_finger_system",
@@ -69,7 +69,7 @@ def _finite(name: str, value: float) -> float:
             value = float(value)
         except ValueError:
             raise InputError(name, value, "a finite number") from None
-    return real_number(value, name, "a finite number")
+    return real_number(value, name, "a finite number", MAGNITUDE_LIMIT)
 
 
 def _number(name: str, value: float, positive: bool = True) -> float:

@@ -180,6 +180,8 @@ CLI_CASES = [
     ("q", "motions rectangle-3x2 --edge 1 --mu 0.9 --tilt", "-1e400",
      r"tilt: got -inf, expected a finite angle"),
     ("f", "forceflow --object sphere --grid 3 --R", "1e400", r"R: got inf"),
+    ("f", "example block-finger --mg", "1e308", r"mg: got 1e\+308, .*magnitude at most 1e\+50"),
+    ("f", "forceflow --object sphere --grid 3 --torques 1e308 1 1 1 1", "1", r"torques: .*1e\+70"),
     # malformed system files
     ("f", "check", "{d}/system-no-format.json", r"format: got None, .*'format'"),
     ("f", "check", "{d}/system-no-version.json", r"version: .*required"),
