@@ -6,7 +6,8 @@ Each command runs in a fresh interpreter ``--repeat`` times; the table gives the
 figure least inflated by other load on the machine) and the median wall time, and the ratio of
 the minimum to that of ``import numpy`` (the floor of any command: every one needs numpy).
 Targets: ``quasistatic --help`` under 0.5 s, ``quasistatic mu-crit rectangle-3x2`` under 0.8 s.
-The load average is printed with the figures. ``--quick`` runs each command 3 times (CI).
+The load average is printed with the figures. ``--quick`` runs each command once, without the
+warm-up run (CI: checks that every command starts).
 The commands run with byte-code caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
 environment) after one warm-up run each, as an installed library runs: without cached byte code
 every start compiles the sources again (about 0.15 s more).
@@ -34,15 +35,17 @@ COMMANDS = {
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=9, help="runs per command (default 9)")
-    ap.add_argument("--quick", action="store_true", help="3 runs per command")
+    ap.add_argument("--quick", action="store_true", help="one run per command, no warm-up")
     args = ap.parse_args()
-    repeat = 3 if args.quick else max(1, args.repeat)
+    repeat = 1 if args.quick else max(1, args.repeat)
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {repeat} runs each")
     print(f"{'command':<36}{'min s':>8}{'median s':>10}{'min / numpy':>13}")
     numpy_min = None
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     for name, argv in COMMANDS.items():
-        subprocess.run([sys.executable, *argv], stdout=subprocess.DEVNULL, check=True, env=env)
+        if not args.quick:  # the warm-up run writes the byte-code cache
+            subprocess.run([sys.executable, *argv], stdout=subprocess.DEVNULL, check=True,
+                           env=env)
         times = []
         for _ in range(repeat):
             t0 = time.perf_counter()
