@@ -261,7 +261,7 @@ def check_opening(value: Any, field_name: str = "min_opening", *, allow_zero: bo
 
 #: Most hull edges of a part whose transition graph (and plan) is computed. The graph has up to
 #: two states per edge and the tilt outcomes of every state are computed over its whole opening
-#: range: a regular 64-gon takes tens of seconds, and the time grows about quadratically.
+#: range: a regular 64-gon takes 15-70 s (a loaded 2-core machine), growing about quadratically.
 MAX_GRAPH_EDGES = 64
 
 
