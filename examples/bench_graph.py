@@ -1,44 +1,43 @@
-"""Benchmark: transition graph construction and reorientation planning for random N-gons.
+"""Benchmark: the exact transition graph, the Lemma 9 and model routes, and validated plans.
 
-Run:  PYTHONPATH=. .venv/bin/python examples/bench_graph.py [--seed 0] [--parts 5] [--plans 20]
-      PYTHONPATH=. .venv/bin/python examples/bench_graph.py --theorems 40 [--method model]
+Run:  .venv/bin/python examples/bench_graph.py [--seed 0] [--parts 3] [--plans 10] [--quick]
+      .venv/bin/python examples/bench_graph.py --theorems 40 [--method exact|lemma9|model]
 
-For N = 5, 10, ..., 40 (N random points on an ellipse, CG displaced, so every polygon has N edges,
-some of them unstable):
+For N = 5, 10, ..., 60 (N random points on an ellipse with axes 1 and 1..2, the CG displaced, so
+every polygon has N edges, some of them unstable; the 40-gons are the "near-round" parts):
 
-(a) baseline graph: the arcs found by *sampling* openings -- one Lemma 9 outcome
-    (``lemma9_outcome``) per node and per sampled opening (``--samples`` openings uniformly in
-    (0, pi]), the brute-force reading of Thm. 16; it can miss narrow intervals and gives no
-    interval ends;
-(b) ours: ``transition_graph`` (Lemma 9's exact opening partition, merged per target, SCCs by
-    networkx), mu_crit annotations included;
-(b') ``transition_graph(method="model")``: the energy model's own partition (for N <=
-    ``--model-max-n``);
-(c) ``plan`` on the prebuilt graph, random start/goal states with a path: BFS, instantiation
-    (openings with margins, Thm. 8 squeezes) and the execution of the whole plan in the
-    frictionless model (``simulate.execute``) that validates it; (c') the same without the
-    validation (search + instantiation only), to show where the time goes.
+* ``exact ms``: ``transition_graph(part)`` (the default: the model's partition with ends at the
+  critical openings), mu_crit annotations included;
+* ``lemma9 ms``: ``transition_graph(part, method="lemma9")`` (the thesis's closed form);
+* ``model ms``: ``transition_graph(part, method="model")`` -- the model's outcomes by probing and
+  bisection, the model route the exact one replaces (for N <= ``--model-max-n``), and the ratio;
+* ``l9 diff``: Lemma 9's disagreement with the exact route, the fraction of all (node, opening)
+  pairs where the arcs differ (``lemma9_differences``, measure of openings over nodes x pi);
+* ``plan ms`` / ``max``: median / worst validated plan on the prebuilt exact graph, random start
+  and goal with a path whose arcs have an interval twice the plan margin wide; ``failed``: such
+  plans not found.
 
-Prints per-N medians, the ratio (a)/(b), and the targets of issue 4 (a 20-gon's graph < 50 ms, a
-plan < 5 ms); the thesis reports ~1 min for the graph and 1-2 s per plan for a pentagon on a
-DECstation 5000/20 (Sec. 3.4).
+Then: a round 40-gon with >= 30 stable states (exact graph), the growth of the medians with N
+(least-squares exponent of time ~ N^k), and the Lemma 9 route's growth on round all-stable
+N-gons against their number of arcs. Progress goes to stderr (tqdm if installed). ``--quick``:
+N = 5, 10, one part, a few plans, a round 12-gon (seconds on an idle machine).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import math
+import os
 import statistics
+import sys
 import time
 
 import networkx as nx
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from quasistatic.palms.graph import PALMS, Node, transition_graph
+from quasistatic.palms.graph import transition_graph
 from quasistatic.palms.plan import plan
-from quasistatic.palms.tilt import lemma9_outcome
 from quasistatic.part import Part
 
 GRAPH_TARGET_MS = 50.0
@@ -57,19 +56,6 @@ def random_ngon(rng: np.random.Generator, n: int) -> Part:
             return Part.create(pts, cg=rng.uniform(-0.3, 0.3, 2), name=f"random-{n}-gon")
         except ValueError:
             continue
-
-
-def sampled_arcs(part: Part, samples: int) -> set[tuple[Node, Node]]:
-    """Baseline: arcs seen when tilting at ``samples`` sampled openings from every state."""
-    arcs = set()
-    phis = np.linspace(math.pi / samples, math.pi, samples)
-    for i in part.stable_edges:
-        for palm in PALMS:
-            for phi in phis:
-                out = lemma9_outcome(part, i, palm, float(phi))
-                if out.to_edge is not None and out.kind != "blocked":
-                    arcs.add((Node(i, palm), Node(int(out.to_edge), str(out.to_palm))))
-    return arcs
 
 
 def theorem_check(count: int, method: str, seed: int) -> None:
@@ -120,92 +106,143 @@ def _ms(fn) -> tuple[float, object]:
     return 1e3 * (time.perf_counter() - t0), res
 
 
+def round_ngon(rng: np.random.Generator, n: int, jitter: float = 0.15) -> Part:
+    """A near-regular n-gon (angles jittered by ``jitter`` of a sector), uniform density: most
+    or all edges stable."""
+    k = np.arange(n)
+    ang = 2 * math.pi * (k + rng.uniform(-jitter, jitter, n)) / n
+    return Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"round-{n}-gon")
+
+
+def growth(ns: list[float], ts: list[float]) -> float:
+    """Least-squares exponent k of t ~ N^k."""
+    x, y = np.log(np.asarray(ns, float)), np.log(np.asarray(ts, float))
+    return float(np.polyfit(x, y, 1)[0]) if len(ns) > 1 else float("nan")
+
+
+def _progress(total: int):
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is optional
+        return None
+    return tqdm(total=total, file=sys.stderr, leave=False)
+
+
+def _usable_path(g, s, t, margin):
+    view = nx.subgraph_view(g.digraph, filter_edge=lambda u, v: any(
+        hi - lo >= 2 * margin for lo, hi in g.digraph[u][v]["arc"].openings))
+    return nx.has_path(view, s, t)
+
+
+def disagreement(part, g) -> float:
+    from quasistatic.palms.graph import lemma9_differences
+
+    d = lemma9_differences(part, sliding_transfer=g.sliding_transfer)
+    return sum(x.hi - x.lo for x in d) / (len(g.nodes) * math.pi) if g.nodes else 0.0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--parts", type=int, default=5, help="random parts per N")
-    ap.add_argument("--plans", type=int, default=20, help="plans per part")
-    ap.add_argument("--samples", type=int, default=32, help="openings sampled by the baseline")
-    ap.add_argument("--baseline-max-n", type=int, default=40,
-                    help="largest N for the sampled baseline")
-    ap.add_argument("--model-max-n", type=int, default=10,
+    ap.add_argument("--parts", type=int, default=3, help="random parts per N")
+    ap.add_argument("--plans", type=int, default=10, help="plans per part")
+    ap.add_argument("--max-n", type=int, default=60, help="largest N")
+    ap.add_argument("--model-max-n", type=int, default=20,
                     help="largest N for the (slow) model-route graph")
+    ap.add_argument("--quick", action="store_true", help="a few seconds: N = 5, 10")
     ap.add_argument("--theorems", type=int, default=0, metavar="COUNT",
                     help="instead of timing: check the orientability theorems on COUNT polygons")
-    ap.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
+    ap.add_argument("--method", choices=("exact", "lemma9", "model"), default="exact",
                     help="tilt outcomes for --theorems")
     a = ap.parse_args()
     if a.theorems:
         theorem_check(a.theorems, a.method, a.seed)
         return
+    from quasistatic.palms.plan import OPENING_MARGIN
+
+    ns = [5, 10] if a.quick else list(range(5, a.max_n + 1, 5))
+    parts_per_n, plans_per_part = (1, 3) if a.quick else (a.parts, a.plans)
+    model_max = 10 if a.quick else a.model_max_n
     rng = np.random.default_rng(a.seed)
-    plan_mod = importlib.import_module("quasistatic.palms.plan")
-
-    def search_only(part, s, t, g):
-        """plan() with the model execution replaced by 'the path was followed' (timing only)."""
-        real = plan_mod._execute
-        plan_mod._execute = lambda part_, node, controls, sliding=True: (t, tuple(path_of[0]))
-        try:
-            import networkx as nx_
-
-            path_of[0] = nx_.shortest_path(g.digraph, s, t)
-            return plan(part, s, t, graph=g)
-        finally:
-            plan_mod._execute = real
-
-    path_of: list = [None]
-    print(f"{'N':>3} {'states':>6} {'arcs':>5} {'graph ms':>9} {'sampled ms':>10} {'ratio':>6} "
-          f"{'missed':>6} {'model ms':>9} {'plan ms':>8} {'max':>7} {'search ms':>9} "
-          f"{'failed':>6}")
-    summary = {}
-    for n in range(5, 41, 5):
-        g_ms, s_ms, m_ms, p_ms, q_ms = [], [], [], [], []
-        missed, failed, n_states, n_arcs = 0, 0, [], []
-        for _ in range(a.parts):
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"machine: {os.cpu_count()} cores, load average {load:.1f} at the start (other jobs "
+          "running: absolute times are pessimistic, ratios are from the same run)")
+    bar = _progress(len(ns) * parts_per_n)
+    print(f"{'N':>3} {'states':>6} {'arcs':>5} {'exact ms':>9} {'lemma9 ms':>9} "
+          f"{'model ms':>9} {'ratio':>6} {'l9 diff':>7} {'plan ms':>8} {'max':>7} {'failed':>6}")
+    rows = {}
+    transition_graph(random_ngon(np.random.default_rng(99), 5))  # warm-up: imports, mu_crit
+    for n in ns:
+        e_ms, l_ms, m_ms, p_ms, dis = [], [], [], [], []
+        failed, n_states, n_arcs = 0, [], []
+        for _ in range(parts_per_n):
             part = random_ngon(rng, n)
-            transition_graph(part)  # warm-up (imports, the mu_crit derivation once)
             t, g = _ms(lambda part=part: transition_graph(part))
-            g_ms.append(t)
+            e_ms.append(t)
             n_states.append(len(g.nodes))
             n_arcs.append(len(g.arcs))
-            if n <= a.baseline_max_n:
-                t, arcs = _ms(lambda part=part: sampled_arcs(part, a.samples))
-                s_ms.append(t)
-                missed += len({(x.source, x.target) for x in g.arcs} - arcs)
-            if n <= a.model_max_n:
+            l_ms.append(_ms(lambda part=part: transition_graph(part, method="lemma9"))[0])
+            if n <= model_max:
                 m_ms.append(_ms(lambda part=part: transition_graph(part, method="model"))[0])
+            dis.append(disagreement(part, g))
             states = g.states
             pairs = [(s, t) for s in states for t in states
-                     if s != t and nx.has_path(g.digraph, s, t)]
-            for k in rng.permutation(len(pairs))[: a.plans]:
+                     if s != t and _usable_path(g, s, t, OPENING_MARGIN)]
+            for k in rng.permutation(len(pairs))[:plans_per_part]:
                 s, t = pairs[int(k)]
                 dt, p = _ms(lambda s=s, t=t, part=part, g=g: plan(part, s, t, graph=g))
                 p_ms.append(dt)
                 failed += not p.found
-                q_ms.append(_ms(lambda s=s, t=t, part=part, g=g: search_only(part, s, t, g))[0])
+            if bar is not None:
+                bar.update(1)
         med = statistics.median
-        gm = med(g_ms)
-        sm = med(s_ms) if s_ms else float("nan")
+        em, lm = med(e_ms), med(l_ms)
         mm = med(m_ms) if m_ms else float("nan")
         pm = med(p_ms) if p_ms else float("nan")
-        qm = med(q_ms) if q_ms else float("nan")
         px = max(p_ms) if p_ms else float("nan")
-        summary[n] = (gm, pm, qm, mm)
-        print(f"{n:>3} {med(n_states):>6.0f} {med(n_arcs):>5.0f} {gm:>9.2f} {sm:>10.1f} "
-              f"{sm / gm:>6.1f} {missed:>6} {mm:>9.1f} {pm:>8.2f} {px:>7.1f} {qm:>9.3f} "
-              f"{failed:>6}")
-    g20, p20, q20, _ = summary[20]
-    print(f"\n20-gon: graph {g20:.2f} ms (target < {GRAPH_TARGET_MS:.0f} ms: "
-          f"{GRAPH_TARGET_MS / g20:.1f}x under); plan {p20:.2f} ms median with its validation in "
-          f"the model, {q20:.3f} ms for search + instantiation (target < {PLAN_TARGET_MS:.0f} ms: "
-          f"{PLAN_TARGET_MS / p20:.2f}x / {PLAN_TARGET_MS / q20:.0f}x)")
-    g5, p5, _, m5 = summary[5]
-    print(f"pentagon vs the thesis (DECstation, Sec. 3.4): graph {g5:.2f} ms vs ~60 s "
-          f"({60e3 / g5:.0f}x), model-route graph {m5:.0f} ms; plan {p5:.2f} ms vs 1-2 s "
-          f"({1e3 / p5:.0f}x or more)")
-    print("'missed' = arcs of the exact graph that the sampled baseline did not see; "
-          "'failed' = plans not found although the graph has a path (the model refused every "
-          "candidate opening of some arc on the tried paths).")
+        rows[n] = (em, lm, mm, pm, px, failed)
+        print(f"{n:>3} {med(n_states):>6.0f} {med(n_arcs):>5.0f} {em:>9.1f} {lm:>9.1f} "
+              f"{mm:>9.1f} {mm / em:>6.1f} {100 * med(dis):>6.2f}% {pm:>8.2f} {px:>7.1f} "
+              f"{failed:>6}", flush=True)
+    if bar is not None:
+        bar.close()
+    # a round 40-gon with >= 30 stable states
+    rr = np.random.default_rng(a.seed + 1)
+    n_big = 12 if a.quick else 40
+    big = round_ngon(rr, n_big)
+    while 2 * len(big.stable_edges) < min(30, n_big):
+        big = round_ngon(rr, n_big)
+    t_big, g_big = _ms(lambda: transition_graph(big))
+    t_big_l9 = _ms(lambda: transition_graph(big, method="lemma9"))[0]
+    ks = sorted(rows)
+    g20 = rows[20] if 20 in rows else rows[ks[-1]]
+    ratios = [rows[n][2] / rows[n][0] for n in ks if not math.isnan(rows[n][2])]
+    print(f"\ngrowth of the medians (t ~ N^k over N = {ks[0]}..{ks[-1]}): exact graph "
+          f"k = {growth(ks, [rows[n][0] for n in ks]):.2f}, Lemma 9 graph "
+          f"k = {growth(ks, [rows[n][1] for n in ks]):.2f}, validated plan "
+          f"k = {growth(ks, [rows[n][3] for n in ks]):.2f}")
+    n20 = 20 if 20 in rows else ks[-1]
+    print(f"{n20}-gon: exact graph {g20[0]:.1f} ms (target < {GRAPH_TARGET_MS:.0f} ms), validated "
+          f"plan {g20[3]:.2f} ms median (target < {PLAN_TARGET_MS:.0f} ms)")
+    print(f"round {n_big}-gon with {len(g_big.nodes)} stable states: exact graph {t_big:.1f} ms "
+          f"(target < 300 ms), Lemma 9 graph {t_big_l9:.1f} ms")
+    if ratios:
+        print(f"model route / exact route (same parts, same run): {min(ratios):.1f}x to "
+              f"{max(ratios):.1f}x (target >= 60x)")
+    print(f"plans not found although the exact graph has a path with margins >= "
+          f"{OPENING_MARGIN} rad: {sum(r[5] for r in rows.values())}")
+    # the Lemma 9 route's growth with the number of arcs (round all-stable N-gons)
+    sizes = [8, 12] if a.quick else [16, 32, 48, 64]
+    arcs, times = [], []
+    for n in sizes:
+        part = round_ngon(rr, n, jitter=0.05)
+        t, g = _ms(lambda part=part: transition_graph(part, method="lemma9", annotate=False))
+        arcs.append(len(g.arcs))
+        times.append(t)
+    print("Lemma 9 route on round N-gons: " + ", ".join(
+        f"N={n}: {c} arcs {t:.1f} ms"
+        for n, c, t in zip(sizes, arcs, times, strict=True))
+        + f"; t ~ arcs^{growth(arcs, times):.2f}")
 
 
 if __name__ == "__main__":

@@ -317,3 +317,17 @@ def test_executor_does_not_depend_on_its_increment():
             a = execute(part, e, palm, pts, sliding_transfer=st, step=0.01)
             b = execute(part, e, palm, pts, sliding_transfer=st, step=0.0025)
             assert a.visited == b.visited
+
+
+def test_circle_arcs_cached_per_part_equal_the_construction():
+    """circle_arcs is computed once per part and equals the construction itself."""
+    from quasistatic.palms import tilt as T
+
+    rng = np.random.default_rng(4)
+    for n in (5, 8):
+        part = random_part(rng, n)
+        first = circle_arcs(part)
+        assert circle_arcs(part) is first
+        assert first == T._circle_arcs(part)
+    other = Part.create([[0, 0], [2, 0], [2, 1], [0, 1]])
+    assert circle_arcs(other) == T._circle_arcs(other)

@@ -165,8 +165,27 @@ class CircleArc:
                 "start_angle": self.start_angle, "end_angle": self.end_angle}
 
 
+#: Parts whose C_P arcs were computed last (parts are immutable; the Lemma 9 route asks for the
+#: arcs of one part at every opening it classifies).
+_ARC_CACHE: list[tuple[Part, tuple[CircleArc, ...]]] = []
+_ARC_CACHE_SIZE = 8
+
+
 def circle_arcs(part: Part) -> tuple[CircleArc, ...]:
-    """The coloured arcs of C_P (Fig. 7.13), one per stable edge, in counterclockwise order."""
+    """The coloured arcs of C_P (Fig. 7.13), one per stable edge, in counterclockwise order.
+
+    Computed once per part (the last few parts are kept).
+    """
+    for p, arcs in _ARC_CACHE:
+        if p is part:
+            return arcs
+    arcs = _circle_arcs(part)
+    _ARC_CACHE.insert(0, (part, arcs))
+    del _ARC_CACHE[_ARC_CACHE_SIZE:]
+    return arcs
+
+
+def _circle_arcs(part: Part) -> tuple[CircleArc, ...]:
     m = len(part.edges)
     colour = [floor_stable_edge(part, i) for i in range(m)]
     # rotate so that index 0 starts a run
