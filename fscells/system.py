@@ -302,8 +302,10 @@ class ContactSystem:
     geometry_violations: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        if self.dimension not in (2, 3) or isinstance(self.dimension, bool):
+        if (isinstance(self.dimension, bool) or not isinstance(self.dimension, (int, np.integer))
+                or self.dimension not in (2, 3)):
             raise InputError("dimension", self.dimension, "2 (planar) or 3 (spatial)")
+        object.__setattr__(self, "dimension", int(self.dimension))
         contacts = tuple(self.contacts)
         joints = tuple(self.joints)
         if len(contacts) > MAX_CONTACTS:
@@ -536,10 +538,10 @@ class ContactSystem:
         if doc["format"] != SYSTEM_FORMAT:
             raise InputError("format", doc["format"], repr(SYSTEM_FORMAT))
         version = doc["version"]
-        if isinstance(version, bool) or version != 1:
+        if type(version) is not int or version != 1:
             raise InputError("version", version, "1")
         dim = doc.get("dimension")
-        if dim not in (2, 3) or isinstance(dim, bool):
+        if type(dim) is not int or dim not in (2, 3):
             raise InputError("dimension", dim, "2 (planar) or 3 (spatial)")
         jdocs = doc.get("joints", [])
         if not isinstance(jdocs, list):
