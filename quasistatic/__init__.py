@@ -64,6 +64,8 @@ from .palms import (
     ExecutionResult,
     GraphArc,
     GraphNode,
+    HomingMotion,
+    HomingSequence,
     MotionStep,
     Node,
     Plan,
@@ -82,6 +84,7 @@ from .palms import (
     equilibria,
     equivalence_regions,
     execute,
+    home,
     in_region,
     lemma9_intervals,
     lemma9_outcome,
@@ -227,4 +230,8 @@ __all__ = [
     "tilt_step_holds",
     "max_palm_speed",
     "speed_limit_table",
+    # sensorless homing (quasistatic.palms.homing)
+    "HomingMotion",
+    "HomingSequence",
+    "home",
 ]

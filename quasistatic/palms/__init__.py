@@ -25,6 +25,7 @@ from .graph import (
     theorem15_premise,
     transition_graph,
 )
+from .homing import HomingMotion, HomingSequence, home, motion_set, outcome_tables
 from .manipulator import ConeManipulator, ContactPose, contact_pose, resting_orientation
 from .partition import tilt_partition
 from .plan import Plan, PlanStep, plan
@@ -57,6 +58,11 @@ __all__ = [
     "theorem14_premise",
     "theorem15_premise",
     "transition_graph",
+    "HomingMotion",
+    "HomingSequence",
+    "home",
+    "motion_set",
+    "outcome_tables",
     "ConeManipulator",
     "ContactPose",
     "contact_pose",

@@ -1,4 +1,4 @@
-r"""Pictures (the ``plot`` extra): U(theta), region shadows, the transition graph, a plan strip.
+r"""Pictures (the ``plot`` extra): U(theta), region shadows, the graph, plan and homing strips.
 
 matplotlib is imported inside each function (never at import time) and only its object API is
 used (``matplotlib.figure.Figure``), so no GUI backend is needed. Every function writes its
@@ -14,7 +14,8 @@ the direction :math:`\pi/2 + \phi/2 + \beta`, the right palm along :math:`\pi/2 
   :math:`(\phi, \beta)` plane (Fig. 3.6);
 * :func:`plot_graph` -- the transition graph, left-palm states left, right-palm states right,
   sliding transfers dashed (Fig. 3.8, 7.7);
-* :func:`plot_plan` -- a plan as a strip of snapshots of palms and part (Fig. 3.9).
+* :func:`plot_plan` -- a plan as a strip of snapshots of palms and part (Fig. 3.9);
+* :func:`plot_homing` -- a homing sequence as a strip of state sets (Ch. 5).
 """
 
 from __future__ import annotations
@@ -36,6 +37,8 @@ __all__ = [
     "plot_region_shadows",
     "plot_graph",
     "plot_plan",
+    "plot_homing",
+    "homing_columns",
     "resting_pose",
     "palm_directions",
 ]
@@ -249,4 +252,57 @@ def plot_plan(part: Part, plan: Plan, path: str) -> str:
         ax.axis("off")
         ax.set_title(f"{caption}\n$\\phi$={phi:.2f} $\\beta$={beta:+.2f}", fontsize=7)
     fig.suptitle(f"{part.name}: plan " + " -> ".join(str(s) for s in plan.path), fontsize=9)
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- homing
+def homing_columns(homing: Any) -> list[tuple[str, tuple[Node, ...]]]:
+    """(caption, states) of each column of :func:`plot_homing`: the starts, then the set after
+    every motion."""
+    cols = [("start: any state", tuple(homing.starts))]
+    for k, (mo, ss) in enumerate(zip(homing.motions, homing.state_sets, strict=True), 1):
+        cols.append((f"{k}. {mo.tilt} $\\phi$={mo.opening:.3f}", tuple(ss)))
+    return cols
+
+
+def plot_homing(part: Part, homing: Any, path: str) -> str:
+    """A homing sequence as a strip of state sets (the thesis's figures of Ch. 5).
+
+    Column 0 holds every start state, column k the states the part can be in after motion k
+    (each drawn resting on its edge, left-palm states in blue, right-palm states in orange, the
+    resting edge in red); the caption names the tilt and its opening.
+    """
+    if not homing.found:
+        raise ValueError(f"plot_homing: no homing sequence to draw ({homing.reason})")
+    cols = homing_columns(homing)
+    rows = max(len(states) for _, states in cols)
+    fig = _figure(1.9 * len(cols), 0.55 + 0.9 * rows)
+    g = part.cg
+    hv = part.hull_vertices
+    size = part.size
+    for c, (caption, states) in enumerate(cols):
+        ax = fig.add_subplot(1, len(cols), c + 1)
+        for r, node in enumerate(states):
+            e = part.edges[node.edge]
+            d = e.direction
+            a = -math.atan2(float(d[1]), float(d[0]))
+            rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+            w = (hv - g) @ rot.T
+            w[:, 1] -= w[:, 1].min()
+            w[:, 0] -= 0.5 * (w[:, 0].max() + w[:, 0].min())
+            y0 = -1.4 * size * r
+            colour = "tab:blue" if node.palm == "left" else "tab:orange"
+            ax.fill(w[:, 0], w[:, 1] + y0, color=colour, alpha=0.55, ec="k", lw=0.6)
+            i0, i1 = node.edge, (node.edge + 1) % len(w)
+            ax.plot(w[[i0, i1], 0], w[[i0, i1], 1] + y0, color="tab:red", lw=2.0)
+            ax.plot([-0.8 * size, 0.8 * size], [y0, y0], color="k", lw=0.8)
+            ax.text(0.9 * size, y0 + 0.3 * size, str(node), fontsize=6, va="center")
+        ax.set_aspect("equal")
+        ax.set_xlim(-0.9 * size, 1.6 * size)
+        ax.set_ylim(-1.4 * size * (rows - 1) - 0.2 * size, 1.2 * size)
+        ax.axis("off")
+        ax.set_title(caption, fontsize=7)
+    final = ", ".join(str(n) for n in homing.final)
+    fig.suptitle(f"{part.name}: homing to {{{final}}} (rotation group of order "
+                 f"{homing.symmetry})", fontsize=9)
     return _save(fig, path)

@@ -1,0 +1,78 @@
+"""``quasistatic home PART``: a validated sensorless homing sequence (thesis Ch. 5, Thm. 16).
+
+Python equivalent: ``quasistatic.palms.home(load_part(PART), goal, mu=..., sliding_transfer=...,
+min_opening=...)``; ``--plot FILE`` draws the state sets after each motion as a strip
+(:func:`quasistatic.palms.plot.plot_homing`). A sequence that is not found is ``found: false``
+with a reason (exit status 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from ..errors import QuasistaticError
+from ..palms.homing import HomingSequence, home
+from ..part import load_part
+from .plan import _min_opening
+
+NAME = "home"
+HELP = "sensorless homing sequence: palm motions that bring the part from any state to one"
+
+
+class MissingExtraError(QuasistaticError):
+    """An optional extra (here ``plot``) is not installed."""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    parser.add_argument("--goal", default=None, metavar="J:left|J:right|J:any",
+                        help="final state (default: any single state, or orbit of a symmetric "
+                             "part)")
+    parser.add_argument("--mu", type=float, default=None, metavar="MU",
+                        help="friction bound: outcomes include the rolls of frictionally "
+                             "unstable edges (Def. 4.1); the sequence holds for every mu' <= MU")
+    parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
+                        help="the device cannot slide the part over the hinge")
+    parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
+                        help="smallest cone opening the device reaches, in (0, pi] rad "
+                             "(default: no limit)")
+    parser.add_argument("--plot", default=None, metavar="FILE",
+                        help="draw the state sets after each motion into FILE (needs "
+                             "matplotlib; nothing is written when no sequence is found)")
+
+
+def run(args: argparse.Namespace) -> HomingSequence:
+    part = load_part(args.part)
+    h = home(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
+             min_opening=_min_opening(args.min_opening))
+    if args.plot and h.found:
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            raise MissingExtraError("quasistatic home --plot needs matplotlib: "
+                                    "pip install '.[plot]'") from None
+        from ..palms.plot import plot_homing
+
+        plot_homing(part, h, args.plot)
+    return h
+
+
+def format_text(h: HomingSequence) -> str:
+    goal = "any state" if h.goal is None else f"{h.goal[0]}:{h.goal[1] or 'any'}"
+    head = (f"homing to {goal} from {len(h.starts)} start states "
+            f"(rotation group of order {h.symmetry}, {h.motion_set_size} motions, "
+            f"{h.expanded} state sets expanded)")
+    if not h.found:
+        return f"{head}: not found\nreason: {h.reason}"
+    lines = [f"{head}: found, {len(h.motions)} tilt(s)",
+             "final: " + ", ".join(str(n) for n in h.final)]
+    for k, (mo, ss) in enumerate(zip(h.motions, h.state_sets, strict=True), 1):
+        lines.append(f"  {k:>2}. tilt {mo.tilt:<3} at opening {mo.opening:.4f} -> "
+                     + "{" + ", ".join(str(n) for n in ss) + "}")
+    lines.append("steps (opening phi, tilt beta in rad), from the flat pose:")
+    for k, s in enumerate(h.steps, 1):
+        lines.append(f"  {k:>2}. {s.motion:<8} ({s.start[0]:.4f}, {s.start[1]:+.4f}) -> "
+                     f"({s.end[0]:.4f}, {s.end[1]:+.4f})")
+    if h.reason:
+        lines.append(f"note: {h.reason}")
+    return "\n".join(lines)

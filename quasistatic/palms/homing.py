@@ -1,0 +1,771 @@
+r"""Sensorless homing sequences for the two-palm cone manipulator (Ch. 5, Thm. 16, Sec. 8.1).
+
+A homing sequence (Def. 5.1 of the thesis) is a fixed sequence of palm motions that brings the
+part from *any* of its start states to one known final state, without sensing.
+
+Motion set (Thm. 16, Sec. 8.1.2)
+--------------------------------
+For each palm :math:`P`, the critical openings of the tilt outcomes of *all* stable edges on
+:math:`P` (the ends of their outcome partitions, :func:`partition`) are pooled and sorted; they
+cut :math:`[\phi_{min}, \pi]` into elementary intervals in which no start state changes its tilt
+outcome. One tilt per elementary interval, at its midpoint (the largest slack from both ends):
+
+.. math::
+
+    (\phi_k, +\beta_{max}(\phi_k)) \to (\phi_k, -\beta_{max}(\phi_k))\ \text{(cw, from the left
+    palm)}, \qquad \beta_{max}(\phi) = (\pi - \phi)/2,
+
+and the mirror image (ccw) at each right-palm opening. Between tilts the part rests on the palm
+that is horizontal; the cone moves to the next tilt's opening by a fixed-theta squeeze along that
+palm's baseline (:math:`d\beta/d\phi = \epsilon/2`), so tilts alternate cw / ccw. The first motion
+starts at the *flat pose* :math:`(\phi, \beta) = (\pi, 0)`, both palms one horizontal floor, where
+the part can rest on any stable edge on either palm.
+
+Outcomes
+--------
+* A state on the palm that is horizontal when the tilt starts: the outcome partition of that
+  state (the library's frictionless model), looked up at the tilt's opening.
+* A state on the *other* palm (at the flat pose, or left pressed into the hinge by a blocked tilt
+  when sliding transfers are forbidden) is carried by the squeeze and the tilt exactly as the
+  executor :func:`quasistatic.palms.simulate.execute` says. At the flat pose with sliding
+  transfers, the squeeze along the left baseline slides a part resting on edge j of the right
+  palm across the hinge onto edge j of the left palm (it descends toward the hinge as the right
+  palm rises); without sliding transfers it tips over the vertex at the hinge onto the left palm
+  (or stays pressed into the hinge). Such outcomes depend on the cone's previous opening, which
+  is then part of the search node.
+* Friction (Def. 4.1, Sec. 4.2, 5.2): given :math:`\mu`, a state that is frictionally unstable
+  for the tilt about to start (:func:`quasistatic.mu_crit.frictionally_unstable`) may also roll
+  once about its downhill vertex before the tilt carries it. With the library's counterclockwise
+  edge numbering the downhill vertex of edge j is its second vertex on the left palm (cw tilt):
+  the part rolls onto edge j+1; on the right palm (ccw tilt) about the first vertex onto edge
+  j-1. A rolled-to edge that is unstable keeps rolling to the stable edge of its arc of
+  :math:`C_P` (:func:`quasistatic.palms.tilt.floor_stable_edge`; the palm is still nearly
+  horizontal); if that is the edge it came from, the roll adds nothing. A rolled-to edge that is
+  itself frictionally unstable for the same tilt may roll again (the closure is taken): more
+  conservative than the thesis's single roll, and monotone in :math:`\mu`, so a sequence found
+  for :math:`\mu` is valid for every :math:`\mu' \le \mu`.
+
+Search and validation
+---------------------
+Breadth-first search over sets of states (the power-set graph of Sec. 5.1), from the set of all
+start states at the flat pose to a set inside the goal (shortest in number of tilts). Only
+reachable sets are expanded. With a non-trivial rotation group of outline and CG (Sec. 8.1.1,
+:func:`rotation_symmetry`) states in one orbit are indistinguishable and the goal is an orbit.
+Every sequence is executed in the model from every start state (and, with friction, from every
+rolled state at the start of its tilt) before it is returned; a sequence that fails is never
+returned: the failing outcome is replaced by the model's and the search is repeated.
+
+>>> from quasistatic.part import builtin_part
+>>> h = home(builtin_part("rectangle-3x2"))
+>>> h.found, h.symmetry, [str(n) for n in h.final]
+(True, 2, ['0:right', '2:right'])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import InputError
+from ..mu_crit import frictionally_unstable
+from ..part import GEOMETRY_TOL, Part
+from .graph import PALMS, Node, check_mu, check_opening
+from .manipulator import baseline_tilt, other_palm, tilt_sense
+from .plan import VALIDATION_STEP, PlanStep, parse_state
+from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge, tilt_intervals
+
+__all__ = [
+    "FLAT_POSE",
+    "MAX_ATTEMPTS",
+    "HomingMotion",
+    "HomingSequence",
+    "OutcomeTables",
+    "home",
+    "motion_set",
+    "outcome_tables",
+    "partition",
+    "power_set_graph",
+    "rotation_symmetry",
+    "state_orbits",
+    "state_sets",
+]
+
+#: The pose of the first control point: opening pi, tilt 0 (both palms one horizontal floor).
+#: Every stable edge rests stably on it on either palm, so the part can start in any state.
+FLAT_POSE = (math.pi, 0.0)
+
+#: How often a failed validation may correct an outcome and restart the search.
+MAX_ATTEMPTS = 12
+
+#: Rotations of the outline about the CG are symmetries when every vertex lands within this
+#: fraction of the part's size of a vertex (the geometry tolerance of :mod:`quasistatic.part`).
+SYMMETRY_TOL = GEOMETRY_TOL
+
+
+# ------------------------------------------------------------------------------ partition
+def partition(part: Part, edge: int, palm: str, *, sliding_transfer: bool = True,
+              min_opening: float = 0.0) -> tuple[TiltInterval, ...]:
+    """The outcome partition of the tilt from ``(edge, palm)`` that homing is built on.
+
+    The frictionless model's own partition (:func:`quasistatic.palms.tilt.tilt_intervals` with
+    ``method="model"``), never Lemma 9's closed form.
+    """
+    return tilt_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
+                          min_opening=min_opening, method="model")
+
+
+# ------------------------------------------------------------------------------ symmetry
+def rotation_symmetry(part: Part) -> tuple[int, int]:
+    """``(order, shift)`` of the rotation group of the outline and CG (Sec. 8.1.1).
+
+    The group is cyclic; its generator (the smallest rotation about the CG mapping every vertex of
+    the outline onto a vertex) maps hull edge i to hull edge ``i + shift`` (mod m). ``(1, 0)``
+    for an asymmetric part.
+
+    >>> from quasistatic.part import builtin_part
+    >>> rotation_symmetry(builtin_part("rectangle-3x2")), rotation_symmetry(builtin_part("hexagon"))
+    ((2, 2), (6, 1))
+    """
+    v = part.vertices - part.cg
+    hv = part.hull_vertices - part.cg
+    m = len(hv)
+    tol = SYMMETRY_TOL * part.size
+    r0 = math.hypot(float(hv[0, 0]), float(hv[0, 1]))
+    a0 = math.atan2(float(hv[0, 1]), float(hv[0, 0]))
+    for j in range(1, m):
+        rj = math.hypot(float(hv[j, 0]), float(hv[j, 1]))
+        if abs(rj - r0) > tol:
+            continue
+        a = math.atan2(float(hv[j, 1]), float(hv[j, 0])) - a0
+        c, s = math.cos(a), math.sin(a)
+        rot = v @ [[c, s], [-s, c]]
+        if all(min(math.hypot(float(p[0] - q[0]), float(p[1] - q[1])) for q in v) <= tol
+               for p in rot):
+            return m // j if m % j == 0 else 1, j
+    return 1, 0
+
+
+def state_orbits(part: Part) -> dict[Node, frozenset[Node]]:
+    """Each stable state's orbit under the rotation group (states of one palm)."""
+    order, shift = rotation_symmetry(part)
+    m = len(part.edges)
+    out = {}
+    for e in part.stable_edges:
+        for p in PALMS:
+            out[Node(e, p)] = frozenset(Node((e + k * shift) % m, p) for k in range(order))
+    return out
+
+
+# ------------------------------------------------------------------------------ motions
+@dataclass(frozen=True)
+class HomingMotion:
+    """A pure tilt from ``palm`` horizontal at ``opening`` (rad): "cw" from left, "ccw" from right.
+
+    ``interval`` is the elementary interval of the motion set it represents, ``slack`` the
+    distance (rad) from the opening to the nearer end of that interval.
+    """
+
+    tilt: str
+    opening: float
+    palm: str
+    interval: tuple[float, float] = (0.0, math.pi)
+
+    @property
+    def slack(self) -> float:
+        return min(self.opening - self.interval[0], self.interval[1] - self.opening)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"tilt": self.tilt, "opening": self.opening}
+
+
+def _cluster_end(cluster: list[float], min_opening: float) -> float:
+    """The representative of a cluster of nearly equal interval ends (the device limits win)."""
+    if cluster[-1] == math.pi:
+        return math.pi
+    if cluster[0] == min_opening:
+        return min_opening
+    return 0.5 * (cluster[0] + cluster[-1])
+
+
+def _pooled_motions(parts_by_palm: dict[str, list[tuple[TiltInterval, ...]]],
+                    min_opening: float) -> tuple[HomingMotion, ...]:
+    out = []
+    for palm in PALMS:
+        ends = {min_opening, math.pi}
+        for ivs in parts_by_palm[palm]:
+            ends.update(iv.lo for iv in ivs)
+            ends.update(iv.hi for iv in ivs)
+        # one critical opening found from several edges differs by round-off; ends closer
+        # than MIN_INTERVAL_WIDTH bound slivers no device can hold: one end for each cluster
+        pts: list[float] = []
+        cluster: list[float] = []
+        for x in sorted(x for x in ends if min_opening <= x <= math.pi):
+            if cluster and x - cluster[-1] > MIN_INTERVAL_WIDTH:
+                pts.append(_cluster_end(cluster, min_opening))
+                cluster = []
+            cluster.append(x)
+        pts.append(_cluster_end(cluster, min_opening))
+        for a, b in zip(pts[:-1], pts[1:], strict=True):
+            out.append(HomingMotion(tilt_sense(palm), 0.5 * (a + b), palm, (a, b)))
+    # widest intervals first: the search then prefers the motions with the largest slack
+    return tuple(sorted(out, key=lambda mo: (-(mo.interval[1] - mo.interval[0]), mo.palm,
+                                             mo.opening)))
+
+
+def motion_set(part: Part, *, sliding_transfer: bool = True,
+               min_opening: float = 0.0) -> tuple[HomingMotion, ...]:
+    """The finite motion set of Thm. 16 (one tilt per elementary interval of each palm)."""
+    return outcome_tables(part, sliding_transfer=sliding_transfer,
+                          min_opening=min_opening).motions
+
+
+# ------------------------------------------------------------------------------ outcome tables
+@dataclass(frozen=True)
+class OutcomeTables:
+    """Frictionless tilt outcomes of every stable state for every motion of the motion set.
+
+    ``outcome[(state, k)]`` is the state after motion ``k`` for a state resting on the palm the
+    motion tilts from (the palm is horizontal when the tilt starts); ``partitions[state]`` the
+    outcome partition it was read from.
+    """
+
+    part: Part
+    states: tuple[Node, ...]
+    motions: tuple[HomingMotion, ...]
+    outcome: dict[tuple[Node, int], Node] = field(repr=False)
+    partitions: dict[Node, tuple[TiltInterval, ...]] = field(repr=False)
+    sliding_transfer: bool = True
+    min_opening: float = 0.0
+
+
+def outcome_tables(part: Part, *, sliding_transfer: bool = True,
+                   min_opening: float = 0.0) -> OutcomeTables:
+    """Motion set and frictionless outcome table of ``part`` (Thm. 16)."""
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    states = tuple(Node(e, p) for p in PALMS for e in part.stable_edges)
+    parts: dict[Node, tuple[TiltInterval, ...]] = {}
+    if phi_min < math.pi:
+        for s in states:
+            parts[s] = partition(part, s.edge, s.palm, sliding_transfer=sliding_transfer,
+                                 min_opening=phi_min)
+    motions = (_pooled_motions({p: [parts[s] for s in states if s.palm == p] for p in PALMS},
+                               phi_min) if parts else ())
+    outcome: dict[tuple[Node, int], Node] = {}
+    for k, mo in enumerate(motions):
+        for s in states:
+            if s.palm != mo.palm:
+                continue
+            for iv in parts[s]:
+                if iv.lo < mo.opening < iv.hi:
+                    outcome[(s, k)] = Node(iv.to_edge, iv.to_palm)
+                    break
+    return OutcomeTables(part, states, motions, outcome, parts, bool(sliding_transfer), phi_min)
+
+
+def _rolls(part: Part, state: Node, mu: float | None) -> frozenset[Node]:
+    """The state and every state it may roll to by friction as its palm starts to tilt."""
+    if mu is None:
+        return frozenset((state,))
+    m = len(part.edges)
+    step = 1 if state.palm == "left" else -1  # downhill vertex: second (left), first (right)
+    out = {state}
+    todo = [state]
+    while todo:
+        s = todo.pop()
+        if not frictionally_unstable(part, s.edge, s.palm, mu):
+            continue
+        to = floor_stable_edge(part, (s.edge + step) % m)
+        n = Node(to, s.palm)
+        if n not in out:
+            out.add(n)
+            todo.append(n)
+    return frozenset(out)
+
+
+# ------------------------------------------------------------------------------ result
+@dataclass(frozen=True)
+class HomingSequence:
+    """A validated homing sequence (or why there is none).
+
+    ``motions[k]`` is the k-th tilt, ``state_sets[k]`` the set of states after it, ``final`` the
+    set the sequence ends in (one state, or a symmetry orbit), ``steps`` the palm motions from
+    the flat pose :data:`FLAT_POSE`, ``expanded`` the number of state sets the search expanded,
+    ``symmetry`` the order of the part's rotation group. ``to_dict()`` is the
+    ``quasistatic home --json`` document.
+    """
+
+    found: bool
+    starts: tuple[Node, ...]
+    final: tuple[Node, ...]
+    motions: tuple[HomingMotion, ...]
+    steps: tuple[PlanStep, ...]
+    state_sets: tuple[tuple[Node, ...], ...]
+    symmetry: int
+    expanded: int
+    reason: str | None
+    goal: tuple[int, str | None] | None = None
+    mu: float | None = None
+    sliding_transfer: bool = True
+    min_opening: float = 0.0
+    motion_set_size: int = 0
+    attempts: int = field(default=1, compare=False)
+
+    @property
+    def controls(self) -> tuple[tuple[float, float], ...]:
+        """The control points ``(phi, beta)`` in order (the first is :data:`FLAT_POSE`)."""
+        pts: list[tuple[float, float]] = []
+        for s in self.steps:
+            if not pts:
+                pts.append(s.start)
+            pts.append(s.end)
+        return tuple(pts)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "found": self.found,
+            "starts": [n.to_dict() for n in self.starts],
+            "final": [n.to_dict() for n in self.final],
+            "motions": [mo.to_dict() for mo in self.motions],
+            "steps": [s.to_dict() for s in self.steps],
+            "state_sets": [[n.to_dict() for n in ss] for ss in self.state_sets],
+            "symmetry": self.symmetry,
+            "expanded": self.expanded,
+            "reason": self.reason,
+        }
+
+
+# ------------------------------------------------------------------------------ mechanics
+def _baseline(phi: float, palm: str) -> tuple[float, float]:
+    return (phi, baseline_tilt(palm, phi))
+
+
+def _motion_controls(pose: tuple[float, float], mo: HomingMotion) -> list[tuple[float, float]]:
+    """Control points after ``pose``: the squeeze to the tilt's start (if any), the tilt's end."""
+    start = _baseline(mo.opening, mo.palm)
+    out = []
+    if abs(start[0] - pose[0]) > 1e-12 or abs(start[1] - pose[1]) > 1e-12:
+        out.append(start)
+    out.append(_baseline(mo.opening, other_palm(mo.palm)))
+    return out
+
+
+def _steps(motions: Sequence[HomingMotion]) -> list[PlanStep]:
+    steps: list[PlanStep] = []
+    here = FLAT_POSE
+    for mo in motions:
+        start = _baseline(mo.opening, mo.palm)
+        if abs(start[0] - here[0]) > 1e-12 or abs(start[1] - here[1]) > 1e-12:
+            steps.append(PlanStep("squeeze", here, start))
+        end = _baseline(mo.opening, other_palm(mo.palm))
+        steps.append(PlanStep("tilt", start, end))
+        here = end
+    return steps
+
+
+def _execute(part: Part, state: Node, controls: Sequence[tuple[float, float]],
+             sliding_transfer: bool) -> Node | None:
+    from .simulate import execute
+
+    res = execute(part, state.edge, state.palm, controls=list(controls),
+                  sliding_transfer=sliding_transfer, step=VALIDATION_STEP)
+    return None if res.final is None else Node(int(res.final[0]), str(res.final[1]))
+
+
+class _Search:
+    """The power-set search with its outcome caches (one part, one device, one mu)."""
+
+    def __init__(self, tables: OutcomeTables, mu: float | None) -> None:
+        self.t = tables
+        self.part = tables.part
+        self.mu = mu
+        self.carried: dict[tuple[Node, tuple[float, float], int], frozenset[Node]] = {}
+        self.override: dict[tuple[Node, tuple[float, float], int], frozenset[Node]] = {}
+
+    def pose_after(self, k: int) -> tuple[float, float]:
+        mo = self.t.motions[k]
+        return _baseline(mo.opening, other_palm(mo.palm))
+
+    def tilt_start_states(self, state: Node, pose: tuple[float, float], k: int
+                          ) -> frozenset[Node] | None:
+        """The states at the start of tilt k for ``state`` resting at ``pose`` (None: the part
+        is still on the other palm, carried through the whole motion by the model)."""
+        mo = self.t.motions[k]
+        if state.palm == mo.palm:  # on the palm that is horizontal: the squeeze keeps it
+            return _rolls(self.part, state, self.mu)
+        controls = [pose] + _motion_controls(pose, mo)[:-1]
+        if len(controls) < 2:
+            return None
+        r = _execute(self.part, state, controls, self.t.sliding_transfer)
+        if r is not None and r.palm == mo.palm:
+            return _rolls(self.part, r, self.mu)
+        return None
+
+    def tilt_image(self, r: Node, k: int) -> frozenset[Node]:
+        """Outcome of tilt ``k`` for ``r`` resting on the palm it tilts from (Markov: the part
+        lies flat on a horizontal palm, so the previous opening does not matter)."""
+        key = (r, None, k)
+        if key in self.override:
+            return self.override[key]
+        return frozenset((self.t.outcome[(r, k)],))
+
+    def image(self, state: Node, pose: tuple[float, float], k: int) -> frozenset[Node]:
+        """Every state ``state`` (resting at ``pose``) can be in after motion ``k``."""
+        mo = self.t.motions[k]
+        if state.palm == mo.palm:
+            out: frozenset[Node] = frozenset()
+            for r in _rolls(self.part, state, self.mu):
+                out |= self.tilt_image(r, k)
+            return out
+        key = (state, pose, k)
+        if key in self.override:
+            return self.override[key]
+        if key not in self.carried:
+            starts = self.tilt_start_states(state, pose, k)
+            if starts is not None:
+                img: frozenset[Node] = frozenset()
+                for r in starts:
+                    img |= self.tilt_image(r, k)
+                self.carried[key] = img
+            else:
+                controls = [pose] + _motion_controls(pose, mo)
+                f = _execute(self.part, state, controls, self.t.sliding_transfer)
+                self.carried[key] = frozenset(() if f is None else (f,))
+        return self.carried[key]
+
+    def correct(self, state: Node, pose: tuple[float, float], k: int, got: Node | None) -> None:
+        """Add the model's outcome ``got`` of motion ``k`` for ``state`` (a failed validation)."""
+        if got is None:
+            return
+        if state.palm == self.t.motions[k].palm:
+            self.override[(state, None, k)] = self.tilt_image(state, k) | {got}
+        else:
+            self.override[(state, pose, k)] = self.image(state, pose, k) | {got}
+        self.carried.clear()
+
+
+def _pose_key(states: frozenset[Node], palm: str | None, pose: tuple[float, float]
+              ) -> tuple[float, float] | None:
+    """The pose matters for the next motion only if some state is off the horizontal palm."""
+    if palm is None or any(s.palm != palm for s in states):
+        return pose
+    return None
+
+
+def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset[Node]]
+         ) -> tuple[list[int] | None, list[frozenset[Node]], int]:
+    """Shortest motion sequence (indices) from ``starts`` at the flat pose into a goal set.
+
+    Level by level; among the shortest sequences the one whose smallest slack (distance of a
+    tilt's opening from the ends of its elementary interval) is largest (Sec. 8.1.2).
+    Returns (motion indices or None, the state set after each motion, sets expanded).
+    """
+    motions = search.t.motions
+    # node: (states, horizontal palm or None at the flat pose, pose if it matters else None)
+    root = (starts, None, FLAT_POSE)
+    info: dict[Any, tuple[float, Any, int]] = {root: (math.inf, None, -1)}
+    level = [root]
+    expanded = 0
+    while level:
+        nxt: dict[Any, tuple[float, Any, int]] = {}
+        for node in level:
+            states, palm, pose = node
+            expanded += 1
+            here = FLAT_POSE if pose is None else pose  # pose None: every state is Markov
+            slack = info[node][0]
+            for k, mo in enumerate(motions):
+                if palm is not None and mo.palm != palm:
+                    continue
+                img: set[Node] = set()
+                for s in states:
+                    img |= search.image(s, here, k)
+                new_palm = other_palm(mo.palm)
+                fimg = frozenset(img)
+                child = (fimg, new_palm, _pose_key(fimg, new_palm, search.pose_after(k)))
+                if child in info:
+                    continue
+                cand = min(slack, mo.slack)
+                if child not in nxt or cand > nxt[child][0]:
+                    nxt[child] = (cand, node, k)
+        info.update(nxt)
+        goals = [c for c in nxt if c[0] and all(s.palm == c[1] for s in c[0])
+                 and any(c[0] <= g for g in goal_sets)]
+        if goals:
+            cur = max(goals, key=lambda c: nxt[c][0])  # first of the best on ties
+            seq: list[int] = []
+            sets: list[frozenset[Node]] = []
+            while info[cur][1] is not None:
+                _, prev, kk = info[cur]
+                seq.append(kk)
+                sets.append(cur[0])
+                cur = prev
+            return seq[::-1], sets[::-1], expanded
+        level = list(nxt)
+    return None, [], expanded
+
+
+def _node_pose(search: _Search, seq: Sequence[int], j: int) -> tuple[float, float]:
+    return FLAT_POSE if j == 0 else search.pose_after(seq[j - 1])
+
+
+def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
+              sets: list[frozenset[Node]]) -> tuple[Node, int, Node | None] | None:
+    """Execute the sequence from every start (and every friction-rolled state from the start of
+    its tilt). None if all end in ``sets[-1]``; else (state, motion index, model's outcome) of
+    the first motion whose predicted outcome the model did not follow."""
+    part, t = search.part, search.t
+    motions = [t.motions[k] for k in seq]
+    controls: list[tuple[float, float]] = [FLAT_POSE]
+    tilt_start: list[int] = []  # index in controls of each motion's pose before its squeeze
+    for mo in motions:
+        tilt_start.append(len(controls) - 1)
+        controls += _motion_controls(controls[-1], mo)
+    final = sets[-1]
+    checks: list[tuple[Node, int]] = [(s, 0) for s in starts]
+    if search.mu is not None:  # rolled states: from the pose before their tilt to the end
+        prev: frozenset[Node] = frozenset(starts)
+        for j, k in enumerate(seq):
+            pose = _node_pose(search, seq, j)
+            for s in prev:
+                got = search.tilt_start_states(s, pose, k)
+                if got is not None:
+                    checks += [(r, j) for r in got if r != s]
+            prev = sets[j]
+    done: set[tuple[Node, int]] = set()
+    for s, j in checks:
+        if (s, j) in done:
+            continue
+        done.add((s, j))
+        f = _execute(part, s, controls[tilt_start[j]:], t.sliding_transfer)
+        if f in final:
+            continue
+        return _first_deviation(search, s, j, seq, sets, controls, tilt_start)
+    return None
+
+
+def _first_deviation(search: _Search, s: Node, j0: int, seq: list[int],
+                     sets: list[frozenset[Node]], controls: list[tuple[float, float]],
+                     tilt_start: list[int]) -> tuple[Node, int, Node | None]:
+    """Follow ``s`` motion by motion in the model from motion ``j0``; the first motion whose
+    outcome leaves the predicted set."""
+    cur: Node | None = s
+    for j in range(j0, len(seq)):
+        assert cur is not None
+        a = tilt_start[j]
+        b = tilt_start[j + 1] + 1 if j + 1 < len(seq) else len(controls)
+        f = _execute(search.part, cur, controls[a:b], search.t.sliding_transfer)
+        if f not in sets[j]:
+            return cur, j, f
+        cur = f
+    return s, len(seq) - 1, None  # pragma: no cover - the whole run ended in the final set
+
+
+def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool = True,
+         min_opening: Any = 0.0, starts: Any = None,
+         tables: OutcomeTables | None = None) -> HomingSequence:
+    r"""A validated homing sequence for ``part`` (Def. 5.1, Thm. 16; Sec. 8.1.1 symmetry).
+
+    Parameters
+    ----------
+    part:
+        The part.
+    goal:
+        ``None`` (any single state, or orbit), ``"J:left"``, ``"J:right"``, ``"J:any"`` or
+        ``(J, palm | None)``: the final state (its orbit for a symmetric part).
+    mu:
+        Friction coefficient bound :math:`\mu \ge 0` for the friction-augmented outcomes
+        (Def. 4.1, Sec. 5.2), or None (frictionless). The sequence is valid for every
+        :math:`\mu' \le \mu`.
+    sliding_transfer, min_opening:
+        Device limits as in :func:`quasistatic.palms.plan.plan` (:math:`\phi_{min} \in [0,\pi]`).
+    starts:
+        The possible start states (``"I:palm"`` or ``(I, palm)``); default: every stable state.
+    tables:
+        Precomputed :func:`outcome_tables` of ``part`` with the same device limits.
+
+    Returns a frozen :class:`HomingSequence`; ``found=False`` with a reason when no set reachable
+    from the starts lies inside the goal. Bad input raises :class:`~quasistatic.errors.InputError`.
+    """
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    mu_v = check_mu(mu)
+    phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    sliding = bool(sliding_transfer)
+    m = len(part.edges)
+    all_states = tuple(Node(e, p) for p in PALMS for e in part.stable_edges)
+    if starts is None:
+        start_set = frozenset(all_states)
+    else:
+        if isinstance(starts, (str, Node)) or not isinstance(starts, Iterable):
+            raise InputError("starts", starts, "a list of states I:left / I:right")
+        sl = []
+        for spec in starts:
+            e, p = parse_state(spec, "starts")
+            if not 0 <= e < m or not part.edges[e].stable:
+                raise InputError("starts", spec, "a stable edge (stable edges: "
+                                 + ", ".join(str(i) for i in part.stable_edges) + ") and a palm")
+            sl.append(Node(e, str(p)))
+        if not sl:
+            raise InputError("starts", starts, "at least one start state")
+        start_set = frozenset(sl)
+    goal_key: tuple[int, str | None] | None = None
+    if goal is not None:
+        ge, gp = parse_state(goal, "goal", allow_any=True)
+        if not 0 <= ge < m:
+            raise InputError("goal", goal, f"an edge index in [0, {m - 1}] and a palm or 'any'")
+        goal_key = (ge, gp)
+    order, _ = rotation_symmetry(part)
+    orbits = state_orbits(part)
+    common: dict[str, Any] = dict(goal=goal_key, mu=mu_v, sliding_transfer=sliding,
+                                  min_opening=phi_min)
+    starts_t = tuple(sorted(start_set, key=_order))
+
+    def not_found(reason: str, expanded: int = 0, size: int = 0) -> HomingSequence:
+        return HomingSequence(False, starts_t, (), (), (), (), order, expanded, reason,
+                              motion_set_size=size, **common)
+
+    if goal_key is not None and not part.edges[goal_key[0]].stable:
+        return not_found(f"goal edge {goal_key[0]} is unstable: the part cannot rest on it "
+                         "(stable edges: " + ", ".join(str(i) for i in part.stable_edges) + ")")
+    if goal_key is None:
+        goal_sets = sorted(set(orbits.values()), key=lambda o: sorted(map(_order, o)))
+    else:
+        palms = PALMS if goal_key[1] is None else (goal_key[1],)
+        goal_sets = [orbits[Node(goal_key[0], p)] for p in palms]
+    if tables is None:
+        tables = outcome_tables(part, sliding_transfer=sliding, min_opening=phi_min)
+    elif (tables.part is not part or tables.sliding_transfer != sliding
+          or tables.min_opening != phi_min):
+        raise InputError("tables", "options differ", "outcome tables of the same part built "
+                         "with the same sliding_transfer and min_opening")
+    size = len(tables.motions)
+    if not tables.motions:
+        return not_found(f"no tilt is possible: the minimum opening {phi_min:.6g} leaves no "
+                         "opening below pi")
+    search = _Search(tables, mu_v)
+    expanded_total = 0
+    for attempt in range(1, MAX_ATTEMPTS + 1):
+        seq, sets, expanded = _bfs(search, start_set, goal_sets)
+        expanded_total += expanded
+        if seq is None:
+            return not_found(_no_sequence_reason(part, start_set, goal_key, order, expanded,
+                                                 mu_v, sliding, phi_min), expanded_total, size)
+        bad = _validate(search, start_set, seq, sets)
+        if bad is None:
+            motions = tuple(tables.motions[k] for k in seq)
+            final = tuple(sorted(sets[-1], key=_order))
+            reason = _symmetry_note(part, order, final)
+            return HomingSequence(True, starts_t, final, motions, tuple(_steps(motions)),
+                                  tuple(tuple(sorted(s, key=_order)) for s in sets), order,
+                                  expanded_total, reason, motion_set_size=size,
+                                  attempts=attempt, **common)
+        state, j, got = bad
+        search.correct(state, _node_pose(search, seq, j), seq[j], got)
+    return not_found(f"no homing sequence survived re-execution in the frictionless model after "
+                     f"{MAX_ATTEMPTS} corrected searches", expanded_total, size)
+
+
+def state_sets(tables: OutcomeTables, motions: Sequence[HomingMotion], *, mu: Any = None,
+               starts: Iterable[Node] | None = None) -> list[frozenset[Node]]:
+    """The sets of states after each of ``motions`` (members of ``tables.motions``), from
+    ``starts`` (default: every stable state) at the flat pose, with friction rolls up to ``mu``.
+
+    The same outcomes the search uses (without its validation); for checking a sequence under
+    other assumptions, e.g. a smaller friction coefficient.
+    """
+    search = _Search(tables, check_mu(mu))
+    index = {mo: k for k, mo in enumerate(tables.motions)}
+    cur = frozenset(tables.states if starts is None else starts)
+    pose = FLAT_POSE
+    out = []
+    for mo in motions:
+        if mo not in index:
+            raise InputError("motions", mo, "motions of tables.motions")
+        k = index[mo]
+        img: set[Node] = set()
+        for st in cur:
+            img |= search.image(st, pose, k)
+        cur = frozenset(img)
+        pose = search.pose_after(k)
+        out.append(cur)
+    return out
+
+
+def _order(n: Node) -> tuple[int, int]:
+    return (PALMS.index(n.palm), n.edge)
+
+
+def _symmetry_note(part: Part, order: int, final: Sequence[Node]) -> str | None:
+    if order == 1:
+        return None
+    stable = len(part.stable_edges)
+    if len(final) == stable:
+        return (f"the part's rotation group has order {order} and maps every stable edge to "
+                f"every other (a regular polygon): all stable edges behave alike in every "
+                f"motion, so nothing can be homed beyond the orbit, i.e. the palm "
+                f"({final[0].palm})")
+    return (f"homed modulo the part's rotation group (order {order}): the states of an orbit "
+            "are indistinguishable, so the final state is the orbit "
+            + "{" + ", ".join(str(n) for n in final) + "}")
+
+
+def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, str | None] | None,
+                        order: int, expanded: int, mu: float | None, sliding: bool,
+                        phi_min: float) -> str:
+    what = "one state" if order == 1 else f"one orbit of the rotation group (order {order})"
+    if goal is not None:
+        what = f"{goal[0]}:{goal[1] or 'any'}" + ("" if order == 1 else " (modulo symmetry)")
+    limits = []
+    if not sliding:
+        limits.append("no sliding transfers")
+    if phi_min > 0:
+        limits.append(f"min opening {phi_min:.6g}")
+    if mu is not None:
+        limits.append(f"friction up to mu = {mu:.6g}")
+    lim = f" with {' and '.join(limits)}" if limits else ""
+    return (f"No homing sequence to {what}{lim}: none of the {expanded} state sets reachable "
+            f"from the {len(starts)} start states by the motion set lies inside the goal")
+
+
+# ------------------------------------------------------------------------------ full graph
+def power_set_graph(part: Part, *, sliding_transfer: bool = True, min_opening: float = 0.0,
+                    mu: Any = None, tables: OutcomeTables | None = None
+                    ) -> dict[frozenset[Node], dict[int, frozenset[Node]]]:
+    r"""The full power-set graph of Sec. 5.1: every node and its arcs under the motion set.
+
+    Nodes: the set of all stable states, every non-empty set of left-palm states and every
+    non-empty set of right-palm states, :math:`2(2^N - 1) + 1 = 2^{N+1} - 1` for N stable edges.
+    Arcs: motion k from a one-palm set (tilting from that palm) or from the set of all states (at
+    the flat pose) to its image; images that leave some state pressed into the hinge (blocked
+    tilts) are not nodes of this construction and get no arc. Exponential in N: for small parts.
+    """
+    from itertools import combinations
+
+    mu_v = check_mu(mu)
+    if tables is None:
+        tables = outcome_tables(part, sliding_transfer=sliding_transfer,
+                                min_opening=min_opening)
+    search = _Search(tables, mu_v)
+    everything = frozenset(tables.states)
+    nodes: list[frozenset[Node]] = [everything]
+    for p in PALMS:
+        ps = [s for s in tables.states if s.palm == p]
+        for r in range(1, len(ps) + 1):
+            nodes += [frozenset(c) for c in combinations(ps, r)]
+    graph: dict[frozenset[Node], dict[int, frozenset[Node]]] = {}
+    for node in nodes:
+        arcs: dict[int, frozenset[Node]] = {}
+        palms = {s.palm for s in node}
+        for k, mo in enumerate(tables.motions):
+            if node is not everything and palms != {mo.palm}:
+                continue
+            img: set[Node] = set()
+            for s in node:
+                img |= search.image(s, FLAT_POSE, k)
+            if img and {s.palm for s in img} == {other_palm(mo.palm)}:
+                arcs[k] = frozenset(img)
+        graph[node] = arcs
+    return graph

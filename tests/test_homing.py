@@ -1,0 +1,305 @@
+"""Sensorless homing (thesis Ch. 5, Thm. 16, Sec. 8.1.1): known answers, validation, friction.
+
+Hand derivations: ``notes/homing.md``. Every returned sequence is re-executed here with the
+executor (independently of the search) from every start state.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from quasistatic import InputError, Part
+from quasistatic.cli import main
+from quasistatic.palms.graph import Node
+from quasistatic.palms.homing import (
+    FLAT_POSE,
+    home,
+    outcome_tables,
+    power_set_graph,
+    rotation_symmetry,
+    state_orbits,
+    state_sets,
+)
+from quasistatic.palms.manipulator import baseline_tilt
+from quasistatic.palms.simulate import execute
+from quasistatic.part import builtin_part
+from tests.polygons import random_polygon
+
+#: Openings are compared with hand-derived critical openings (one atan each); the model partition
+#: locates them by bisection to tilt.CRITICAL_TOL (1e-9), so 1e-7 is far above both.
+OPENING_TOL = 1e-7
+
+# "House" (the thesis's example part, Fig. 3.2 / 4.5: five stable edges): a square with a roof
+HOUSE = [[0, 0], [2, 0], [2, 1.5], [1, 2.5], [0, 1.5]]
+
+
+@functools.cache
+def _part(name: str) -> Part:
+    if name == "house":
+        return Part.create(HOUSE, name="house")
+    if name == "quad":
+        return Part.create(QUAD, name="quad")
+    return builtin_part(name)
+
+
+@functools.cache
+def _tables(name: str, sliding: bool = True):
+    return outcome_tables(_part(name), sliding_transfer=sliding)
+
+
+def _validate_independently(part: Part, h, sliding: bool = True) -> None:
+    """Execute h's control polyline from every start; each must end in h.final."""
+    assert h.found
+    ctrl = list(h.controls)
+    assert ctrl[0] == FLAT_POSE
+    for s in h.starts:
+        res = execute(part, s.edge, s.palm, ctrl, sliding_transfer=sliding, step=0.02)
+        assert res.final is not None
+        assert (res.final[0], res.final[1]) in {(n.edge, n.palm) for n in h.final}, (s, res)
+
+
+def _check_steps(h) -> None:
+    """Steps start at the flat pose, are continuous, pure tilts between baselines or
+    fixed-theta squeezes along the horizontal palm's baseline (dbeta/dphi = eps/2)."""
+    prev = FLAT_POSE
+    tilts = [s for s in h.steps if s.motion == "tilt"]
+    assert len(tilts) == len(h.motions)
+    for s in h.steps:
+        assert s.start == prev
+        if s.motion == "tilt":
+            assert s.start[0] == s.end[0]
+        else:
+            assert s.motion == "squeeze"
+            dphi, dbeta = s.end[0] - s.start[0], s.end[1] - s.start[1]
+            assert abs(abs(dbeta) - 0.5 * abs(dphi)) < 1e-12
+        prev = s.end
+    for mo, t in zip(h.motions, tilts, strict=True):
+        assert t.start == (mo.opening, baseline_tilt(mo.palm, mo.opening))
+        assert mo.tilt == ("cw" if mo.palm == "left" else "ccw")
+
+
+# ----------------------------------------------------------------------------- symmetry
+def test_rotation_group_of_builtins_and_asymmetric_parts():
+    assert rotation_symmetry(_part("rectangle-3x2")) == (2, 2)
+    assert rotation_symmetry(_part("square")) == (4, 1)
+    assert rotation_symmetry(_part("triangle")) == (3, 1)
+    assert rotation_symmetry(_part("hexagon")) == (6, 1)
+    assert rotation_symmetry(_part("house"))[0] == 1  # mirror-symmetric only: no rotation
+    sq = _part("square")
+    moved = sq.transformed(angle=0.7, offset=(3.0, -2.0), scale=2.5)
+    assert rotation_symmetry(moved) == (4, 1)
+    off_cg = Part.create(sq.vertices, cg=[0.5, 0.45])
+    assert rotation_symmetry(off_cg) == (1, 0)
+    # a rectangle whose CG is off-centre along its long axis keeps no rotation either
+    assert rotation_symmetry(Part.create(_part("rectangle-3x2").vertices, cg=[1.4, 1.0]))[0] == 1
+    orb = state_orbits(_part("rectangle-3x2"))
+    assert {n.edge for n in orb[next(iter(orb))]} in ({0, 2}, {1, 3})
+
+
+# ----------------------------------------------------------------------------- node count
+@pytest.mark.parametrize("name,n_stable,nodes", [("house", 5, 63), ("rectangle-3x2", 4, 31),
+                                                 ("triangle", 3, 15)])
+def test_full_power_set_graph_has_2_to_the_n_plus_1_minus_1_nodes(name, n_stable, nodes):
+    part = _part(name)
+    assert len(part.stable_edges) == n_stable
+    g = power_set_graph(part, tables=_tables(name))
+    assert len(g) == nodes == 2 ** (n_stable + 1) - 1
+    # BFS on the full construction agrees with the search over reachable sets only
+    h = home(part, tables=_tables(name))
+    everything = frozenset(_tables(name).states)
+    orbits = set(state_orbits(part).values())
+    depth, frontier, seen = 0, {everything}, {everything}
+    while not any(any(s <= o for o in orbits) for s in frontier):
+        depth += 1
+        frontier = {t for s in frontier for t in g[s].values()} - seen
+        seen |= frontier
+        assert frontier
+    assert depth == len(h.motions)
+    assert h.expanded <= nodes
+
+
+# ----------------------------------------------------------------------------- rectangle
+def test_rectangle_homes_modulo_pi_in_one_tilt_hand_derived():
+    """notes/homing.md: from the flat pose a ccw tilt at phi in (a, pi/2 - a) or
+    (pi/2 + a, pi - a), a = atan(2/3), brings every state to a long edge on the left palm."""
+    part = _part("rectangle-3x2")
+    t = _tables("rectangle-3x2")
+    a = math.atan(2.0 / 3.0)
+    good = [(a, math.pi / 2 - a), (math.pi / 2 + a, math.pi - a)]
+    right = [mo for mo in t.motions if mo.palm == "right"]
+    ends = sorted({mo.interval[0] for mo in right} | {mo.interval[1] for mo in right})
+    assert np.allclose(ends, [0.0, a, math.pi / 2 - a, math.pi / 2 + a, math.pi - a, math.pi],
+                       atol=OPENING_TOL)
+    for mo in right:
+        final = state_sets(t, [mo])[-1]
+        homes = all(n.palm == "left" for n in final) and {n.edge for n in final} == {0, 2}
+        assert homes == any(lo < mo.opening < hi for lo, hi in good), mo
+    h = home(part, tables=t)
+    assert h.found and h.symmetry == 2 and len(h.motions) == 1
+    assert {n.edge for n in h.final} == {0, 2} and len({n.palm for n in h.final}) == 1
+    assert "order 2" in h.reason
+    _validate_independently(part, h)
+    _check_steps(h)
+    # the short edges cannot be told apart either: homing to 1:left gives its orbit {1, 3}
+    g = home(part, "1:left", tables=t)
+    assert g.found and [str(n) for n in g.final] == ["1:left", "3:left"]
+    _validate_independently(part, g)
+
+
+def test_rectangle_without_sliding_transfer():
+    part = _part("rectangle-3x2")
+    h = home(part, sliding_transfer=False, tables=_tables("rectangle-3x2", False))
+    assert h.found and len(h.motions) == 1 and {n.edge for n in h.final} == {0, 2}
+    _validate_independently(part, h, sliding=False)
+
+
+# ----------------------------------------------------------------------------- the other palm
+def test_states_on_the_other_palm_are_carried_as_the_model_says():
+    """notes/homing.md: during the squeeze from the flat pose along the left baseline a part on
+    (j, right) slides across the hinge onto (j, left) (sliding transfers allowed); without them
+    it tips over its first vertex at the hinge onto (j - 1, left) iff phi < pi/2 + atan(h/s),
+    else it stays pressed into the hinge and the tilt carries it down with its palm."""
+    part = _part("rectangle-3x2")
+    m = len(part.edges)
+    for phi in (0.5, 1.5, 2.3, 2.5, 2.9):
+        squeeze = [FLAT_POSE, (phi, baseline_tilt("left", phi))]
+        tilt = squeeze + [(phi, baseline_tilt("right", phi))]
+        for e in part.stable_edges:
+            res = execute(part, e, "right", squeeze)
+            assert res.final == (e, "left")
+            edge = part.edges[e]
+            tips = phi < math.pi / 2 + math.atan(edge.height / edge.foot)
+            res = execute(part, e, "right", squeeze, sliding_transfer=False)
+            assert res.final == (((e - 1) % m, "left") if tips else (e, "right")), (phi, e)
+            if not tips:  # carried by its own palm, which ends horizontal
+                end = execute(part, e, "right", tilt, sliding_transfer=False)
+                assert end.final == (e, "right")
+    # the search uses exactly these outcomes
+    t = _tables("rectangle-3x2", False)
+    mo = next(mo for mo in t.motions if mo.palm == "left" and mo.opening > 2.6)
+    got = state_sets(t, [mo], starts=[Node(0, "right")])[-1]
+    assert {(n.edge, n.palm) for n in got} == {(0, "right")}
+
+
+# ----------------------------------------------------------------------------- orbits
+@pytest.mark.parametrize("name,order", [("square", 4), ("triangle", 3), ("hexagon", 6)])
+def test_regular_polygons_home_only_to_a_palm(name, order):
+    part = _part(name)
+    h = home(part, tables=_tables(name))
+    assert h.found and h.symmetry == order
+    assert len(h.final) == len(part.stable_edges) == order
+    assert len({n.palm for n in h.final}) == 1
+    assert "regular polygon" in h.reason and "orbit" in h.reason
+    _validate_independently(part, h)
+    _check_steps(h)
+    g = home(part, "0:right", tables=_tables(name))
+    assert g.found and {n.palm for n in g.final} == {"right"} and len(g.final) == order
+
+
+# ----------------------------------------------------------------------------- friction
+def test_friction_sequence_holds_for_every_smaller_mu():
+    part = _part("house")
+    t = _tables("house")
+    found = {}
+    for mu in (None, 0.6):
+        h = found[mu] = home(part, mu=mu, tables=t)
+        assert h.found
+        if mu is None:
+            continue
+        _validate_independently(part, h)
+        big = state_sets(t, h.motions, mu=mu)
+        assert big[-1] <= frozenset(h.final)
+        for small in (None, 0.0, 0.5 * mu, mu):
+            sets = state_sets(t, h.motions, mu=small)
+            assert all(a <= b for a, b in zip(sets, big, strict=True)), (mu, small)
+            assert sets[-1] <= frozenset(h.final)
+    # a larger mu can only make homing harder: the sequence never gets shorter
+    assert len(found[None].motions) <= len(found[0.6].motions)
+
+
+def test_friction_rolls_follow_the_ccw_numbering():
+    """On the left palm (next tilt cw) the part rolls about the edge's second vertex onto edge
+    j + 1; on the right palm about the first vertex onto edge j - 1 (mu above every mu_crit)."""
+    from quasistatic.palms.homing import _rolls
+
+    part = _part("house")
+    assert Node(1, "left") in _rolls(part, Node(0, "left"), 100.0)
+    assert Node(4, "right") in _rolls(part, Node(0, "right"), 100.0)
+    assert _rolls(part, Node(0, "left"), None) == {Node(0, "left")}
+    assert _rolls(part, Node(0, "left"), 0.0) == {Node(0, "left")}
+
+
+# ----------------------------------------------------------------------------- random polygons
+@pytest.mark.parametrize("seed", [3])
+def test_validated_from_every_start_on_random_polygons(seed):
+    rng = np.random.default_rng(seed)
+    part = random_polygon(rng, 5)
+    for sliding in (True, False):
+        h = home(part, sliding_transfer=sliding)
+        if h.found:
+            assert rotation_symmetry(part)[0] == 1 and len(h.final) == 1
+            _validate_independently(part, h, sliding)
+            _check_steps(h)
+            assert len(h.state_sets) == len(h.motions)
+            sizes = [len(s) for s in h.state_sets]
+            assert sizes == sorted(sizes, reverse=True)  # frictionless: sets never grow
+        else:
+            assert h.reason and h.reason.startswith("No homing sequence")
+
+
+# ----------------------------------------------------------------------------- input, CLI
+def test_bad_input_and_unreachable_goals():
+    part = _part("rectangle-3x2")
+    t = _tables("rectangle-3x2")
+    with pytest.raises(InputError, match="goal"):
+        home(part, "0:middle", tables=t)
+    with pytest.raises(InputError, match="goal"):
+        home(part, "9:left", tables=t)
+    with pytest.raises(InputError, match="mu"):
+        home(part, mu=-1.0, tables=t)
+    with pytest.raises(InputError, match="starts"):
+        home(part, starts=["7:left"], tables=t)
+    with pytest.raises(InputError, match="min_opening"):
+        home(part, min_opening=4.0)
+    with pytest.raises(InputError, match="tables"):
+        home(part, sliding_transfer=False, tables=t)
+    h = home(part, min_opening=math.pi)
+    assert not h.found and "minimum opening" in h.reason
+    # a known subset of starts: the two long edges on the right palm
+    h = home(part, starts=["0:right", "2:right"], tables=t)
+    assert h.found and len(h.starts) == 2
+
+
+def test_cli_json_contract_and_errors(capsys, tmp_path):
+    assert main(["home", "rectangle-3x2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert list(doc) == ["found", "starts", "final", "motions", "steps", "state_sets",
+                         "symmetry", "expanded", "reason"]
+    assert doc["found"] and doc["symmetry"] == 2 and len(doc["starts"]) == 8
+    assert doc["steps"][0]["start"] == {"opening": math.pi, "tilt": 0.0}
+    assert set(doc["motions"][0]) == {"tilt", "opening"}
+    assert main(["home", "rectangle-3x2", "--mu", "-1", "--json"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "mu" in err
+    assert main(["home", "rectangle-3x2", "--goal", "1:nowhere"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    out = tmp_path / "home.png"
+    assert main(["home", "square", "--plot", str(out)]) == 0
+    assert "regular polygon" in capsys.readouterr().out and out.stat().st_size > 0
+
+
+def test_cli_plot_without_matplotlib_is_one_line(capsys, tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    assert main(["home", "square", "--plot", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "[plot]" in err
+    assert not (tmp_path / "x.png").exists()
+
+
+QUAD = [[0, 0], [3, 0], [2, 2], [0, 1]]
