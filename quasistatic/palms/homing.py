@@ -58,7 +58,7 @@ returned: the failing outcome is replaced by the model's and the search is repea
 >>> from quasistatic.part import builtin_part
 >>> h = home(builtin_part("rectangle-3x2"))
 >>> h.found, h.symmetry, [str(n) for n in h.final]
-(True, 2, ['0:right', '2:right'])
+(True, 2, ['0:left', '2:left'])
 """
 
 from __future__ import annotations
