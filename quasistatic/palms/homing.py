@@ -74,7 +74,7 @@ from ..part import GEOMETRY_TOL, Part
 from .graph import PALMS, Node, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
 from .plan import VALIDATION_STEP, PlanStep, parse_state
-from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge, tilt_intervals
+from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
 
 __all__ = [
     "FLAT_POSE",
@@ -99,6 +99,11 @@ FLAT_POSE = (math.pi, 0.0)
 #: How often a failed validation may correct an outcome and restart the search.
 MAX_ATTEMPTS = 12
 
+#: Length (rad) of the short squeeze that first settles a state off the horizontal palm (one
+#: validation increment): if it then rests on a stable edge of that palm it stays for the rest
+#: of the squeeze, and the whole baseline need not be followed.
+SWEEP_PROBE = VALIDATION_STEP
+
 #: Rotations of the outline about the CG are symmetries when every vertex lands within this
 #: fraction of the part's size of a vertex (the geometry tolerance of :mod:`quasistatic.part`).
 SYMMETRY_TOL = GEOMETRY_TOL
@@ -109,11 +114,22 @@ def partition(part: Part, edge: int, palm: str, *, sliding_transfer: bool = True
               min_opening: float = 0.0) -> tuple[TiltInterval, ...]:
     """The outcome partition of the tilt from ``(edge, palm)`` that homing is built on.
 
-    The frictionless model's own partition (:func:`quasistatic.palms.tilt.tilt_intervals` with
-    ``method="model"``), never Lemma 9's closed form.
+    The frictionless model's exact partition (:func:`quasistatic.palms.tilt.tilt_intervals` with
+    ``method="exact"``: critical openings from the geometry, the model's outcome per interval),
+    never Lemma 9's closed form.
     """
-    return tilt_intervals(part, edge, palm, sliding_transfer=sliding_transfer,
-                          min_opening=min_opening, method="model")
+    return _partitions(part, [Node(edge, palm)], sliding_transfer, min_opening)[Node(edge, palm)]
+
+
+def _partitions(part: Part, states: Sequence[Node], sliding_transfer: bool,
+                min_opening: float) -> dict[Node, tuple[TiltInterval, ...]]:
+    """:func:`partition` of several states in one batch (the exact route computes them
+    together)."""
+    from .partition import tilt_partitions
+
+    got = tilt_partitions(part, [(s.edge, s.palm) for s in states],
+                          sliding_transfer=sliding_transfer, min_opening=min_opening)
+    return {s: got[(s.edge, s.palm)] for s in states}
 
 
 # ------------------------------------------------------------------------------ symmetry
@@ -249,9 +265,7 @@ def outcome_tables(part: Part, *, sliding_transfer: bool = True,
     states = tuple(Node(e, p) for p in PALMS for e in part.stable_edges)
     parts: dict[Node, tuple[TiltInterval, ...]] = {}
     if phi_min < math.pi:
-        for s in states:
-            parts[s] = partition(part, s.edge, s.palm, sliding_transfer=sliding_transfer,
-                                 min_opening=phi_min)
+        parts = _partitions(part, states, bool(sliding_transfer), phi_min)
     motions = (_pooled_motions({p: [parts[s] for s in states if s.palm == p] for p in PALMS},
                                phi_min) if parts else ())
     outcome: dict[tuple[Node, int], Node] = {}
@@ -382,27 +396,66 @@ class _Search:
         self.t = tables
         self.part = tables.part
         self.mu = mu
-        self.carried: dict[tuple[Node, tuple[float, float], int], frozenset[Node]] = {}
-        self.override: dict[tuple[Node, tuple[float, float], int], frozenset[Node]] = {}
+        self.stable = frozenset(tables.states)
+        self.openings = {p: sorted({mo.opening for mo in tables.motions if mo.palm == p})
+                         for p in PALMS}
+        self.index = {(mo.palm, mo.opening): k for k, mo in enumerate(tables.motions)}
+        self.sweeps: dict[tuple[Node, tuple[float, float], str], dict[float, Node | None]] = {}
+        self.held: dict[tuple[Node, int], Node | None] = {}
+        self.override: dict[tuple[Node, tuple[float, float] | None, int], frozenset[Node]] = {}
 
     def pose_after(self, k: int) -> tuple[float, float]:
         mo = self.t.motions[k]
         return _baseline(mo.opening, other_palm(mo.palm))
 
+    def markov(self, state: Node, palm: str | None) -> bool:
+        """Whether ``state`` rests flat on a stable edge on the horizontal ``palm``: its next
+        tilt's outcome is then the table's, whatever the cone did before. Otherwise (on the
+        other palm, pressed into the hinge, or on an edge that is unstable on a floor and
+        propped by the other palm) the model carries it from the actual pose."""
+        return state.palm == palm and state in self.stable
+
+    def sweep(self, state: Node, pose: tuple[float, float], palm: str) -> dict[float, Node | None]:
+        """Where ``state``, resting at ``pose``, is when the squeeze along ``palm``'s baseline
+        reaches each opening of ``palm``'s motions: one model execution up, one down."""
+        key = (state, pose, palm)
+        if key in self.sweeps:
+            return self.sweeps[key]
+        out: dict[float, Node | None] = {}
+        ops = self.openings[palm]
+        for sign, way in ((1.0, [x for x in ops if x > pose[0]]),
+                          (-1.0, [x for x in reversed(ops) if x < pose[0]])):
+            if not way:
+                continue
+            # a part that comes to rest on a stable edge of the horizontal palm stays there for
+            # the rest of the squeeze (the baseline lies in that edge's region): a short first
+            # squeeze settles most states without following the whole baseline
+            first = min(abs(way[0] - pose[0]), SWEEP_PROBE)
+            probe = pose[0] + sign * first
+            r = _nodes_at(self.part, state, pose, [_baseline(probe, palm)],
+                          self.t.sliding_transfer)[probe]
+            if r is not None and self.markov(r, palm):
+                out.update(dict.fromkeys(way, r))
+            else:
+                out.update(_nodes_at(self.part, state, pose, [_baseline(x, palm) for x in way],
+                                     self.t.sliding_transfer))
+        if any(x == pose[0] for x in ops):
+            out[pose[0]] = state
+        self.sweeps[key] = out
+        return out
+
     def tilt_start_states(self, state: Node, pose: tuple[float, float], k: int
-                          ) -> frozenset[Node] | None:
-        """The states at the start of tilt k for ``state`` resting at ``pose`` (None: the part
-        is still on the other palm, carried through the whole motion by the model)."""
+                          ) -> tuple[frozenset[Node], bool]:
+        """The states at the start of tilt k for ``state`` resting at ``pose`` and whether they
+        are Markov (then friction rolls are included; else it is the one state the model says,
+        for the tilt to carry)."""
         mo = self.t.motions[k]
-        if state.palm == mo.palm:  # on the palm that is horizontal: the squeeze keeps it
-            return _rolls(self.part, state, self.mu)
-        controls = [pose] + _motion_controls(pose, mo)[:-1]
-        if len(controls) < 2:
-            return None
-        r = _execute(self.part, state, controls, self.t.sliding_transfer)
-        if r is not None and r.palm == mo.palm:
-            return _rolls(self.part, r, self.mu)
-        return None
+        if self.markov(state, mo.palm):  # on the palm that is horizontal: the squeeze keeps it
+            return _rolls(self.part, state, self.mu), True
+        r = self.sweep(state, pose, mo.palm).get(mo.opening)
+        if r is not None and self.markov(r, mo.palm):
+            return _rolls(self.part, r, self.mu), True
+        return frozenset(() if r is None else (r,)), False
 
     def tilt_image(self, r: Node, k: int) -> frozenset[Node]:
         """Outcome of tilt ``k`` for ``r`` resting on the palm it tilts from (Markov: the part
@@ -412,45 +465,72 @@ class _Search:
             return self.override[key]
         return frozenset((self.t.outcome[(r, k)],))
 
+    def held_image(self, r: Node, k: int) -> frozenset[Node]:
+        """Outcome of tilt ``k`` for a non-Markov ``r`` at the tilt's start (its configuration
+        there is fixed by ``r`` and the cone, so one model execution per (r, k))."""
+        if (r, k) not in self.held:
+            mo = self.t.motions[k]
+            self.held[(r, k)] = _execute(self.part, r, [_baseline(mo.opening, mo.palm),
+                                                        self.pose_after(k)],
+                                         self.t.sliding_transfer)
+        f = self.held[(r, k)]
+        return frozenset(() if f is None else (f,))
+
     def image(self, state: Node, pose: tuple[float, float], k: int) -> frozenset[Node]:
         """Every state ``state`` (resting at ``pose``) can be in after motion ``k``."""
-        mo = self.t.motions[k]
-        if state.palm == mo.palm:
-            out: frozenset[Node] = frozenset()
-            for r in _rolls(self.part, state, self.mu):
-                out |= self.tilt_image(r, k)
-            return out
         key = (state, pose, k)
         if key in self.override:
             return self.override[key]
-        if key not in self.carried:
-            starts = self.tilt_start_states(state, pose, k)
-            if starts is not None:
-                img: frozenset[Node] = frozenset()
-                for r in starts:
-                    img |= self.tilt_image(r, k)
-                self.carried[key] = img
-            else:
-                controls = [pose] + _motion_controls(pose, mo)
-                f = _execute(self.part, state, controls, self.t.sliding_transfer)
-                self.carried[key] = frozenset(() if f is None else (f,))
-        return self.carried[key]
+        starts, markov = self.tilt_start_states(state, pose, k)
+        out: frozenset[Node] = frozenset()
+        for r in starts:
+            out |= self.tilt_image(r, k) if markov else self.held_image(r, k)
+        return out
 
     def correct(self, state: Node, pose: tuple[float, float], k: int, got: Node | None) -> None:
         """Add the model's outcome ``got`` of motion ``k`` for ``state`` (a failed validation)."""
         if got is None:
             return
-        if state.palm == self.t.motions[k].palm:
+        if self.markov(state, self.t.motions[k].palm):
             self.override[(state, None, k)] = self.tilt_image(state, k) | {got}
         else:
             self.override[(state, pose, k)] = self.image(state, pose, k) | {got}
-        self.carried.clear()
 
 
-def _pose_key(states: frozenset[Node], palm: str | None, pose: tuple[float, float]
-              ) -> tuple[float, float] | None:
-    """The pose matters for the next motion only if some state is off the horizontal palm."""
-    if palm is None or any(s.palm != palm for s in states):
+def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
+              points: Sequence[tuple[float, float]], sliding_transfer: bool
+              ) -> dict[float, Node | None]:
+    """The resting node at each of ``points`` (by opening) when the executor runs the polyline
+    ``pose, *points`` from ``state``: read from its trajectory, which has one entry at every
+    control point (the end of each segment's last increment)."""
+    from .energy import TRACK_TOL, _Cone, _Geometry, _resting
+    from .simulate import execute
+
+    res = execute(part, state.edge, state.palm, controls=[pose, *points],
+                  sliding_transfer=sliding_transfer, step=VALIDATION_STEP)
+    geo = _Geometry(part)
+    out: dict[float, Node | None] = {}
+    idx = 0
+    prev = pose
+    palm = state.palm
+    for i, (pb, bb) in enumerate(points):
+        idx += max(1, math.ceil(max(abs(pb - prev[0]), abs(bb - prev[1])) / VALIDATION_STEP))
+        prev = (pb, bb)
+        if i == len(points) - 1:
+            node = res.final
+        else:
+            phi, beta, theta = res.trajectory[idx]
+            node = _resting(geo, _Cone(phi, beta), theta, palm, TRACK_TOL)
+        out[pb] = None if node is None else Node(int(node[0]), str(node[1]))
+        if node is not None:
+            palm = str(node[1])
+    return out
+
+
+def _pose_key(search: _Search, states: frozenset[Node], palm: str | None,
+              pose: tuple[float, float]) -> tuple[float, float] | None:
+    """The pose matters for the next motion only if some state is not Markov there."""
+    if palm is None or not all(search.markov(s, palm) for s in states):
         return pose
     return None
 
@@ -484,14 +564,14 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                     img |= search.image(s, here, k)
                 new_palm = other_palm(mo.palm)
                 fimg = frozenset(img)
-                child = (fimg, new_palm, _pose_key(fimg, new_palm, search.pose_after(k)))
+                child = (fimg, new_palm, _pose_key(search, fimg, new_palm, search.pose_after(k)))
                 if child in info:
                     continue
                 cand = min(slack, mo.slack)
                 if child not in nxt or cand > nxt[child][0]:
                     nxt[child] = (cand, node, k)
         info.update(nxt)
-        goals = [c for c in nxt if c[0] and all(s.palm == c[1] for s in c[0])
+        goals = [c for c in nxt if c[0] and all(search.markov(s, c[1]) for s in c[0])
                  and any(c[0] <= g for g in goal_sets)]
         if goals:
             cur = max(goals, key=lambda c: nxt[c][0])  # first of the best on ties
@@ -530,8 +610,8 @@ def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
         for j, k in enumerate(seq):
             pose = _node_pose(search, seq, j)
             for s in prev:
-                got = search.tilt_start_states(s, pose, k)
-                if got is not None:
+                got, markov = search.tilt_start_states(s, pose, k)
+                if markov:
                     checks += [(r, j) for r in got if r != s]
             prev = sets[j]
     done: set[tuple[Node, int]] = set()
