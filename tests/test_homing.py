@@ -303,3 +303,51 @@ def test_cli_plot_without_matplotlib_is_one_line(capsys, tmp_path, monkeypatch):
 
 
 QUAD = [[0, 0], [3, 0], [2, 2], [0, 1]]
+
+
+def _lemma9_openings(part: Part, edge: int, palm: str) -> list[float]:
+    """phi* = pi/2 - (gamma_k - alpha_e) (left) or (gamma_k - alpha_e) - pi/2 (right), mod 2 pi,
+    for the CG-to-vertex directions gamma_k (notes/cone-manipulator.md); those in (0, pi)."""
+    d = part.edges[edge].direction
+    alpha = math.atan2(d[1], d[0])
+    out = []
+    for v in part.hull_vertices - part.cg:
+        rel = math.atan2(v[1], v[0]) - alpha
+        x = (math.pi / 2 - rel if palm == "left" else rel - math.pi / 2) % (2 * math.pi)
+        if 0 < x < math.pi:
+            out.append(x)
+    return sorted(out)
+
+
+def test_quadrilateral_hand_derived_three_tilts():
+    """notes/homing.md section 6: cw in (2.2091, 2.4711), ccw in (0.6648, 1.3961), cw in
+    (2.2091, 2.4711) homes (0,0), (3,0), (2,2), (0,1) to 2:right; no two tilts do."""
+    part = _part("quad")
+    t = _tables("quad")
+    assert rotation_symmetry(part) == (1, 0)
+    for s, ivs in t.partitions.items():
+        if (s.edge, s.palm) == (3, "right"):
+            continue  # the one state where the model's partition differs from Lemma 9
+        inner = [iv.hi for iv in ivs[:-1]]
+        assert np.allclose(inner, _lemma9_openings(part, s.edge, s.palm), atol=OPENING_TOL)
+    lo1 = math.pi / 2 + math.atan(3 / 17) + math.atan(1 / 2)
+    hi1 = 1.5 * math.pi - math.atan(15 / 7) - math.atan(2)
+    lo2 = next(iv.hi for iv in t.partitions[Node(2, "right")] if iv.lo == 0.0)
+    hi2 = next(iv.hi for iv in t.partitions[Node(0, "right")] if iv.lo == 0.0)
+    assert (round(lo1, 4), round(hi1, 4), round(lo2, 4), round(hi2, 4)) == (
+        2.2091, 2.4711, 0.6648, 1.3961)
+    h = home(part, tables=t)
+    assert h.found and [str(n) for n in h.final] == ["2:right"] and h.reason is None
+    assert [mo.tilt for mo in h.motions] == ["cw", "ccw", "cw"]
+    for mo, (lo, hi) in zip(h.motions, [(lo1, hi1), (lo2, hi2), (lo1, hi1)], strict=True):
+        assert lo < mo.opening < hi
+    assert [[str(n) for n in s] for s in h.state_sets] == [
+        ["0:right", "2:right"], ["1:left", "2:left"], ["2:right"]]
+    _validate_independently(part, h)
+    _check_steps(h)
+    # no sequence of two tilts (alternating senses after the first) homes it
+    for a in t.motions:
+        for b in t.motions:
+            if b.palm == a.palm:
+                continue
+            assert len(state_sets(t, [a, b])[-1]) > 1

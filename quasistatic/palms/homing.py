@@ -179,18 +179,16 @@ def state_orbits(part: Part) -> dict[Node, frozenset[Node]]:
 class HomingMotion:
     """A pure tilt from ``palm`` horizontal at ``opening`` (rad): "cw" from left, "ccw" from right.
 
-    ``interval`` is the elementary interval of the motion set it represents, ``slack`` the
-    distance (rad) from the opening to the nearer end of that interval.
+    ``interval`` is the elementary interval of the motion set it represents; ``slack`` the
+    distance (rad) from the opening to the nearest end of that interval or closed-form special
+    opening inside it (a four-point contact, where the model's tilt is degenerate).
     """
 
     tilt: str
     opening: float
     palm: str
     interval: tuple[float, float] = (0.0, math.pi)
-
-    @property
-    def slack(self) -> float:
-        return min(self.opening - self.interval[0], self.interval[1] - self.opening)
+    slack: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         return {"tilt": self.tilt, "opening": self.opening}
@@ -205,10 +203,13 @@ def _cluster_end(cluster: list[float], min_opening: float) -> float:
     return 0.5 * (cluster[0] + cluster[-1])
 
 
-def _pooled_motions(parts_by_palm: dict[str, list[tuple[TiltInterval, ...]]],
+def _pooled_motions(part: Part, parts_by_palm: dict[str, list[tuple[TiltInterval, ...]]],
                     min_opening: float) -> tuple[HomingMotion, ...]:
+    from .partition import closed_form_openings
+
     out = []
     for palm in PALMS:
+        special = [float(x) for x in closed_form_openings(part, palm)]
         ends = {min_opening, math.pi}
         for ivs in parts_by_palm[palm]:
             ends.update(iv.lo for iv in ivs)
@@ -224,10 +225,15 @@ def _pooled_motions(parts_by_palm: dict[str, list[tuple[TiltInterval, ...]]],
             cluster.append(x)
         pts.append(_cluster_end(cluster, min_opening))
         for a, b in zip(pts[:-1], pts[1:], strict=True):
-            out.append(HomingMotion(tilt_sense(palm), 0.5 * (a + b), palm, (a, b)))
-    # widest intervals first: the search then prefers the motions with the largest slack
-    return tuple(sorted(out, key=lambda mo: (-(mo.interval[1] - mo.interval[0]), mo.palm,
-                                             mo.opening)))
+            # the outcome is constant inside; keep away from the four-point contacts too (the
+            # triangle's interval (0, 2 pi/3) has one at its midpoint pi/3)
+            cuts = [a, *sorted(x for x in special if a + MIN_INTERVAL_WIDTH < x
+                               < b - MIN_INTERVAL_WIDTH), b]
+            lo, hi = max(zip(cuts[:-1], cuts[1:], strict=True), key=lambda g: g[1] - g[0])
+            out.append(HomingMotion(tilt_sense(palm), 0.5 * (lo + hi), palm, (a, b),
+                                    0.5 * (hi - lo)))
+    # largest slack first: on ties the search keeps the first
+    return tuple(sorted(out, key=lambda mo: (-mo.slack, mo.palm, mo.opening)))
 
 
 def motion_set(part: Part, *, sliding_transfer: bool = True,
@@ -266,7 +272,7 @@ def outcome_tables(part: Part, *, sliding_transfer: bool = True,
     parts: dict[Node, tuple[TiltInterval, ...]] = {}
     if phi_min < math.pi:
         parts = _partitions(part, states, bool(sliding_transfer), phi_min)
-    motions = (_pooled_motions({p: [parts[s] for s in states if s.palm == p] for p in PALMS},
+    motions = (_pooled_motions(part, {p: [parts[s] for s in states if s.palm == p] for p in PALMS},
                                phi_min) if parts else ())
     outcome: dict[tuple[Node, int], Node] = {}
     for k, mo in enumerate(motions):
@@ -433,12 +439,13 @@ class _Search:
             first = min(abs(way[0] - pose[0]), SWEEP_PROBE)
             probe = pose[0] + sign * first
             r = _nodes_at(self.part, state, pose, [_baseline(probe, palm)],
-                          self.t.sliding_transfer)[probe]
+                          self.t.sliding_transfer)[0]
             if r is not None and self.markov(r, palm):
                 out.update(dict.fromkeys(way, r))
             else:
-                out.update(_nodes_at(self.part, state, pose, [_baseline(x, palm) for x in way],
-                                     self.t.sliding_transfer))
+                out.update(zip(way, _nodes_at(self.part, state, pose,
+                                              [_baseline(x, palm) for x in way],
+                                              self.t.sliding_transfer), strict=True))
         if any(x == pose[0] for x in ops):
             out[pose[0]] = state
         self.sweeps[key] = out
@@ -499,17 +506,17 @@ class _Search:
 
 def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
               points: Sequence[tuple[float, float]], sliding_transfer: bool
-              ) -> dict[float, Node | None]:
-    """The resting node at each of ``points`` (by opening) when the executor runs the polyline
+              ) -> list[Node | None]:
+    """The resting node at each of ``points`` when the executor runs the polyline
     ``pose, *points`` from ``state``: read from its trajectory, which has one entry at every
-    control point (the end of each segment's last increment)."""
+    control point (the end of each segment's last increment); the last is its final node."""
     from .energy import TRACK_TOL, _Cone, _Geometry, _resting
     from .simulate import execute
 
     res = execute(part, state.edge, state.palm, controls=[pose, *points],
                   sliding_transfer=sliding_transfer, step=VALIDATION_STEP)
     geo = _Geometry(part)
-    out: dict[float, Node | None] = {}
+    out: list[Node | None] = []
     idx = 0
     prev = pose
     palm = state.palm
@@ -521,7 +528,7 @@ def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
         else:
             phi, beta, theta = res.trajectory[idx]
             node = _resting(geo, _Cone(phi, beta), theta, palm, TRACK_TOL)
-        out[pb] = None if node is None else Node(int(node[0]), str(node[1]))
+        out.append(None if node is None else Node(int(node[0]), str(node[1])))
         if node is not None:
             palm = str(node[1])
     return out
@@ -593,17 +600,19 @@ def _node_pose(search: _Search, seq: Sequence[int], j: int) -> tuple[float, floa
 
 def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
               sets: list[frozenset[Node]]) -> tuple[Node, int, Node | None] | None:
-    """Execute the sequence from every start (and every friction-rolled state from the start of
-    its tilt). None if all end in ``sets[-1]``; else (state, motion index, model's outcome) of
-    the first motion whose predicted outcome the model did not follow."""
-    part, t = search.part, search.t
+    """Execute the sequence from every start (and every friction-rolled state from the pose
+    before its tilt) in one run each. None if after every motion the part is in that motion's
+    predicted set; else (state before, motion index, model's state after) of the first motion
+    whose predicted outcome the model did not follow."""
+    t = search.t
     motions = [t.motions[k] for k in seq]
     controls: list[tuple[float, float]] = [FLAT_POSE]
-    tilt_start: list[int] = []  # index in controls of each motion's pose before its squeeze
+    first: list[int] = []  # index in controls of each motion's pose before its squeeze
+    ends: list[int] = []  # index in controls of each motion's tilt end
     for mo in motions:
-        tilt_start.append(len(controls) - 1)
+        first.append(len(controls) - 1)
         controls += _motion_controls(controls[-1], mo)
-    final = sets[-1]
+        ends.append(len(controls) - 1)
     checks: list[tuple[Node, int]] = [(s, 0) for s in starts]
     if search.mu is not None:  # rolled states: from the pose before their tilt to the end
         prev: frozenset[Node] = frozenset(starts)
@@ -614,33 +623,17 @@ def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
                 if markov:
                     checks += [(r, j) for r in got if r != s]
             prev = sets[j]
-    done: set[tuple[Node, int]] = set()
-    for s, j in checks:
-        if (s, j) in done:
-            continue
-        done.add((s, j))
-        f = _execute(part, s, controls[tilt_start[j]:], t.sliding_transfer)
-        if f in final:
-            continue
-        return _first_deviation(search, s, j, seq, sets, controls, tilt_start)
+    for s, j in dict.fromkeys(checks):
+        nodes = _nodes_at(search.part, s, controls[first[j]], controls[first[j] + 1:],
+                          t.sliding_transfer)
+        before = s
+        for jj in range(j, len(seq)):
+            after = nodes[ends[jj] - first[j] - 1]
+            if after not in sets[jj]:
+                return before, jj, after
+            assert after is not None
+            before = after
     return None
-
-
-def _first_deviation(search: _Search, s: Node, j0: int, seq: list[int],
-                     sets: list[frozenset[Node]], controls: list[tuple[float, float]],
-                     tilt_start: list[int]) -> tuple[Node, int, Node | None]:
-    """Follow ``s`` motion by motion in the model from motion ``j0``; the first motion whose
-    outcome leaves the predicted set."""
-    cur: Node | None = s
-    for j in range(j0, len(seq)):
-        assert cur is not None
-        a = tilt_start[j]
-        b = tilt_start[j + 1] + 1 if j + 1 < len(seq) else len(controls)
-        f = _execute(search.part, cur, controls[a:b], search.t.sliding_transfer)
-        if f not in sets[j]:
-            return cur, j, f
-        cur = f
-    return s, len(seq) - 1, None  # pragma: no cover - the whole run ended in the final set
 
 
 def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool = True,
