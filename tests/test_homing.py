@@ -279,8 +279,8 @@ def test_bad_input_and_unreachable_goals():
 def test_cli_json_contract_and_errors(capsys, tmp_path):
     assert main(["home", "rectangle-3x2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert list(doc) == ["found", "starts", "final", "motions", "steps", "state_sets",
-                         "symmetry", "expanded", "reason"]
+    assert list(doc)[:9] == ["found", "starts", "final", "motions", "steps", "state_sets",
+                             "symmetry", "expanded", "reason"]  # then the CLI's "parameters"
     assert doc["found"] and doc["symmetry"] == 2 and len(doc["starts"]) == 8
     assert doc["steps"][0]["start"] == {"opening": math.pi, "tilt": 0.0}
     assert set(doc["motions"][0]) == {"tilt", "opening"}

@@ -10,17 +10,14 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import QuasistaticError
+from ..extras import require
 from ..palms.homing import HomingSequence, home
 from ..part import load_part
+from .framework import resolved_parameters, warn_angle
 from .plan import _min_opening
 
 NAME = "home"
 HELP = "sensorless homing sequence: palm motions that bring the part from any state to one"
-
-
-class MissingExtraError(QuasistaticError):
-    """An optional extra (here ``plot``) is not installed."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -42,19 +39,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> HomingSequence:
+    if args.plot:
+        require("matplotlib", "plot", "--plot")
+    warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     h = home(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
              min_opening=_min_opening(args.min_opening))
     if args.plot and h.found:
-        try:
-            import matplotlib  # noqa: F401
-        except ImportError:
-            raise MissingExtraError("quasistatic home --plot needs matplotlib: "
-                                    "pip install '.[plot]'") from None
         from ..palms.plot import plot_homing
 
         plot_homing(part, h, args.plot)
     return h
+
+
+def parameters(args: argparse.Namespace, result: object) -> dict:
+    """The command line's options, ``--min-opening`` resolved (no limit: 0)."""
+    return {**resolved_parameters(args), "min_opening": _min_opening(args.min_opening)}
 
 
 def format_text(h: HomingSequence) -> str:

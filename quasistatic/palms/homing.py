@@ -73,7 +73,7 @@ from ..mu_crit import frictionally_unstable
 from ..part import GEOMETRY_TOL, Part
 from .graph import PALMS, Node, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
-from .plan import VALIDATION_STEP, PlanStep, parse_state
+from .plan import VALIDATION_STEP, PlanStep, controls_of, parse_state
 from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
 
 __all__ = [
@@ -337,12 +337,7 @@ class HomingSequence:
     @property
     def controls(self) -> tuple[tuple[float, float], ...]:
         """The control points ``(phi, beta)`` in order (the first is :data:`FLAT_POSE`)."""
-        pts: list[tuple[float, float]] = []
-        for s in self.steps:
-            if not pts:
-                pts.append(s.start)
-            pts.append(s.end)
-        return tuple(pts)
+        return controls_of(self.steps)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -409,6 +404,14 @@ class _Search:
         self.sweeps: dict[tuple[Node, tuple[float, float], str], dict[float, Node | None]] = {}
         self.held: dict[tuple[Node, int], Node | None] = {}
         self.override: dict[tuple[Node, tuple[float, float] | None, int], frozenset[Node]] = {}
+        # the search's hot path works on bit masks: bit i is node i of every (edge, palm)
+        m = len(self.part.edges)
+        self.nodes = [Node(i % m, PALMS[i // m]) for i in range(2 * m)]
+        self.bit = {n: 1 << i for i, n in enumerate(self.nodes)}
+        self.markov_mask = {p: sum(self.bit[st] for st in tables.states if st.palm == p)
+                            for p in PALMS}
+        self.after = [self.pose_after(k) for k in range(len(tables.motions))]
+        self.rows: dict[int, list[int | None]] = {}
 
     def pose_after(self, k: int) -> tuple[float, float]:
         mo = self.t.motions[k]
@@ -494,10 +497,45 @@ class _Search:
             out |= self.tilt_image(r, k) if markov else self.held_image(r, k)
         return out
 
+    def mask(self, states: Iterable[Node]) -> int:
+        out = 0
+        for st in states:
+            out |= self.bit[st]
+        return out
+
+    def states_of(self, mask: int) -> frozenset[Node]:
+        out = []
+        while mask:
+            low = mask & -mask
+            out.append(self.nodes[low.bit_length() - 1])
+            mask ^= low
+        return frozenset(out)
+
+    def mask_image(self, mask: int, pose: tuple[float, float], k: int) -> int:
+        """The union of :meth:`image` over the states of ``mask``; Markov ones cached per motion
+        (their outcome does not depend on the pose)."""
+        row = self.rows.get(k)
+        if row is None:
+            row = self.rows[k] = [None] * len(self.nodes)
+        markov = self.markov_mask[self.t.motions[k].palm]
+        out = 0
+        while mask:
+            low = mask & -mask
+            mask ^= low
+            i = low.bit_length() - 1
+            b = row[i]
+            if b is None:
+                b = self.mask(self.image(self.nodes[i], pose, k))
+                if low & markov:
+                    row[i] = b
+            out |= b
+        return out
+
     def correct(self, state: Node, pose: tuple[float, float], k: int, got: Node | None) -> None:
         """Add the model's outcome ``got`` of motion ``k`` for ``state`` (a failed validation)."""
         if got is None:
             return
+        self.rows.clear()
         if self.markov(state, self.t.motions[k].palm):
             self.override[(state, None, k)] = self.tilt_image(state, k) | {got}
         else:
@@ -534,14 +572,6 @@ def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
     return out
 
 
-def _pose_key(search: _Search, states: frozenset[Node], palm: str | None,
-              pose: tuple[float, float]) -> tuple[float, float] | None:
-    """The pose matters for the next motion only if some state is not Markov there."""
-    if palm is None or not all(search.markov(s, palm) for s in states):
-        return pose
-    return None
-
-
 def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset[Node]]
          ) -> tuple[list[int] | None, list[frozenset[Node]], int]:
     """Shortest motion sequence (indices) from ``starts`` at the flat pose into a goal set.
@@ -551,35 +581,35 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     Returns (motion indices or None, the state set after each motion, sets expanded).
     """
     motions = search.t.motions
-    # node: (states, horizontal palm or None at the flat pose, pose if it matters else None)
-    root = (starts, None, FLAT_POSE)
+    by_palm = {p: [k for k, mo in enumerate(motions) if mo.palm == p] for p in PALMS}
+    goals_m = [search.mask(g) for g in goal_sets]
+    markov = search.markov_mask
+    # node: (state mask, horizontal palm or None at the flat pose, pose if it matters else None)
+    root = (search.mask(starts), None, FLAT_POSE)
     info: dict[Any, tuple[float, Any, int]] = {root: (math.inf, None, -1)}
     level = [root]
     expanded = 0
     while level:
         nxt: dict[Any, tuple[float, Any, int]] = {}
         for node in level:
-            states, palm, pose = node
+            mask, palm, pose = node
             expanded += 1
             here = FLAT_POSE if pose is None else pose  # pose None: every state is Markov
             slack = info[node][0]
-            for k, mo in enumerate(motions):
-                if palm is not None and mo.palm != palm:
-                    continue
-                img: set[Node] = set()
-                for s in states:
-                    img |= search.image(s, here, k)
-                new_palm = other_palm(mo.palm)
-                fimg = frozenset(img)
-                child = (fimg, new_palm, _pose_key(search, fimg, new_palm, search.pose_after(k)))
+            for k in (range(len(motions)) if palm is None else by_palm[palm]):
+                mo = motions[k]
+                img = search.mask_image(mask, here, k)
+                new_palm = "right" if mo.palm == "left" else "left"
+                held = img & ~markov[new_palm]
+                child = (img, new_palm, search.after[k] if held else None)
                 if child in info:
                     continue
                 cand = min(slack, mo.slack)
                 if child not in nxt or cand > nxt[child][0]:
                     nxt[child] = (cand, node, k)
         info.update(nxt)
-        goals = [c for c in nxt if c[0] and all(search.markov(s, c[1]) for s in c[0])
-                 and any(c[0] <= g for g in goal_sets)]
+        goals = [c for c in nxt if c[0] and not c[0] & ~markov[c[1]]
+                 and any(c[0] & ~g == 0 for g in goals_m)]
         if goals:
             cur = max(goals, key=lambda c: nxt[c][0])  # first of the best on ties
             seq: list[int] = []
@@ -587,7 +617,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
             while info[cur][1] is not None:
                 _, prev, kk = info[cur]
                 seq.append(kk)
-                sets.append(cur[0])
+                sets.append(search.states_of(cur[0]))
                 cur = prev
             return seq[::-1], sets[::-1], expanded
         level = list(nxt)

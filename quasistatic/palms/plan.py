@@ -151,12 +151,7 @@ class Plan:
     @property
     def controls(self) -> tuple[tuple[float, float], ...]:
         """The control points ``(phi, beta)`` of the plan, in order (first = start pose)."""
-        pts: list[tuple[float, float]] = []
-        for s in self.steps:
-            if not pts:
-                pts.append(s.start)
-            pts.append(s.end)
-        return tuple(pts)
+        return controls_of(self.steps)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -165,6 +160,17 @@ class Plan:
             "steps": [s.to_dict() for s in self.steps],
             "reason": self.reason,
         }
+
+
+def controls_of(steps: Sequence[PlanStep]) -> tuple[tuple[float, float], ...]:
+    """The control points ``(phi, beta)`` of consecutive ``steps``: the first start, then every
+    end (consecutive steps share their end points)."""
+    pts: list[tuple[float, float]] = []
+    for s in steps:
+        if not pts:
+            pts.append(s.start)
+        pts.append(s.end)
+    return tuple(pts)
 
 
 # ---------------------------------------------------------------------------------- inputs
