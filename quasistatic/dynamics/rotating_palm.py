@@ -348,7 +348,7 @@ def rotating_palm(
     mu: float = 0.0,
     restitution: float = 0.0,
     gravity: float = THESIS_GRAVITY,
-    transfer: str = "tangential",
+    transfer: str = "energy",
     start_palm: str = "left",
     theta0: float = 0.0,
     palm_length: float | None = math.inf,
@@ -372,7 +372,8 @@ def rotating_palm(
     mu, restitution, gravity:
         :math:`\mu \ge 0`, :math:`e \in [0, 1]`, :math:`g > 0` (length unit/s^2).
     transfer:
-        The hinge model, one of :data:`TRANSFER_MODELS`.
+        The hinge model, one of :data:`TRANSFER_MODELS`; default ``"energy"``, the reading of
+        the thesis's worked example (e sets the speed lost at the hinge).
     theta0:
         The left palm's initial angle (rad; 0: horizontal, the right palm rising at
         :math:`\pi - \phi`).
@@ -662,7 +663,7 @@ WORKED_EXAMPLE = {
 
 
 def worked_example(
-    omega: float, transfer: str = "tangential", **overrides: Any
+    omega: float, transfer: str = "energy", **overrides: Any
 ) -> RotatingPalmResult:
     """The run of Sec. 6.2.2 at palm rate ``omega`` (rad/s; the thesis's -2, -1, -0.5).
 
