@@ -14,6 +14,7 @@ from scipy.spatial import ConvexHull
 
 from quasistatic.errors import InputError
 from quasistatic.palms.graph import Node, transition_graph
+from quasistatic.palms.manipulator import baseline_tilt
 from quasistatic.palms.plan import (
     NARROW_MARGIN_FRACTION,
     OPENING_MARGIN,
@@ -353,3 +354,64 @@ def test_no_fallback_graph_is_built(monkeypatch):
     monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
     p = plan(sq, "0:left", "1:right")
     assert not p.found and built == ["exact"] and p.graph_method == "exact"
+
+
+# ------------------------------------------------------------------------------ squeeze predicate
+#: A squeeze predicate for the tests: rejects closing squeezes that end below this opening (rad).
+PREDICATE_MIN_END = 1.8
+
+
+def _reject_low_closing(node, start, end):
+    return end[0] >= start[0] or end[0] >= PREDICATE_MIN_END
+
+
+def _squeezes(p):
+    return [s for s in p.steps if s.motion == "squeeze"]
+
+
+def test_squeeze_predicate_none_changes_nothing():
+    rect = builtin_part("rectangle-3x2")
+    assert plan(rect, "0:left", "3:any", accept_squeeze=None) == plan(rect, "0:left", "3:any")
+
+
+def test_squeeze_predicate_sees_baseline_squeezes_and_rejecting_all_is_not_found():
+    rect = builtin_part("rectangle-3x2")
+    seen = []
+
+    def reject(node, start, end):
+        seen.append((node, start, end))
+        return False
+
+    p = plan(rect, "0:left", "3:any", accept_squeeze=reject)
+    assert not p.found and p.steps == () and "squeeze predicate" in p.reason
+    assert seen
+    for node, start, end in seen:  # every squeeze offered runs along its node's baseline
+        for phi, beta in (start, end):
+            assert beta == pytest.approx(baseline_tilt(node.palm, phi), abs=1e-12)
+    with pytest.raises(InputError, match="accept_squeeze"):
+        plan(rect, "0:left", "3:any", accept_squeeze=1.0)
+
+
+def test_squeeze_predicate_reroutes_plans_on_random_polygons():
+    """Plans whose squeezes the predicate rejects are replaced by validated plans whose squeezes
+    it accepts (other openings or another path); none returned breaks the predicate."""
+    rng = np.random.default_rng(5)
+    changed = 0
+    for _ in range(6):
+        part = random_polygon(rng, 7)
+        st = part.stable_edges
+        for s in st[:2]:
+            for g in st[-2:]:
+                p0 = plan(part, f"{s}:left", f"{g}:any")
+                if not p0.found or not p0.steps:
+                    continue
+                p = plan(part, f"{s}:left", f"{g}:any", accept_squeeze=_reject_low_closing)
+                if not p.found:
+                    continue
+                assert all(_reject_low_closing(None, x.start, x.end) for x in _squeezes(p))
+                final, visited = P._execute(part, p.path[0], p.controls)
+                assert final == p.path[-1]
+                if not all(_reject_low_closing(None, x.start, x.end) for x in _squeezes(p0)):
+                    changed += 1
+                    assert p.openings != p0.openings or p.path != p0.path
+    assert changed >= 3

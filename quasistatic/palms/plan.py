@@ -46,7 +46,7 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -75,7 +75,19 @@ __all__ = [
     "beta_max",
     "candidate_openings",
     "opening_margin",
+    "SqueezePredicate",
+    "PREDICATE_CANDIDATES",
 ]
+
+#: A caller's test of one squeeze segment: ``accept(node, start, end)`` with ``start``/``end`` the
+#: cone configurations ``(phi, beta)`` of a fixed-theta squeeze along ``node``'s baseline; False
+#: rejects it (e.g. fscells' "this closing squeeze may jam at mu").
+SqueezePredicate = Callable[["Node", tuple[float, float], tuple[float, float]], bool]
+
+#: With a squeeze predicate, each usable opening interval also offers this many evenly spaced
+#: openings (inside its margins) after the usual candidates, so that the planner has squeezes to
+#: choose from when the predicate rejects the usual ones.
+PREDICATE_CANDIDATES = 8
 
 #: Distance (rad, ~2.9 deg) kept between a chosen tilt opening and the ends of its interval: the
 #: ends are critical openings phi*_k where the outcome changes (Lemma 9), so a real device's
@@ -214,13 +226,14 @@ def _baseline(phi: float, palm: str) -> tuple[float, float]:
 
 
 def candidate_openings(arc: GraphArc, previous: float | None = None,
-                       margin: float = OPENING_MARGIN) -> list[float]:
+                       margin: float = OPENING_MARGIN, extra: int = 0) -> list[float]:
     r"""Tilt openings to try for ``arc``, widest margin first, each ``margin`` inside its interval.
 
     Only intervals :math:`[lo, hi)` of width :math:`w \ge 2\,\text{margin}` are used; their
     candidates are the midpoint (margin :math:`w/2`, the widest interval first), the point of
     :math:`[lo + \text{margin}, hi - \text{margin}]` nearest the previous opening (Ch. 8.1.2:
-    small changes of opening between tilts), and the two ends of that range.
+    small changes of opening between tilts), and the two ends of that range. ``extra`` > 0
+    appends that many evenly spaced openings of every such range.
     """
     out: list[float] = []
     for lo, hi in sorted(arc.openings, key=lambda iv: -(iv[1] - iv[0])):
@@ -232,6 +245,13 @@ def candidate_openings(arc: GraphArc, previous: float | None = None,
             picks.append(min(max(previous, a), b))
         picks += [a, b]
         for x in picks:
+            if all(abs(x - y) > ANGLE_MATCH_TOL for y in out):
+                out.append(x)
+    for lo, hi in sorted(arc.openings, key=lambda iv: -(iv[1] - iv[0])) if extra > 0 else ():
+        if hi - lo < 2.0 * margin:
+            continue
+        for j in range(extra):
+            x = lo + margin + (hi - lo - 2.0 * margin) * (j + 0.5) / extra
             if all(abs(x - y) > ANGLE_MATCH_TOL for y in out):
                 out.append(x)
     return out
@@ -374,7 +394,7 @@ def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings:
 
 
 def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
-               margin: float = OPENING_MARGIN
+               margin: float = OPENING_MARGIN, accept: SqueezePredicate | None = None
                ) -> tuple[list[PlanStep], list[float]] | tuple[int, str]:
     """Steps and openings for ``path`` that the model executes exactly, or why there are none.
 
@@ -384,18 +404,28 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
     candidate openings are tried on that step alone (the part rests flat on its palm at the
     step's start, so the step's outcome depends only on its own controls) until one follows the
     path; then the whole plan is executed again. Only a plan whose whole execution visits exactly
-    the path is returned.
+    the path is returned. With a squeeze predicate ``accept`` every squeeze between two tilts
+    must be accepted by it: the openings are the first candidates (in order) whose squeezes it
+    accepts (:func:`_accepted_choice`), and a replacement opening must keep them accepted.
     """
     arcs = [graph.arc(path[k], path[k + 1]) for k in range(len(path) - 1)]
     cands: list[list[float]] = []
     for arc in arcs:
         assert arc is not None
-        cands.append(candidate_openings(arc, cands[-1][0] if cands else None, margin))
+        cands.append(candidate_openings(arc, cands[-1][0] if cands else None, margin,
+                                        PREDICATE_CANDIDATES if accept is not None else 0))
         if not cands[-1]:
             return len(cands) - 1, (f"the arc {path[len(cands) - 1]} -> {path[len(cands)]} has "
                                     f"no opening interval {2 * margin:.6g} rad wide")
     choice = [0] * len(arcs)
-    openings = [c[0] for c in cands]
+    if accept is not None:
+        picked = _accepted_choice(path, cands, accept)
+        if isinstance(picked, int):
+            return picked, (f"every candidate opening of the tilt {path[picked]} -> "
+                            f"{path[picked + 1]} needs a squeeze that the squeeze predicate "
+                            "rejects")
+        choice = picked
+    openings = [c[j] for c, j in zip(cands, choice, strict=True)]
     for _ in range(sum(len(c) for c in cands) + 1):
         margins = [opening_margin(a, x) for a, x in zip(arcs, openings, strict=True)]
         steps = _build(part, path, openings, margins)
@@ -411,15 +441,71 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
             choice[k] += 1
             if choice[k] >= len(cands[k]):
                 return k, failure + "; no other candidate opening of that arc works"
-            if _step_ok(part, graph, path, openings, k, cands[k][choice[k]]):
-                openings[k] = cands[k][choice[k]]
+            phi = cands[k][choice[k]]
+            if (_squeeze_accepted(accept, path, openings, k, phi)
+                    and _step_ok(part, graph, path, openings, k, phi)):
+                openings[k] = phi
                 break
+        for j in range(k + 1, len(arcs)):  # keep the later squeezes accepted
+            if _squeeze_accepted(accept, path, openings, j, openings[j]):
+                break
+            ok = [i for i, phi in enumerate(cands[j])
+                  if _squeeze_accepted(accept, path, openings, j, phi)]
+            if not ok:
+                return j, failure + "; the squeeze predicate rejects every squeeze after it"
+            choice[j], openings[j] = ok[0], cands[j][ok[0]]
     return 0, "validation did not converge"  # pragma: no cover - bounded by the candidates
+
+
+def _squeeze_accepted(accept: SqueezePredicate | None, path: Sequence[Node],
+                      openings: Sequence[float], k: int, phi: float) -> bool:
+    """Whether the squeeze before tilt ``k`` (from ``openings[k - 1]`` to ``phi`` along the
+    baseline of ``path[k]``) is accepted; always without a predicate, for the first tilt (no
+    squeeze before it) and for a squeeze of zero length."""
+    if accept is None or k == 0 or abs(openings[k - 1] - phi) <= ANGLE_MATCH_TOL:
+        return True
+    node = path[k]
+    return bool(accept(node, _baseline(openings[k - 1], node.palm), _baseline(phi, node.palm)))
+
+
+def _accepted_choice(path: Sequence[Node], cands: Sequence[Sequence[float]],
+                     accept: SqueezePredicate) -> list[int] | int:
+    """Candidate indices, one per arc, first in candidate order (depth first, memoized on the
+    previous opening) whose squeezes ``accept`` accepts; else the first arc with no candidate
+    accepted after the greedy choice of the arcs before it."""
+    memo: dict[tuple[int, float | None], list[int] | None] = {}
+
+    def rest(k: int, prev: float | None) -> list[int] | None:
+        if k == len(cands):
+            return []
+        if (k, prev) not in memo:
+            memo[k, prev] = None
+            for j, phi in enumerate(cands[k]):
+                if prev is not None and not _squeeze_accepted(accept, path, [prev] * k, k, phi):
+                    continue
+                tail = rest(k + 1, phi)
+                if tail is not None:
+                    memo[k, prev] = [j] + tail
+                    break
+        return memo[k, prev]
+
+    found = rest(0, None)
+    if found is not None:
+        return found
+    prev = None
+    for k in range(len(cands)):
+        ok = [phi for phi in cands[k]
+              if prev is None or _squeeze_accepted(accept, path, [prev] * k, k, phi)]
+        if not ok:
+            return k
+        prev = ok[0]
+    return 0  # pragma: no cover - a greedy choice exists whenever some choice does
 
 
 def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
          min_opening: float = 0.0, graph: TransitionGraph | None = None,
-         method: str = "exact", margin: float = OPENING_MARGIN) -> Plan:
+         method: str = "exact", margin: float = OPENING_MARGIN,
+         accept_squeeze: SqueezePredicate | None = None) -> Plan:
     r"""A validated reorientation plan from ``start`` to ``goal`` (Sec. 3.3, Thm. 8).
 
     Parameters
@@ -445,6 +531,13 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         Plan margin (rad, > 0): every tilt opening is at least this far from the ends of its
         arc's interval (the outcome survives an opening error below it); arcs with no interval
         ``2 * margin`` wide are not used.
+    accept_squeeze:
+        Optional caller-supplied predicate ``accept_squeeze(node, start, end) -> bool`` on each
+        fixed-theta squeeze between two tilts (``start``/``end`` the cone configurations
+        ``(phi, beta)`` on ``node``'s baseline). The planner chooses its tilt openings, and so
+        its squeezes, among the candidates whose squeezes it accepts; a path whose squeezes it
+        rejects at every choice is dropped like a path the model refuses (``fscells`` supplies
+        one that rejects closing squeezes that may jam at a given mu).
 
     Returns a frozen :class:`Plan`; ``found=False`` with a reason when the goal is unreachable or
     no path survives re-execution. Bad input raises :class:`~quasistatic.errors.InputError`: an
@@ -469,6 +562,9 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
             or not 0.0 < float(margin) < 0.5 * math.pi):
         raise InputError("margin", margin, "a plan margin in (0, pi/2) rad")
     margin = float(margin)
+    if accept_squeeze is not None and not callable(accept_squeeze):
+        raise InputError("accept_squeeze", type(accept_squeeze).__name__,
+                         "None or a callable (node, start, end) -> bool")
     sliding = bool(sliding_transfer)
     assert s_palm is not None
     src = Node(s_edge, s_palm)
@@ -492,7 +588,7 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("graph", "options differ", "a graph built with the same "
                          "sliding_transfer, min_opening and method")
 
-    result = _search(part, graph, src, targets, margin)
+    result = _search(part, graph, src, targets, margin, accept_squeeze)
     if isinstance(result, _Found):
         return Plan(True, tuple(result.path), tuple(result.steps), None,
                     openings=tuple(result.openings), paths_tried=result.tried,
@@ -502,8 +598,9 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         narrow = _narrow_reason(graph, src, targets, goal_txt, margin)
         return Plan(False, (), (), narrow or _no_path_reason(graph, src, targets, goal_txt),
                     graph_method=graph.method, **common)
+    also = "" if accept_squeeze is None else " and the squeeze predicate"
     return Plan(False, (), (), f"no plan from {src} to {goal_txt} survived re-execution in the "
-                f"frictionless model ({tried} graph path(s) tried; last failure: {failure})",
+                f"frictionless model{also} ({tried} graph path(s) tried; last failure: {failure})",
                 paths_tried=tried, graph_method=graph.method, **common)
 
 
@@ -537,7 +634,8 @@ class _Found:
 
 
 def _search(part: Part, graph: TransitionGraph, src: Node, targets: Sequence[Node],
-            margin: float = OPENING_MARGIN) -> _Found | tuple[int, str]:
+            margin: float = OPENING_MARGIN, accept: SqueezePredicate | None = None
+            ) -> _Found | tuple[int, str]:
     """BFS over the arcs usable with ``margin`` + validation, dropping refused arcs; a
     :class:`_Found` or (paths tried, failure)."""
     tried = 0
@@ -548,7 +646,7 @@ def _search(part: Part, graph: TransitionGraph, src: Node, targets: Sequence[Nod
         if path is None:
             break
         tried += 1
-        res = _validated(part, graph, path, margin)
+        res = _validated(part, graph, path, margin, accept)
         if isinstance(res[0], int):
             k, failure = res  # type: ignore[misc]
             bad.add((path[k], path[k + 1]))
