@@ -10,6 +10,21 @@ from quasistatic.errors import InputError, QuasistaticError, SolverError
 
 # FS-cells and jamming (numeric route)
 from .analysis import FSCellReport, analyze
+from .device import (
+    MU_JAM_MAX,
+    JamAwarePlan,
+    SqueezeGraph,
+    SqueezeResult,
+    SqueezeWalk,
+    jam_aware_plan,
+    mu_jam,
+    squeeze,
+    squeeze_configuration,
+    squeeze_graph,
+    squeeze_predicate,
+    squeeze_system,
+    squeeze_walk,
+)
 from .example import block_finger_system
 from .fscell import adjugate, frictionless_fs_cell
 from .grasp import (
@@ -118,6 +133,10 @@ __all__ = ["InputError", "QuasistaticError", "SolverError",
     "LinkEdgeContact", "planar_system", "block_finger_system", "velocity_constraints",
     "solve_velocities", "admissible_selections", "adjugate", "frictionless_fs_cell",
     "jamming_lp", "corollary2_no_jam", "FSCellReport", "analyze",
+    # the two-palm device: squeezes, mu_jam (sympy on first use), jam-aware plans, graph
+    "MU_JAM_MAX", "squeeze_configuration", "squeeze_system", "squeeze", "SqueezeResult",
+    "mu_jam", "squeeze_walk", "SqueezeWalk", "squeeze_predicate", "jam_aware_plan",
+    "JamAwarePlan", "squeeze_graph", "SqueezeGraph",
     # FS-cells and jamming (symbolic route)
     "SymbolicContact", "SymbolicSystem", "applicable_intensities", "symbolic_jamming_matrix",
     "sliding_velocities", "with_sliding_from_velocity", "lambdify_fscell", "LambdifiedFSCell",

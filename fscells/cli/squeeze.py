@@ -1,0 +1,74 @@
+"""``fscells squeeze PART --edge I --palm left|right --opening PHI --mu MU [--json]``: the FS-cell
+verdict and mu_jam of a two-palm squeeze.
+
+Python: ``fscells.squeeze(load_part(PART), I, PALM, PHI, MU)`` (:mod:`fscells.device.squeeze`);
+``--export FILE`` writes the squeeze's contact system as the JSON file that ``fscells check``
+reads (``report`` is exactly what ``fscells check --json`` prints for it). ``--opening-squeeze``
+analyses the squeeze that opens the cone instead (it breaks the contact with the other palm).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from quasistatic.files import atomic_write
+from quasistatic.part import load_part
+
+from ..analysis import format_report
+from ..device.squeeze import SqueezeResult, squeeze
+
+NAME = "squeeze"
+HELP = "FS-cell verdict and mu_jam of a closing squeeze of the two-palm device"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    parser.add_argument("--edge", type=int, required=True, metavar="I",
+                        help="the stable edge resting on the palm")
+    parser.add_argument("--palm", required=True, metavar="left|right",
+                        help="the palm the part rests on (horizontal)")
+    parser.add_argument("--opening", type=float, required=True, metavar="PHI",
+                        help="cone opening in (0, pi] rad")
+    parser.add_argument("--mu", type=float, required=True, metavar="MU",
+                        help="friction coefficient of the palms (>= 0)")
+    parser.add_argument("--opening-squeeze", dest="closing", action="store_false",
+                        help="the squeeze opens the cone (default: it closes it)")
+    parser.add_argument("--export", metavar="FILE", default=None,
+                        help="write the contact system as a JSON file for `fscells check`")
+
+
+def run(args: argparse.Namespace) -> SqueezeResult:
+    result = squeeze(load_part(args.part), args.edge, args.palm, args.opening, args.mu,
+                     closing=args.closing)
+    if args.export is not None:
+        doc = result.system.to_dict()
+
+        def write(path: str) -> None:
+            with open(path, "w", encoding="utf-8") as fh:
+                json.dump(doc, fh, indent=2)
+                fh.write("\n")
+
+        atomic_write(args.export, write)
+    return result
+
+
+def _v(x: object) -> str:
+    return {True: "yes", False: "no", None: "-"}.get(x, f"{x:.6g}") if not isinstance(
+        x, float) else f"{x:.6g}"
+
+
+def format_text(r: SqueezeResult) -> str:
+    c = r.config
+    kind = "closing" if r.closing else "opening"
+    lines = [f"{kind} squeeze of {c.part.name}: edge {c.edge} on the {c.palm} palm, opening "
+             f"{c.opening:.6g} rad, mu = {r.mu:g}",
+             "contacts (name, palm, vertex, point):"]
+    for k in c.contacts:
+        lines.append(f"  {k.name:<12} {k.palm:<6} {k.vertex:>3}  ({k.point[0]:.6g}, "
+                     f"{k.point[1]:.6g})")
+    if c.degenerate:
+        lines.append(f"degenerate: {c.degenerate}")
+    lines.append(f"first-order stable: {_v(r.first_order_stable)}; jamming possible: "
+                 f"{_v(r.jamming_possible)}; mu_jam: {_v(r.mu_jam)}")
+    return "\n".join(lines) + "\n" + format_report(r.report)

@@ -1,0 +1,43 @@
+"""fscells on the two-palm device: each squeeze of ``quasistatic.palms`` as an FS-cell contact
+system, mu_jam derived in sympy (imported on first use), jam-aware plans and graph annotations.
+
+Modules: :mod:`~fscells.device.squeeze` (the configuration, its system, the verdict),
+:mod:`~fscells.device.mu_jam` (the symbolic derivation, lambdified), :mod:`~fscells.device.annotate`
+(squeeze walks, the plan predicate, graph annotations), :mod:`~fscells.device.plot` (matplotlib).
+Derivation and mapping to the FS-cell paper's Fig. 4: ``notes/squeeze-jamming.md``.
+"""
+
+from .annotate import (
+    BaselineShape,
+    JamAwarePlan,
+    NodeSqueeze,
+    SqueezeGraph,
+    SqueezeWalk,
+    annotate_plan,
+    baseline_shape,
+    jam_aware_plan,
+    node_squeeze,
+    squeeze_graph,
+    squeeze_predicate,
+    squeeze_walk,
+)
+from .mu_jam import classify, mu_jam, mu_jam_batch, squeeze_derivation
+from .plot import plot_squeeze_graph
+from .squeeze import (
+    MU_JAM_MAX,
+    SqueezeConfiguration,
+    SqueezeContact,
+    SqueezeResult,
+    squeeze,
+    squeeze_configuration,
+    squeeze_system,
+)
+
+__all__ = [
+    "MU_JAM_MAX", "SqueezeContact", "SqueezeConfiguration", "SqueezeResult",
+    "squeeze_configuration", "squeeze_system", "squeeze", "squeeze_derivation", "classify",
+    "mu_jam", "mu_jam_batch", "BaselineShape", "baseline_shape", "SqueezeWalk", "squeeze_walk",
+    "squeeze_predicate", "annotate_plan", "JamAwarePlan", "jam_aware_plan", "NodeSqueeze",
+    "node_squeeze",
+    "SqueezeGraph", "squeeze_graph", "plot_squeeze_graph",
+]
