@@ -7,9 +7,9 @@ bad-input case exits 2 with one stderr line.
 
 from __future__ import annotations
 
-import builtins
 import json
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -40,7 +40,7 @@ def test_squeeze_json_contract_and_export_check_round_trip(capsys, tmp_path):
                          "--opening", "1.2", "--mu", "0.5", "--json", "--export", str(f))
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == SQUEEZE_KEYS
+    assert set(doc) == SQUEEZE_KEYS | {"parameters"}  # every JSON document carries its run's
     assert (doc["part"], doc["edge"], doc["palm"], doc["opening"], doc["mu"], doc["closing"]) == (
         "rectangle-3x2", 0, "right", 1.2, 0.5, True)
     assert [set(c) for c in doc["contacts"]] == [{"name", "palm", "vertex", "point"}] * 3
@@ -51,7 +51,9 @@ def test_squeeze_json_contract_and_export_check_round_trip(capsys, tmp_path):
     assert doc["first_order_stable"] is True and doc["jamming_possible"] is False
     assert doc["mu_jam"] == pytest.approx(math.tan(0.6)) and doc["degenerate"] is None
     code, out2, _ = run(capsys, "check", str(f), "--json")
-    assert code == 0 and json.loads(out2) == doc["report"]
+    checked = json.loads(out2)
+    checked.pop("parameters")  # the check run's own (its system file)
+    assert code == 0 and checked == doc["report"]
     code, text, _ = run(capsys, "squeeze", "rectangle-3x2", "--edge", "0", "--palm", "right",
                         "--opening", "1.2", "--mu", "0.8")
     assert code == 0 and "first-order stable: no; jamming possible: yes" in text
@@ -173,14 +175,8 @@ def test_graph_plot_and_missing_matplotlib(capsys, tmp_path, monkeypatch):
     f = tmp_path / "g.png"
     code, _, err = run(capsys, "graph", "square", "--mu", "0.5", "--plot", str(f))
     assert code == 0 and f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    real = builtins.__import__
-
-    def no_mpl(name, *args, **kwargs):
-        if name.startswith("matplotlib"):
-            raise ImportError(name)
-        return real(name, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "__import__", no_mpl)
+    for name in ("matplotlib", "matplotlib.figure"):  # None in sys.modules: import fails
+        monkeypatch.setitem(sys.modules, name, None)
     code, out, err = run(capsys, "graph", "square", "--mu", "0.5", "--plot",
                          str(tmp_path / "h.png"))
     assert code == 2 and "[plot]" in err and len(err.strip().splitlines()) == 1

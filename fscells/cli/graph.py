@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 
+from quasistatic.cli.framework import add_part_argument
 from quasistatic.cli.graph import _min_opening
 from quasistatic.cli.graph import format_text as graph_text
 from quasistatic.part import load_part
@@ -22,7 +23,7 @@ HELP = "transition graph of the two-palm device with the FS openings and mu_jam 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    add_part_argument(parser)
     parser.add_argument("--mu", type=float, required=True, metavar="MU",
                         help="friction coefficient of the palms (>= 0)")
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 
+from quasistatic.cli.framework import add_part_argument
 from quasistatic.cli.plan import _min_opening
 from quasistatic.cli.plan import format_text as plan_text
 from quasistatic.part import load_part
@@ -21,7 +22,7 @@ HELP = "reorientation plan of the two-palm device whose closing squeezes cannot 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    add_part_argument(parser)
     parser.add_argument("--start", required=True, metavar="I:left|I:right",
                         help="start state: stable edge I resting on that palm")
     parser.add_argument("--goal", required=True, metavar="J:left|J:right|J:any",

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from quasistatic.cli.framework import add_part_argument
 from quasistatic.files import atomic_write
 from quasistatic.part import load_part
 
@@ -23,7 +24,7 @@ HELP = "FS-cell verdict and mu_jam of a closing squeeze of the two-palm device"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
+    add_part_argument(parser)
     parser.add_argument("--edge", type=int, required=True, metavar="I",
                         help="the stable edge resting on the palm")
     parser.add_argument("--palm", required=True, metavar="left|right",

@@ -3,7 +3,7 @@
 Like the x-sweep of the FS-cell paper's Fig. 4 example: for each node of the graph the curve
 mu_jam(phi) over its baseline; below the curve (mu < mu_jam) the closing squeeze is first-order
 stable without jamming (shaded), the dashed line is the graph's mu. matplotlib is imported inside
-the function; without it :class:`~quasistatic.errors.InputError` names the extra.
+the function; without it :func:`quasistatic.extras.require` raises the error naming the extra.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from quasistatic.errors import InputError
+from quasistatic.extras import require
 from quasistatic.files import atomic_write
 
 from .annotate import SqueezeGraph
@@ -21,10 +21,7 @@ __all__ = ["plot_squeeze_graph"]
 
 def plot_squeeze_graph(g: SqueezeGraph, path: str) -> None:
     """Draw ``g``'s mu_jam curves into ``path`` (PNG, PDF, SVG: by the file's extension)."""
-    try:
-        from matplotlib.figure import Figure
-    except ImportError:
-        raise InputError("--plot", path, "matplotlib: pip install '.[plot]'") from None
+    Figure = require("matplotlib.figure", "plot", "--plot").Figure
     n = max(len(g.squeeze), 1)
     cols = min(4, n)
     rows = math.ceil(n / cols)
