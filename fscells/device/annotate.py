@@ -55,6 +55,7 @@ __all__ = [
     "jam_aware_plan",
     "NodeSqueeze",
     "node_squeeze",
+    "node_squeezes",
     "SqueezeGraph",
     "squeeze_graph",
 ]
@@ -342,52 +343,79 @@ class SqueezeGraph:
         return doc
 
 
-def _fs(shape: BaselineShape, phi: np.ndarray, mu: float) -> np.ndarray:
+def _fs_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
+             ) -> list[np.ndarray]:
+    """FS without jamming of closing squeezes at the openings ``phis[i]`` of ``shapes[i]``, with
+    one classification call for all of them."""
     from .mu_jam import classify, slide_sign
 
-    a, b, r, g, s, c, hinge = shape.parameters(phi)
-    u = slide_sign(a, b, r, g, s, c)
-    stable, _ = classify(a, b, r, g, s, c, u, mu)
-    return stable & ~hinge
+    cols: list[list[np.ndarray]] = [[] for _ in range(7)]
+    for sh, ph in zip(shapes, phis, strict=True):
+        for k, v in enumerate(sh.parameters(ph)):
+            cols[k].append(np.asarray(v))
+    a, b, r, g, s, c, hinge = (np.concatenate(x) if x else np.zeros(0) for x in cols)
+    stable, _ = classify(a, b, r, g, s, c, slide_sign(a, b, r, g, s, c), mu)
+    ok = stable & ~hinge.astype(bool)
+    return np.split(ok, np.cumsum([len(p) for p in phis])[:-1])
 
 
-def node_squeeze(shape: BaselineShape, mu: float, min_opening: float = 0.0) -> NodeSqueeze:
-    """The :class:`NodeSqueeze` of one node (grid of FS_GRID openings, boundaries bisected)."""
+def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0.0
+                  ) -> list[NodeSqueeze]:
+    """The :class:`NodeSqueeze` of each node: FS openings located on a grid of FS_GRID openings
+    and bisected to BOUNDARY_TOL (all nodes per classification call), mu_jam at GRAPH_SAMPLES
+    openings."""
     from .mu_jam import mu_jam_batch, slide_sign
 
     lo = max(min_opening, 0.0)
     grid = lo + (math.pi - lo) * (np.arange(FS_GRID) + 0.5) / FS_GRID
-    ok = _fs(shape, grid, mu)
-    runs: list[list[float]] = []
-    change = np.flatnonzero(ok[1:] != ok[:-1])
-    left, right = grid[change].copy(), grid[change + 1].copy()
-    want = ok[change]  # True: FS on the left of the boundary
-    while left.size and np.max(right - left) > BOUNDARY_TOL:
-        mid = 0.5 * (left + right)
-        m_ok = _fs(shape, mid, mu)
-        go_right = m_ok == want
-        left = np.where(go_right, mid, left)
-        right = np.where(go_right, right, mid)
-    bounds = 0.5 * (left + right)
-    start = lo if ok[0] else None
-    for x, w in zip(bounds, want, strict=True):
-        if w and start is not None:
-            runs.append([start, float(x)])
-            start = None
-        elif not w:
-            start = float(x)
-    if start is not None:
-        runs.append([start, math.pi])
+    oks = _fs_many(shapes, [grid] * len(shapes), mu)
+    lefts, rights, wants = [], [], []
+    for ok in oks:
+        change = np.flatnonzero(ok[1:] != ok[:-1])
+        lefts.append(grid[change].copy())
+        rights.append(grid[change + 1].copy())
+        wants.append(ok[change])  # True: FS on the left of the boundary
+    while any(x.size and np.max(y - x) > BOUNDARY_TOL for x, y in zip(lefts, rights,
+                                                                       strict=True)):
+        mids = [0.5 * (x + y) for x, y in zip(lefts, rights, strict=True)]
+        m_ok = _fs_many(shapes, mids, mu)
+        for i, (m, w) in enumerate(zip(m_ok, wants, strict=True)):
+            go_right = m == w
+            lefts[i] = np.where(go_right, mids[i], lefts[i])
+            rights[i] = np.where(go_right, rights[i], mids[i])
     phis = lo + (math.pi - lo) * (np.arange(GRAPH_SAMPLES) + 0.5) / GRAPH_SAMPLES
-    a, b, r, g, s, c, hinge = shape.parameters(phis)
-    mj = np.full(phis.shape, np.nan)
-    keep = ~hinge
+    cols: list[list[np.ndarray]] = [[] for _ in range(7)]
+    for sh in shapes:
+        for k, v in enumerate(sh.parameters(phis)):
+            cols[k].append(np.asarray(v))
+    a, b, r, g, s, c, hinge = (np.concatenate(x) for x in cols)
+    mj = np.full(a.shape, np.nan)
+    keep = ~hinge.astype(bool)
     if np.any(keep):
         args = (a[keep], b[keep], r[keep], g[keep], s[keep], c[keep])
         mj[keep] = mu_jam_batch(*args, slide_sign(*args))
-    curve = tuple((float(p), None if math.isnan(v) else float(v)) for p, v in zip(phis, mj,
-                                                                                    strict=True))
-    return NodeSqueeze(Node(shape.edge, shape.palm), tuple((a_, b_) for a_, b_ in runs), curve)
+    out = []
+    for i, sh in enumerate(shapes):
+        runs: list[tuple[float, float]] = []
+        start = lo if oks[i][0] else None
+        for x, w in zip(0.5 * (lefts[i] + rights[i]), wants[i], strict=True):
+            if w and start is not None:
+                runs.append((start, float(x)))
+                start = None
+            elif not w:
+                start = float(x)
+        if start is not None:
+            runs.append((start, math.pi))
+        vals = mj[i * GRAPH_SAMPLES:(i + 1) * GRAPH_SAMPLES]
+        curve = tuple((float(p), None if math.isnan(v) else float(v))
+                      for p, v in zip(phis, vals, strict=True))
+        out.append(NodeSqueeze(Node(sh.edge, sh.palm), tuple(runs), curve))
+    return out
+
+
+def node_squeeze(shape: BaselineShape, mu: float, min_opening: float = 0.0) -> NodeSqueeze:
+    """The :class:`NodeSqueeze` of one node (:func:`node_squeezes`)."""
+    return node_squeezes([shape], mu, min_opening)[0]
 
 
 def squeeze_graph(part: Part, mu: Any, *, sliding_transfer: bool = True,
@@ -397,6 +425,6 @@ def squeeze_graph(part: Part, mu: Any, *, sliding_transfer: bool = True,
     f = check_mu(mu)
     g = transition_graph(part, sliding_transfer=sliding_transfer, min_opening=min_opening,
                          mu=f, method=method)
-    ann = tuple(node_squeeze(baseline_shape(part, n.node.edge, n.node.palm), f, g.min_opening)
-                for n in g.nodes)
+    shapes = [baseline_shape(part, n.node.edge, n.node.palm) for n in g.nodes]
+    ann = tuple(node_squeezes(shapes, f, g.min_opening))
     return SqueezeGraph(g, f, ann)

@@ -1,0 +1,160 @@
+"""Benchmark: symbolic mu_jam of two-palm squeezes vs the numeric route, graph annotations, plans.
+
+1. mu_jam over N (part, edge, palm, phi) closing squeezes of seeded random polygons: the
+   lambdified derivation (:func:`fscells.device.mu_jam_batch`, one vectorized call) against the
+   numeric route, ``fscells.analyze`` of the contact system plus bisection on mu (to 1e-6, on a
+   subset: it costs ~25 analyses per squeeze), per squeeze; agreement on the subset.
+2. ``fscells graph`` of a 20-gon with squeeze annotations (in process, derivation done once).
+3. Plans on the benchmark polygons: how often the plain plan has a closing squeeze that may jam
+   at mu, and how often the jam-aware plan then differs (or none exists).
+
+Times are process CPU times (``time.process_time``), which a shared machine inflates less than
+wall-clock times. Run: ``.venv/bin/python examples/bench_squeeze.py`` (``--quick``: a few
+seconds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from fscells.device import (
+    MU_JAM_MAX,
+    annotate_plan,
+    jam_aware_plan,
+    mu_jam_batch,
+    squeeze,
+    squeeze_configuration,
+    squeeze_derivation,
+    squeeze_graph,
+)
+from fscells.device.mu_jam import canonical_arrays
+from quasistatic.palms.graph import transition_graph
+from quasistatic.palms.plan import plan
+from quasistatic.palms.sampling import random_polygon
+
+#: Bisection of the numeric baseline stops at this width of the mu bracket.
+BISECTION_TOL = 1e-6
+
+
+def cases(rng: np.random.Generator, count: int) -> list:
+    out: list = []
+    while len(out) < count:
+        part = random_polygon(rng, int(rng.integers(4, 10)))
+        for e in part.stable_edges:
+            for palm in ("left", "right"):
+                cfg = squeeze_configuration(part, e, palm, float(rng.uniform(0.1, 3.0)))
+                if cfg.degenerate is None:
+                    out.append((part, cfg))
+    return out[:count]
+
+
+def numeric_mu_jam(part, cfg) -> float | None:
+    """The baseline: analyze + bisection on mu between a stable and an unstable value."""
+    def stable(mu: float) -> bool:
+        return bool(squeeze(part, cfg.edge, cfg.palm, cfg.opening, mu).report.first_order_stable)
+
+    lo, hi = BISECTION_TOL, MU_JAM_MAX
+    if not stable(lo):
+        return 0.0
+    if stable(hi):
+        return None
+    while hi - lo > BISECTION_TOL:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def bench_mu_jam(n: int, n_numeric: int) -> None:
+    rng = np.random.default_rng(2026)
+    t0 = time.process_time()
+    squeeze_derivation()
+    t_derive = time.process_time() - t0
+    cs = cases(rng, n)
+    arrs = canonical_arrays([c for _, c in cs])
+    mu_jam_batch(*(a[:10] for a in arrs))  # warm-up (first numpy calls)
+    t0 = time.process_time()
+    sym = mu_jam_batch(*arrs)
+    t_sym = time.process_time() - t0
+    t0 = time.process_time()
+    num = [numeric_mu_jam(p, c) for p, c in cs[:n_numeric]]
+    t_num = time.process_time() - t0
+    agree = sum((v is None and math.isnan(s)) or (v is not None and abs(v - s) <= 1e-5)
+                for v, s in zip(num, sym[:n_numeric], strict=True))
+    per_sym, per_num = t_sym / n, t_num / n_numeric
+    print(f"mu_jam over {n} squeezes (derivation + lambdify once: {t_derive:.2f} s)")
+    print(f"  symbolic, one vectorized call: {t_sym * 1e3:.1f} ms ({per_sym * 1e6:.2f} us per "
+          "squeeze)")
+    print(f"  numeric analyze + bisection:   {per_num * 1e3:.1f} ms per squeeze "
+          f"(on {n_numeric} squeezes, {t_num:.1f} s)")
+    print(f"  ratio: {per_num / per_sym:,.0f}x; agreement on the subset: {agree}/{n_numeric} "
+          f"(|difference| <= 1e-5); stable up to MU_JAM_MAX: {int(np.isnan(sym).sum())}, "
+          f"mu_jam = 0: {int((sym == 0).sum())}")
+
+
+def bench_graph(repeats: int) -> None:
+    k = 20
+    ang = 2 * math.pi * np.arange(k) / k
+    from quasistatic import Part
+
+    part = Part.create(np.c_[np.cos(ang), np.sin(ang)], name="20-gon")
+    squeeze_graph(part, 0.5)  # warm-up
+    t_g, t_sg = [], []
+    for _ in range(repeats):
+        t0 = time.process_time()
+        transition_graph(part, mu=0.5)
+        t_g.append(time.process_time() - t0)
+        t0 = time.process_time()
+        sg = squeeze_graph(part, 0.5)
+        t_sg.append(time.process_time() - t0)
+    print(f"graph of a regular 20-gon ({len(sg.squeeze)} nodes), mu = 0.5, median of {repeats}:")
+    print(f"  transition graph alone: {np.median(t_g) * 1e3:.1f} ms; with squeeze annotations: "
+          f"{np.median(t_sg) * 1e3:.1f} ms (target < 1000 ms)")
+
+
+def bench_plans(n_parts: int, mus: tuple[float, ...]) -> None:
+    rng = np.random.default_rng(7)
+    parts = [random_polygon(rng, int(rng.integers(5, 9))) for _ in range(n_parts)]
+    print(f"plans on {n_parts} random polygons (first stable state on the left palm to every "
+          "other stable edge, either palm):")
+    print("  mu    plans  with a jamming squeeze  jam-aware changed  jam-aware not found")
+    for mu in mus:
+        total = jamming = changed = lost = 0
+        for part in parts:
+            st = part.stable_edges
+            for g in st[1:]:
+                p = plan(part, f"{st[0]}:left", f"{g}:any")
+                if not p.found or not p.steps:
+                    continue
+                total += 1
+                if not any(w.jamming_possible is True for w in annotate_plan(part, p, mu)):
+                    continue
+                jamming += 1
+                ja = jam_aware_plan(part, f"{st[0]}:left", f"{g}:any", mu)
+                if ja.found:
+                    changed += 1
+                    assert all(w.jamming_possible is not True for w in ja.jamming)
+                else:
+                    lost += 1
+        print(f"  {mu:<5} {total:>5}  {jamming:>22}  {changed:>17}  {lost:>19}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="a few seconds (for CI)")
+    a = ap.parse_args()
+    if a.quick:
+        bench_mu_jam(1000, 2)
+        bench_graph(1)
+        bench_plans(1, (1.0,))
+    else:
+        bench_mu_jam(10_000, 30)
+        bench_graph(5)
+        bench_plans(12, (0.3, 0.6, 1.0))
+
+
+if __name__ == "__main__":
+    main()
