@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import argparse
 
-from quasistatic.cli.framework import add_part_argument
-from quasistatic.cli.plan import _min_opening
-from quasistatic.cli.plan import format_text as plan_text
+from quasistatic.cli import plan as qs_plan
+from quasistatic.extras import require
 from quasistatic.part import load_part
 
 from ..device.annotate import JamAwarePlan, jam_aware_plan
@@ -22,31 +21,31 @@ HELP = "reorientation plan of the two-palm device whose closing squeezes cannot 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_part_argument(parser)
-    parser.add_argument("--start", required=True, metavar="I:left|I:right",
-                        help="start state: stable edge I resting on that palm")
-    parser.add_argument("--goal", required=True, metavar="J:left|J:right|J:any",
-                        help="goal state (any: either palm)")
+    qs_plan.add_arguments(parser)  # PART, --start, --goal, device limits, --method, --plot
     parser.add_argument("--mu", type=float, required=True, metavar="MU",
                         help="friction coefficient of the palms (>= 0)")
-    parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
-                        help="the device cannot slide the part over the hinge")
-    parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
-                        help="smallest cone opening the device reaches, in (0, pi] rad")
-    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
-                        help="tilt outcomes of the graph searched (plans are validated in the "
-                             "model either way)")
 
 
 def run(args: argparse.Namespace) -> JamAwarePlan:
-    return jam_aware_plan(load_part(args.part), args.start, args.goal, args.mu,
-                          sliding_transfer=args.sliding_transfer,
-                          min_opening=_min_opening(args.min_opening), method=args.method)
+    if args.plot:
+        require("matplotlib", "plot", "--plot")
+    part = load_part(args.part)
+    p = jam_aware_plan(part, args.start, args.goal, args.mu,
+                       sliding_transfer=args.sliding_transfer,
+                       min_opening=qs_plan._min_opening(args.min_opening), method=args.method)
+    if args.plot and p.found:
+        from quasistatic.palms.plot import plot_plan
+
+        plot_plan(part, p.plan, args.plot)
+    return p
+
+
+parameters = qs_plan.parameters
 
 
 def format_text(p: JamAwarePlan) -> str:
-    lines = [plan_text(p.plan), f"squeezes at mu = {p.mu:g} (closing, first-order stable, "
-             "jamming possible, mu_jam, configurations):"]
+    lines = [qs_plan.format_text(p.plan), f"squeezes at mu = {p.mu:g} (closing, first-order "
+             "stable, jamming possible, mu_jam, configurations):"]
     for k, (s, w) in enumerate(zip(p.plan.steps, p.jamming, strict=True), 1):
         if s.motion != "squeeze":
             continue

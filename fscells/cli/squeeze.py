@@ -13,7 +13,7 @@ import argparse
 import json
 
 from quasistatic.cli.framework import add_part_argument
-from quasistatic.files import atomic_write
+from quasistatic.files import atomic_write, check_output_path
 from quasistatic.part import load_part
 
 from ..analysis import format_report
@@ -40,6 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> SqueezeResult:
+    if args.export is not None:  # checked before the work: '' or a directory fails at once
+        check_output_path(args.export, "--export")
     result = squeeze(load_part(args.part), args.edge, args.palm, args.opening, args.mu,
                      closing=args.closing)
     if args.export is not None:
@@ -50,7 +52,7 @@ def run(args: argparse.Namespace) -> SqueezeResult:
                 json.dump(doc, fh, indent=2)
                 fh.write("\n")
 
-        atomic_write(args.export, write)
+        atomic_write(args.export, write, "--export")
     return result
 
 
