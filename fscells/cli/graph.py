@@ -30,8 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the device cannot slide the part over the hinge")
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
                         help="smallest cone opening the device reaches, in (0, pi] rad")
-    parser.add_argument("--method", choices=("lemma9", "model"), default="lemma9",
-                        help="tilt outcomes: the thesis's Lemma 9 (default) or the model's own")
+    parser.add_argument("--method", choices=("exact", "lemma9", "model"), default="exact",
+                        help="tilt outcomes, as for `quasistatic graph` (default: exact)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw mu_jam against the opening per node into FILE (matplotlib)")
 

@@ -292,7 +292,7 @@ class JamAwarePlan:
 
 
 def jam_aware_plan(part: Part, start: Any, goal: Any, mu: Any, *, sliding_transfer: bool = True,
-                   min_opening: float = 0.0, method: str = "lemma9") -> JamAwarePlan:
+                   min_opening: float = 0.0, method: str = "exact") -> JamAwarePlan:
     """:func:`quasistatic.palms.plan.plan` with the squeeze predicate of ``mu``; every step of
     the result is annotated (:func:`squeeze_walk`). When no plan avoids jamming but the plain
     planner finds one, the result is ``found: false`` and the reason says so."""
@@ -419,7 +419,7 @@ def node_squeeze(shape: BaselineShape, mu: float, min_opening: float = 0.0) -> N
 
 
 def squeeze_graph(part: Part, mu: Any, *, sliding_transfer: bool = True,
-                  min_opening: float = 0.0, method: str = "lemma9") -> SqueezeGraph:
+                  min_opening: float = 0.0, method: str = "exact") -> SqueezeGraph:
     """:func:`quasistatic.palms.graph.transition_graph` (with ``mu``) and its squeeze
     annotations: :func:`node_squeeze` for every node."""
     f = check_mu(mu)
