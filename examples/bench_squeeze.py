@@ -36,6 +36,9 @@ from quasistatic.palms.graph import transition_graph
 from quasistatic.palms.plan import plan
 from quasistatic.palms.sampling import random_polygon
 
+#: Tilt outcomes of the graphs the plans are searched in (plans are validated in the model).
+PLAN_METHOD = "lemma9"
+
 #: Bisection of the numeric baseline stops at this width of the mu bracket.
 BISECTION_TOL = 1e-6
 
@@ -119,21 +122,21 @@ def bench_plans(n_parts: int, mus: tuple[float, ...]) -> None:
     rng = np.random.default_rng(7)
     parts = [random_polygon(rng, int(rng.integers(5, 9))) for _ in range(n_parts)]
     print(f"plans on {n_parts} random polygons (first stable state on the left palm to every "
-          "other stable edge, either palm):")
+          f"other stable edge, either palm; {PLAN_METHOD} graph):")
     print("  mu    plans  with a jamming squeeze  jam-aware changed  jam-aware not found")
     for mu in mus:
         total = jamming = changed = lost = 0
         for part in parts:
             st = part.stable_edges
             for g in st[1:]:
-                p = plan(part, f"{st[0]}:left", f"{g}:any")
+                p = plan(part, f"{st[0]}:left", f"{g}:any", method=PLAN_METHOD)
                 if not p.found or not p.steps:
                     continue
                 total += 1
                 if not any(w.jamming_possible is True for w in annotate_plan(part, p, mu)):
                     continue
                 jamming += 1
-                ja = jam_aware_plan(part, f"{st[0]}:left", f"{g}:any", mu)
+                ja = jam_aware_plan(part, f"{st[0]}:left", f"{g}:any", mu, method=PLAN_METHOD)
                 if ja.found:
                     changed += 1
                     assert all(w.jamming_possible is not True for w in ja.jamming)
