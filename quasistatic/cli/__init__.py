@@ -13,7 +13,8 @@ from .framework import run_cli
 __all__ = ["main", "COMMAND_MODULES"]
 
 #: Sub-command modules in help order (a module not present yet is skipped).
-COMMAND_MODULES = ("parts", "mu_crit", "motions", "tilt", "graph", "plan", "home")
+COMMAND_MODULES = ("parts", "mu_crit", "motions", "tilt", "graph", "plan", "home", "simulate",
+                   "robustness")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

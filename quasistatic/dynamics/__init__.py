@@ -1,6 +1,7 @@
 """Beyond quasistatics: impacts, rotating-palm dynamics, physics execution and robustness.
 
-Builds on :mod:`quasistatic.palms` and the core; nothing below imports this package.
+Builds on :mod:`quasistatic.palms` and the core; nothing below imports this package. The
+physics engine (mujoco, the ``[sim]`` extra) is imported only when a simulation runs.
 """
 
 from .impact import (
@@ -15,6 +16,15 @@ from .impact import (
     tumble_barrier,
     vertex_impact,
 )
+from .physics import PhysicsResult, PhysicsStep, simulate_sequence
+from .robustness import (
+    DeviceErrors,
+    RobustnessLevel,
+    RobustnessResult,
+    plot_study,
+    robustness_study,
+    wilson_interval,
+)
 from .rotating_palm import (
     THESIS_GRAVITY,
     TRANSFER_MODELS,
@@ -26,6 +36,7 @@ from .rotating_palm import (
     rotating_palm,
     worked_example,
 )
+from .sequence import MotionSequence, load_sequence, sequence_from_dict, sequence_from_plan
 from .speed_limit import (
     SPEED_TOL,
     SpeedLimit,
@@ -64,4 +75,19 @@ __all__: list[str] = [
     "tilt_step_holds",
     "max_palm_speed",
     "speed_limit_table",
+    # palm motion sequences and their MuJoCo execution
+    "MotionSequence",
+    "load_sequence",
+    "sequence_from_dict",
+    "sequence_from_plan",
+    "PhysicsResult",
+    "PhysicsStep",
+    "simulate_sequence",
+    # Monte Carlo robustness studies (dask and tqdm imported when a study runs)
+    "DeviceErrors",
+    "RobustnessLevel",
+    "RobustnessResult",
+    "robustness_study",
+    "wilson_interval",
+    "plot_study",
 ]
