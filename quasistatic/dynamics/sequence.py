@@ -99,14 +99,18 @@ def _cone(doc: Any, field: str) -> tuple[float, float]:
 def _step(doc: Any, k: int) -> PlanStep:
     if isinstance(doc, PlanStep):
         return PlanStep(doc.motion, check_cone(*doc.start, f"steps[{k}].start"),
-                        check_cone(*doc.end, f"steps[{k}].end"))
+                        check_cone(*doc.end, f"steps[{k}].end"), doc.margin)
     if not isinstance(doc, dict) or not {"start", "end"} <= set(doc):
         raise InputError(f"steps[{k}]", doc, 'a palm motion {"motion", "start", "end"}')
     motion = doc.get("motion", "move")
     if motion not in _MOTIONS:
         raise InputError(f"steps[{k}].motion", motion, "one of " + ", ".join(_MOTIONS))
+    margin = doc.get("margin")
+    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))):
+        raise InputError(f"steps[{k}].margin", margin, "a tilt's opening margin (rad) or null")
     return PlanStep(str(motion), _cone(doc["start"], f"steps[{k}].start"),
-                    _cone(doc["end"], f"steps[{k}].end"))
+                    _cone(doc["end"], f"steps[{k}].end"),
+                    None if margin is None else float(margin))
 
 
 def _check_nodes(part: Part | None, seq: MotionSequence) -> MotionSequence:
