@@ -1,6 +1,6 @@
 """Benchmark of the cone-containment routes and of the mu_crit table (issue 2).
 
-Run:  PYTHONPATH=. .venv/bin/python examples/bench_cone.py [--seed 0] [--queries 300]
+Run:  .venv/bin/python examples/bench_cone.py [--seed 0] [--queries 300]
 
 (a) a fresh cvxpy Problem per query (the baseline, ``contains_lp``);
 (b) the project's LP route: ``ConeLP`` (Clarabel's own API, persistent solver, ``update()``);
@@ -51,10 +51,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--queries", type=int, default=150, help="queries for (a); (b), (c) use 10x")
+    ap.add_argument("--quick", action="store_true",
+                    help="a run of a few seconds (5 queries, 500 cones, 50 parts; for CI): the "
+                         "figures are not meaningful")
     args = ap.parse_args()
+    if args.quick:
+        args.queries = 5
     rng = np.random.default_rng(args.seed)
     d, n = 3, 6
-    K = 10_000
+    K = 500 if args.quick else 10_000
     Ms = rng.normal(size=(K, d, n))
     X = rng.normal(size=(K, d))
     qa = args.queries
@@ -102,7 +107,7 @@ def main() -> None:
     derive()
     t_derive = time.perf_counter() - t0
     mu_crit_table(Part.create([[0, 0], [1, 0], [0, 1]]))  # lambdify once
-    polys = [random_polygon(rng) for _ in range(1000)]
+    polys = [random_polygon(rng) for _ in range(50 if args.quick else 1000)]
     t0, c0 = time.perf_counter(), time.process_time()
     parts = [Part.create(v, name=f"poly{k}") for k, v in enumerate(polys)]
     t_parts, c_parts = time.perf_counter() - t0, time.process_time() - c0

@@ -8,7 +8,7 @@
 All three run in one invocation on the same grid; the script checks that they give the same
 flows and prints times and ratios. Run from the project root:
 
-    MPLBACKEND=Agg .venv/bin/python examples/bench_forceflow.py [--grid 41] [--object sphere]
+    .venv/bin/python examples/bench_forceflow.py [--grid 41] [--object sphere]
 """
 
 from __future__ import annotations
@@ -44,7 +44,11 @@ def main() -> None:
     ap.add_argument("--R", type=float, default=0.2)
     ap.add_argument("--r", type=float, default=None)
     ap.add_argument("--skip-baseline", action="store_true", help="time the fast routes only")
+    ap.add_argument("--quick", action="store_true",
+                    help="a short run (a 3 x 3 grid; for CI)")
     args = ap.parse_args()
+    if args.quick:
+        args.grid = 3
     n_lp = args.grid**2 * 3 * 2
     print(f"{args.grid} x {args.grid} top-view diagram of a {args.object}: {n_lp} LPs")
     print("load average before: " + " ".join(f"{v:.2f}" for v in os.getloadavg()))

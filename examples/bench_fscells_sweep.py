@@ -33,11 +33,17 @@ def main() -> int:
     ap.add_argument("--numeric-points", type=int, default=None)
     ap.add_argument("--start", type=float, default=0.01)
     ap.add_argument("--stop", type=float, default=3.0)
+    ap.add_argument("--quick", action="store_true",
+                    help="200 points, 20 of them by analyze (for CI; the sympy derivation still "
+                         "takes its ~10 s)")
     args = ap.parse_args()
+    if args.quick:
+        args.points, args.numeric_points = 200, 20
 
     from fscells.analysis import analyze
     from fscells.block_finger_symbolic import block_finger_lambdified
     from fscells.example import block_finger_system
+    from quasistatic.progress import progress
 
     mu, alpha, beta, mg = 0.5, 1.0, 2.0, 1.0
     xs = np.linspace(args.start, args.stop, args.points)
@@ -55,7 +61,7 @@ def main() -> int:
     idx = np.linspace(0, args.points - 1, n_num).round().astype(int)
     stable_num = np.zeros(n_num, dtype=bool)
     t0 = time.perf_counter()
-    for k, i in enumerate(idx):
+    for k, i in progress(enumerate(idx), total=n_num, desc="analyze per point", unit="point"):
         rep = analyze(block_finger_system(x=float(xs[i]), mu=mu, alpha=alpha, beta=beta, mg=mg))
         stable_num[k] = rep.first_order_stable
     t_num = time.perf_counter() - t0

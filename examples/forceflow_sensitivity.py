@@ -11,6 +11,7 @@ back (-1) and is stable. Run from the project root:
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
 
 from fscells import force_flow  # noqa: E402
+from quasistatic.progress import progress  # noqa: E402
 
 OBJECTS = [("sphere", None, "sphere"), ("tsuzumi", 0.3, "convex r=0.3"),
            ("tsuzumi", 0.2, "cylinder r=0.2"), ("tsuzumi", 0.1, "concave r=0.1")]
@@ -34,9 +36,14 @@ VARIANTS = {
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="the first variant only (for CI)")
+    args = ap.parse_args()
+    variants = list(VARIANTS.items())[:1] if args.quick else list(VARIANTS.items())
     print("| variant | " + " | ".join(o[2] for o in OBJECTS) + " |")
     print("| --- |" + " --- |" * len(OBJECTS))
-    for name, hand in VARIANTS.items():
+    for name, hand in progress(variants, desc="hand variants", unit="variant"):
         cells = []
         for obj, r, _ in OBJECTS:
             ff = force_flow(obj, r=r, grid=9, view="top", hand=hand)

@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    PYTHONPATH=. .venv/bin/python examples/fscells_block_finger_claims.py
+    .venv/bin/python examples/fscells_block_finger_claims.py
 
 Prints (numeric route only: fscells.analyze on systems built by fscells.block_finger_system)
 c_A and the jamming matrix at several x next to eq. (43)-(44), the singular x of W_Amu found by
@@ -14,6 +14,7 @@ quoted in notes/fscells-model.md.
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import numpy as np
@@ -23,6 +24,7 @@ from fscells.closure import cones_see_each_other, omata_apex
 from fscells.example import block_finger_system
 from fscells.fscell import friction_matrices
 from fscells.kinematics import sliding_directions
+from quasistatic.progress import progress
 
 
 def paper_43_44(x: float) -> tuple[list[float], list[float]]:
@@ -64,6 +66,10 @@ def sees(x: float, which: str) -> bool:
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="the FS-cell grid at step 0.01 instead of 0.001 (for CI)")
+    step = 0.01 if ap.parse_args().quick else 0.001
     print("x      c_A (numeric)                 c_A (43)                      "
           "M (numeric)                   M (44)")
     for x in (0.1, 0.25, 0.5, 0.7, 1.0, 1.5, 2.5):
@@ -74,11 +80,12 @@ def main() -> None:
               f"  stable={r.first_order_stable}")
     xs = bisect(sigma_ratio, 0.5, 1.0)
     print(f"\nW_Amu singular (sign change of det, bisection): x = {xs:.15f}")
-    grid = np.round(np.arange(0.001, 3.0, 0.001), 6)
-    stable = [float(x) for x in grid if analyze(block_finger_system(x=float(x))).first_order_stable]
-    print(f"FS-cell on the grid 0.001:3:0.001: {len(stable)} stable points, "
+    grid = np.round(np.arange(step, 3.0, step), 6)
+    stable = [float(x) for x in progress(grid, desc="FS-cell grid", unit="x")
+              if analyze(block_finger_system(x=float(x))).first_order_stable]
+    print(f"FS-cell on the grid {step:g}:3:{step:g}: {len(stable)} stable points, "
           f"from {stable[0]} to {stable[-1]} (contiguous: "
-          f"{len(stable) == round((stable[-1] - stable[0]) / 0.001) + 1})")
+          f"{len(stable) == round((stable[-1] - stable[0]) / step) + 1})")
     s = block_finger_system(x=0.75)
     fm = friction_matrices(s, sliding_directions(s))
     E = fm.W_Amu[:2]

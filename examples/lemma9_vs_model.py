@@ -28,19 +28,24 @@ from quasistatic.palms.manipulator import beta_max
 from quasistatic.palms.sampling import random_controls, random_part
 from quasistatic.palms.simulate import execute
 from quasistatic.palms.tilt import lemma9_outcome, tilt_intervals, tilt_outcome
+from quasistatic.progress import progress
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--polygons", type=int, default=30)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--quick", action="store_true", help="2 polygons per case (for CI)")
     args = ap.parse_args()
+    if args.quick:
+        args.polygons = 2
     rng = np.random.default_rng(args.seed)
     times = {"lemma9": 0.0, "model": 0.0, "execute": 0.0}
     for uniform in (True, False):
         for sliding in (True, False):
             n = lem_vs_model = model_vs_exec = lem_vs_exec = 0
-            for _ in range(args.polygons):
+            for _ in progress(range(args.polygons), unit="polygon",
+                              desc=f"uniform={uniform}, sliding={sliding}"):
                 part = random_part(rng, int(rng.integers(3, 9)), uniform)
                 for e in part.stable_edges:
                     for palm in ("left", "right"):

@@ -11,6 +11,7 @@ Run:  .venv/bin/python examples/mu_crit_report.py
 
 from __future__ import annotations
 
+import argparse
 import math
 import sys
 from pathlib import Path
@@ -20,6 +21,7 @@ import numpy as np
 from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
 from quasistatic.mu_crit import behavior, derive
 from quasistatic.palms.sampling import random_polygon
+from quasistatic.progress import progress
 
 # The thesis's printed Tables 4.1-4.2 are the tests' known answers: read them from the checkout.
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -41,6 +43,10 @@ def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> 
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="one random polygon in the numeric check instead of three (for CI)")
+    polygons = 1 if ap.parse_args().quick else 3
     d = derive()
     print("1. symbolic derivation (palm frame, CG origin, downhill vertex D = (-w, -h))")
     for name in ("roll_rate", "roll_force", "roll_onset_tan", "roll_onset_friction",
@@ -74,7 +80,7 @@ def main() -> None:
     rng = np.random.default_rng(2026)
     worst = 0.0
     count = 0
-    for _ in range(3):
+    for _ in progress(range(polygons), desc="onset bisections", unit="polygon"):
         part = random_polygon(rng)
         for e in part.stable_edges:
             edge = part.edge(e)

@@ -1,9 +1,11 @@
 """Regenerate the class lists of notes/reuleaux.md.
 
-Run:  PYTHONPATH=. .venv/bin/python examples/reuleaux_classes.py
+Run:  .venv/bin/python examples/reuleaux_classes.py
 """
 
 from __future__ import annotations
+
+import argparse
 
 from quasistatic import enumerate_motion_classes
 
@@ -15,6 +17,10 @@ SETS = {
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="accepted for CI; the full run already takes a few seconds")
+    ap.parse_args()
     for title, contacts in SETS.items():
         classes = enumerate_motion_classes(contacts)
         strings = sorted({c.modes for c in classes})

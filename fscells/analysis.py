@@ -40,6 +40,7 @@ from .fscell import (
     contact_count_ok,
     force_conditions,
     force_labels,
+    force_tolerance,
     friction_matrices,
 )
 from .jamming import corollary2_no_jam, jammed_joints, jamming_lp, jamming_matrix
@@ -161,8 +162,13 @@ def analyze(system: ContactSystem) -> FSCellReport:
     square = len(effort) == m - d
     p_ok = square and is_nonsingular(p_matrix(W, J, effort))
     if not square:
-        reasons.append(f"(24) the mode needs exactly {max(m - d, 0)} effort-controlled joint(s),"
-                       f" the system has {len(effort)} ({list(system.effort_joints)})")
+        have = ", ".join(system.effort_joints) or "none"
+        if m < d:
+            reasons.append(f"(24) undefined: {m} contact constraints cannot fix the object's {d} "
+                           "degrees of freedom, whatever the effort-controlled joints")
+        else:
+            reasons.append(f"(24) the contact mode needs exactly {m - d} effort-controlled "
+                           f"joint(s); the system has {len(effort)} ({have})")
     elif not p_ok:
         reasons.append(f"(24) P_I singular for effort joints {list(system.effort_joints)}")
     if not p_ok and selections:
@@ -211,6 +217,8 @@ def analyze(system: ContactSystem) -> FSCellReport:
             c_A, tau_II = applicable_forces(system, fm, effort)
             if c_A is not None:  # + 0.0: no negative zeros in reports (mu = 0: c_finger = -0)
                 c_A = np.asarray(c_A, dtype=float) + 0.0
+                # a component within the force tolerance is a round-off zero: report it as 0
+                c_A[np.abs(c_A) <= force_tolerance(system, effort)] = 0.0
             q_ok = c_A is not None
             if not q_ok:
                 reasons.append(f"(31) Q_I singular for effort joints {list(system.effort_joints)}"
@@ -299,6 +307,16 @@ def _fmt(v: float) -> str:
     return f"{v:.6g}"
 
 
+def _cell_class(report: FSCellReport) -> str:
+    """Passive (m = dof), active (m > dof: effort-controlled joints needed), or neither."""
+    m, d = report.constraint_count, 3 if report.dimension == 2 else 6
+    if m == d:
+        return "passive (no effort-controlled joint needed)"
+    if m > d:
+        return f"active (needs {m - d} effort-controlled joint(s))"
+    return f"none ({m} contact constraints < {d} object degrees of freedom)"
+
+
 def format_report(report: FSCellReport) -> str:
     """A readable multi-line text of ``report`` (the CLI's default output)."""
     yes = {True: "yes", False: "no", None: "undetermined"}
@@ -312,8 +330,7 @@ def format_report(report: FSCellReport) -> str:
     lines.append(f"constraints:   m = {report.constraint_count}, rank W_A = {report.rank_W_A}, "
                  f"rank W_Amu = {report.rank_W_Amu if report.rank_W_Amu is not None else '-'}"
                  f"  -> rank conditions (23)-(24), (30)-(31): {yes[report.rank_ok]}")
-    lines.append("cell class:    " + ("passive (no effort-controlled joint needed)"
-                                      if report.passive else "active"))
+    lines.append("cell class:    " + _cell_class(report))
     if report.contact_forces is None:
         lines.append("contact forces c_A: undetermined")
     else:

@@ -214,6 +214,10 @@ def block_finger_sweep(parameter: str, values: Any, **fixed: float) -> SweepResu
         raise InputError("parameter", parameter, f"one of {sorted(BLOCK_FINGER_DEFAULTS)}")
     if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
         raise InputError("values", values, "a sequence of numbers")
+    from quasistatic.progress import progress
+
     vals = tuple(real_number(v, f"values ({parameter})", "a finite number") for v in values)
-    results = tuple(block_finger_report(**{**fixed, parameter: v}) for v in vals)
+    results = tuple(block_finger_report(**{**fixed, parameter: v})
+                    for v in progress(vals, desc=f"block-finger sweep over {parameter}",
+                                      unit="value"))
     return SweepResult(parameter, vals, results)

@@ -62,6 +62,7 @@ from .system import ContactSystem
 
 __all__ = [
     "FORCE_TOL",
+    "force_tolerance",
     "adjugate",
     "contact_count_ok",
     "FrictionlessCell",
@@ -290,19 +291,26 @@ def applicable_forces(system: ContactSystem, fm: FrictionMatrices,
     return c, tau_II
 
 
+def force_tolerance(system: ContactSystem, effort: tuple[int, ...]) -> float:
+    """``FORCE_TOL * |g_I|``: contact-force components this small are round-off zeros."""
+    return FORCE_TOL * max(float(np.linalg.norm(_g_I(system, effort))), np.finfo(float).tiny)
+
+
 def force_conditions(system: ContactSystem, c_A: np.ndarray,
                      effort: tuple[int, ...]) -> tuple[str, ...]:
     """Failed conditions (25)-(26) for :math:`c_A` (empty tuple when all hold)."""
     rows = constraint_rows(system)
-    scale = max(float(np.linalg.norm(_g_I(system, effort))), np.finfo(float).tiny)
-    tol = FORCE_TOL * scale
+    tol = force_tolerance(system, effort)
     reasons = []
     for i, c in enumerate(system.contacts):
         idx = [k for k, r in enumerate(rows) if r.contact == i]
         if not idx:
             continue
         cn = float(c_A[idx[0]])
-        if cn <= tol:
+        if abs(cn) <= tol:
+            reasons.append(f"(26) contact {c.name}: c_n = 0 (within the round-off tolerance "
+                           f"{tol:.1g}) is not > 0")
+        elif cn < 0:
             reasons.append(f"(26) contact {c.name}: c_n = {cn:.6g} is not > 0")
         if c.interaction == "rolling":
             ct = c_A[idx[1:]]

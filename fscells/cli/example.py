@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from quasistatic.cli.framework import csv_text
 from quasistatic.errors import InputError
 from quasistatic.files import atomic_write, check_output_path
 
@@ -33,10 +34,21 @@ EXAMPLES = ("block-finger",)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("example", metavar="EXAMPLE", choices=EXAMPLES,
-                        help="the example: block-finger")
+                        help="the example: block-finger (Fig. 4 of the FS-cell paper: a block on "
+                             "a fixed palm, pushed by a position-controlled revolute stick "
+                             "finger turning clockwise about the origin; lengths in any unit)")
+    meaning = {
+        "x": "position of the block's left edge on the palm, measured from the finger's pivot "
+             "(x <= 0 lies outside the contact-formation cell)",
+        "mu": "friction coefficient at all three contacts (>= 0)",
+        "alpha": "block height (> 0): the finger's side touches the block's upper-left corner "
+                 "(x, alpha)",
+        "beta": "block width (> 0)",
+        "mg": "block weight (> 0), acting at the block's centre",
+    }
     for key, label in (("x", "X"), ("mu", "MU"), ("alpha", "A"), ("beta", "B"), ("mg", "W")):
         parser.add_argument(f"--{key}", type=float, default=None, metavar=label,
-                            help=f"{key} (default {BLOCK_FINGER_DEFAULTS[key]:g})")
+                            help=f"{meaning[key]}; default {BLOCK_FINGER_DEFAULTS[key]:g}")
     parser.add_argument("--sweep", metavar="PARAM=START:STOP:STEP", default=None,
                         help="report at every value of one parameter (STOP included)")
     parser.add_argument("--export", metavar="FILE", default=None,
@@ -65,6 +77,25 @@ def run(args: argparse.Namespace) -> ExampleResult | SweepResult:
 
         atomic_write(args.export, write, "--export")
     return result
+
+
+def format_csv(result: ExampleResult | SweepResult) -> str:
+    """One row per parameter value (a single report: one row): the parameters, the verdicts and
+    the contact forces c_A (empty where undetermined)."""
+    items = (list(zip(result.values, result.results, strict=True))
+             if isinstance(result, SweepResult) else [(None, result)])
+    first = items[0][1]
+    labels = list(first.report.contact_force_labels)
+    header = list(first.parameters) + ["first_order_stable", "forces_ok", "jamming_possible"]
+    header += [f"c_A {lab}" for lab in labels]
+    rows = []
+    for _, r in items:
+        rep = r.report
+        forces = ([None] * len(labels) if rep.contact_forces is None
+                  else list(rep.contact_forces))
+        rows.append(list(r.parameters.values())
+                    + [rep.first_order_stable, rep.forces_ok, rep.jamming_possible] + forces)
+    return csv_text(header, rows)
 
 
 def format_text(result: ExampleResult | SweepResult) -> str:

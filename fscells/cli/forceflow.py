@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from quasistatic.cli.framework import warn_angle
+from quasistatic.cli.framework import csv_text, warn_angle
 from quasistatic.extras import require
 from quasistatic.files import check_output_path
 
@@ -76,6 +76,19 @@ def run(args: argparse.Namespace) -> ForceFlowDiagram:
 
         plot_force_flow(ff, args.plot)
     return ff
+
+
+def format_csv(ff: ForceFlowDiagram) -> str:
+    """One row per grid point: its position (m), the flow per axis (-1, 0, +1) and Theorem 1's
+    min/max bounds per axis in N (empty when unbounded or outside the reachable region)."""
+    header = ["x", "y", "z"] + [f"flow_{a}" for a in AXES] + [f"min_{a}" for a in AXES]
+    header += [f"max_{a}" for a in AXES]
+    rows = []
+    for p in ff.points:
+        d = p.to_dict()
+        rows.append(list(d["position"]) + [d["flow"][a] for a in AXES]
+                    + [d["min"][a] for a in AXES] + [d["max"][a] for a in AXES])
+    return csv_text(header, rows)
 
 
 def format_text(ff: ForceFlowDiagram) -> str:

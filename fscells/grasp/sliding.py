@@ -307,7 +307,10 @@ def bounds_many(
         mins[k] += U[k] @ g
         maxs[k] += U[k] @ g
     if method == "cvxpy":
-        for k, (A, W, tau, _) in enumerate(problems):
+        from quasistatic.progress import progress
+
+        for k, (A, W, tau, _) in progress(enumerate(problems), total=P, unit="configuration",
+                                          desc="force-flow LPs (cvxpy)"):
             for j in range(D):
                 c = W.T @ U[k, j]
                 lo = solve_lp(c, A_eq=A, b_eq=tau, method="cvxpy")
@@ -346,7 +349,10 @@ def bounds_many(
             lp = PersistentLP(n, m, 0, True)
             status = np.empty((len(items), 2 * D), dtype=object)
             obj = np.zeros((len(items), 2 * D))
-            for t, (_, Ab, tb, Q) in enumerate(items):
+            from quasistatic.progress import progress
+
+            for t, (_, Ab, tb, Q) in progress(enumerate(items), total=len(items), unit="block",
+                                              desc=f"force-flow LPs (clarabel, {m} x {n})"):
                 for j in range(2 * D):
                     r = lp.solve(Q[j], Ab, tb)
                     status[t, j] = r.status

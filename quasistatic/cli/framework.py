@@ -42,6 +42,7 @@ __all__ = [
     "PART_HELP",
     "resolved_parameters",
     "warn_angle",
+    "csv_text",
 ]
 
 
@@ -159,6 +160,19 @@ class _VersionAction(argparse.Action):
                  option_string: str | None = None) -> None:
         print(f"{parser.prog} {_version()}")
         parser.exit()
+
+
+def csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """A CSV table (header row first; None as an empty cell, floats with ``repr`` precision)."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header)
+    for row in rows:
+        writer.writerow(["" if v is None else v for v in row])
+    return buf.getvalue()
 
 
 def _document(module: Any, args: argparse.Namespace, result: Any) -> Any:

@@ -9,7 +9,7 @@ import argparse
 
 from ..mu_crit import MuCritTable, mu_crit_table
 from ..part import load_part
-from .framework import add_part_argument
+from .framework import add_part_argument, csv_text
 
 NAME = "mu-crit"
 HELP = "critical friction coefficients (mu_crit) of every edge on the left and right palm"
@@ -28,6 +28,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> MuCritTable:
     return mu_crit_table(load_part(args.part), mus=tuple(args.mu))
+
+
+def format_csv(result: MuCritTable) -> str:
+    """One row per edge and palm: the edge, its vertices, stability, mu_crit, one column per mu."""
+    header = ["edge", "first_vertex", "second_vertex", "stable", "palm", "mu_crit"]
+    header += [f"mu={m}" for m in result.mus]
+    rows = []
+    for e in result.edges:
+        for palm in ("left", "right"):
+            mc = e.mu_crit_left if palm == "left" else e.mu_crit_right
+            rows.append([e.edge, e.vertices[0], e.vertices[1], e.stable, palm, mc]
+                        + [e.behavior[m][palm] if e.stable else None for m in result.mus])
+    return csv_text(header, rows)
 
 
 def _side(i: int) -> str:
