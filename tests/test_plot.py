@@ -91,3 +91,37 @@ def test_resting_pose_geometry():
     # right palm horizontal, mirrored
     poly_r = resting_pose(sq, Node(2, "right"), phi, -(math.pi - phi) / 2)
     assert np.allclose(np.sort(poly_r[:, 1]), [0, 0, 1, 1]) and np.isclose(poly_r[:, 0].min(), 0)
+
+
+def _legend(fig) -> list[str]:
+    return [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+
+
+def test_graph_figure_legend_marks_sliding_transfers_and_unstable_states():
+    from quasistatic.palms.plot import graph_figure
+
+    rect = builtin_part("rectangle-3x2")
+    g = transition_graph(rect, mu=0.7)  # mu_crit 0.667 on edges 1 and 3: those 4 states roll
+    fig = graph_figure(g)
+    legend = _legend(fig)
+    assert "sliding transfer across the hinge" in legend
+    assert "frictionally unstable at mu = 0.7 (4 of 8)" in legend
+    rings = [c.get_edgecolor()[0].tolist() for c in fig.axes[0].collections]
+    assert sum(r[:3] == [1.0, 0.0, 0.0] for r in rings) == 4  # red rings: the unstable states
+    # no mu: no frictional marking; no sliding transfers: no dashed-arc entry
+    legend = _legend(graph_figure(transition_graph(rect, sliding_transfer=False)))
+    assert not any("frictionally" in t or "sliding" in t for t in legend)
+
+
+def test_graph_figure_opening_labels_do_not_overlap():
+    from quasistatic.palms.plot import LABEL_SPACING, graph_figure
+
+    # Fig. 7.7: each arc has a reverse partner; both were labelled at the same place before
+    g = transition_graph(builtin_part("triangle"), sliding_transfer=False)
+    texts = [t for t in graph_figure(g).axes[0].texts if "-" in t.get_text()]
+    assert len(texts) == len(g.arcs)
+    pts = [t.get_position() for t in texts]
+    dx, dy = LABEL_SPACING
+    for i in range(len(pts)):
+        for j in range(i):
+            assert abs(pts[i][0] - pts[j][0]) >= dx or abs(pts[i][1] - pts[j][1]) >= dy

@@ -33,7 +33,8 @@ The pages are read in order (README.md, then docs/*.md by name); each fenced blo
   (symbolic derivations), whose functions other tests cover.
 * ```` ```bash ```` blocks are shown, not run: the set-up commands (the first ``bash`` block of
   README.md, whose second line ``.ci/run`` must contain verbatim) and long runs such as full
-  benchmarks. Every ``examples/*.py`` script is still run with ``--quick`` by ``.ci/run``. Other languages (``json``, ``text``) are not run.
+  benchmarks. Every ``examples/*.py`` script is still run with ``--quick`` by ``.ci/run``.
+  Other languages (``json``, ``text``) are not run.
 """
 
 from __future__ import annotations

@@ -344,7 +344,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     part:
         The part (CG and edges as in :mod:`quasistatic.part`).
     sliding_transfer:
-        Whether the device allows a sliding transfer over the hinge (Lemma 9, item 3).
+        Whether the device allows a sliding transfer across the hinge (Lemma 9, item 3).
     min_opening:
         The smallest cone opening :math:`\phi_{min} \in [0, \pi]` the device reaches (radians).
     mu:

@@ -36,6 +36,7 @@ __all__ = [
     "plot_potential",
     "plot_region_shadows",
     "plot_graph",
+    "graph_figure",
     "plot_plan",
     "plot_homing",
     "homing_columns",
@@ -162,39 +163,90 @@ def _colours(n: int) -> list[Any]:
     return [cmap(k % cmap.N) for k in range(max(n, 1))]
 
 
-def plot_graph(graph: TransitionGraph, path: str, *, label_openings: bool | None = None) -> str:
-    """Draw the transition graph: left-palm states in the left column, right-palm states right.
+#: Curvature of the graph's arcs (matplotlib ``arc3`` rad): an arc and its reverse bow apart.
+ARC_CURVATURE = 0.12
+#: Where an arc's opening label sits along it, from its source (so an arc and its reverse,
+#: labelled near their own sources, never share a place).
+LABEL_AT = 0.28
+#: Smallest distance between two opening labels, in data units (columns are 1 apart, rows 1).
+LABEL_SPACING = (0.16, 0.11)
 
-    Arcs are arrows (cw tilts from the left column, ccw from the right); sliding transfers are
-    dashed, as in Fig. 3.8 and 7.7; node colours mark the strongly connected components.
+
+def _arc_point(p0: tuple[float, float], p1: tuple[float, float], t: float) -> tuple[float, float]:
+    """The point at parameter ``t`` of matplotlib's ``arc3`` curve from ``p0`` to ``p1``.
+
+    ``arc3,rad=r`` is the quadratic Bezier curve whose control point is the chord's midpoint
+    moved by ``r`` times the chord length to the chord's right, i.e. by ``r (dy, -dx)``.
     """
+    (x0, y0), (x1, y1) = p0, p1
+    cx = 0.5 * (x0 + x1) + ARC_CURVATURE * (y1 - y0)
+    cy = 0.5 * (y0 + y1) - ARC_CURVATURE * (x1 - x0)
+    u = 1.0 - t
+    return (u * u * x0 + 2 * u * t * cx + t * t * x1, u * u * y0 + 2 * u * t * cy + t * t * y1)
+
+
+def _spread_labels(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """Move label positions apart (greedily, vertically) until no two are closer than
+    :data:`LABEL_SPACING` in both coordinates."""
+    placed: list[tuple[float, float]] = []
+    dx, dy = LABEL_SPACING
+    for x, y in points:
+        k = 0
+        cand = (x, y)
+        while any(abs(cand[0] - px) < dx and abs(cand[1] - py) < dy for px, py in placed):
+            k += 1
+            cand = (x, y + dy * ((k + 1) // 2) * (1 if k % 2 else -1))
+        placed.append(cand)
+    return placed
+
+
+def graph_figure(graph: TransitionGraph, *, label_openings: bool | None = None) -> Any:
+    """The matplotlib ``Figure`` of :func:`plot_graph` (to adjust or embed it yourself)."""
+    from matplotlib.lines import Line2D
+
     states = graph.states
     edges = sorted({s.edge for s in states})
     row = {e: k for k, e in enumerate(edges)}
     pos = {s: (0.0 if s.palm == "left" else 1.0, -float(row[s.edge])) for s in states}
     comp_of = {n: k for k, c in enumerate(graph.components) for n in c}
+    unstable = {n.node for n in graph.nodes if n.frictionally_unstable}
     cols = _colours(len(graph.components))
     if label_openings is None:
         label_openings = len(graph.arcs) <= 16
-    fig = _figure(5.5, 1.0 + 0.9 * max(len(edges), 1))
+    fig = _figure(5.5, 1.4 + 0.9 * max(len(edges), 1))
     ax = fig.add_subplot(1, 1, 1)
+    labels, anchors = [], []
     for a in graph.arcs:
-        (x0, y0), (x1, y1) = pos[a.source], pos[a.target]
-        rad = 0.12
-        ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
+        p0, p1 = pos[a.source], pos[a.target]
+        ax.annotate("", xy=p1, xytext=p0,
                     arrowprops=dict(arrowstyle="-|>", lw=0.9, shrinkA=11, shrinkB=11,
-                                    connectionstyle=f"arc3,rad={rad}",
+                                    connectionstyle=f"arc3,rad={ARC_CURVATURE}",
                                     linestyle="--" if a.sliding_transfer else "-",
                                     color="0.35"))
         if label_openings:
-            lo, hi = a.openings[0][0], a.openings[-1][1]
-            t = 0.3 if a.source.palm == "left" else 0.7
-            ax.text(x0 + t * (x1 - x0), y0 + t * (y1 - y0), f"{lo:.2f}-{hi:.2f}", fontsize=6,
-                    ha="center", va="center", color="0.2",
-                    bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
+            labels.append(", ".join(f"{lo:.2f}-{hi:.2f}" for lo, hi in a.openings))
+            anchors.append(_arc_point(p0, p1, LABEL_AT))
+    for text, (x, y) in zip(labels, _spread_labels(anchors), strict=True):
+        ax.text(x, y, text, fontsize=6, ha="center", va="center", color="0.2", zorder=5,
+                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.85))
     for s, (x, y) in pos.items():
-        ax.scatter([x], [y], s=420, color=cols[comp_of.get(s, 0)], zorder=3, edgecolors="k")
+        bad = s in unstable
+        ax.scatter([x], [y], s=420, color=cols[comp_of.get(s, 0)], zorder=3,
+                   edgecolors="red" if bad else "k", linewidths=2.5 if bad else 1.0)
         ax.text(x, y, f"e{s.edge}", ha="center", va="center", fontsize=8, zorder=4)
+    handles = [Line2D([], [], color="0.35", lw=0.9, label="pure tilt")]
+    if any(a.sliding_transfer for a in graph.arcs):
+        handles.append(Line2D([], [], color="0.35", lw=0.9, linestyle="--",
+                              label="sliding transfer across the hinge"))
+    if graph.mu is not None:
+        handles.append(Line2D([], [], marker="o", linestyle="", markersize=9, color="white",
+                              markeredgecolor="red", markeredgewidth=2.0,
+                              label=f"frictionally unstable at mu = {graph.mu:g} "
+                                    f"({len(unstable)} of {len(graph.nodes)})"))
+    if label_openings and graph.arcs:
+        handles.append(Line2D([], [], linestyle="", label="labels: openings (rad) of each arc"))
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.04), ncol=2,
+              fontsize=6, frameon=False)
     ax.set_xlim(-0.4, 1.4)
     ax.set_ylim(-len(edges) + 0.4, 0.6)
     ax.set_xticks([0, 1], ["left palm", "right palm"])
@@ -204,7 +256,20 @@ def plot_graph(graph: TransitionGraph, path: str, *, label_openings: bool | None
     verdict = "orientable" if graph.orientable else f"{len(graph.components)} components"
     lim = "" if graph.sliding_transfer else ", no sliding transfers"
     ax.set_title(f"{graph.part_name}: transition graph ({verdict}{lim})", fontsize=9)
-    return _save(fig, path)
+    return fig
+
+
+def plot_graph(graph: TransitionGraph, path: str, *, label_openings: bool | None = None) -> str:
+    """Draw the transition graph: left-palm states in the left column, right-palm states right.
+
+    Arcs are arrows (cw tilts from the left column, ccw from the right), labelled with their
+    opening intervals near their source (labels moved apart where they would overlap; by default
+    only for graphs of at most 16 arcs); sliding transfers are dashed, as in Fig. 3.8 and 7.7.
+    Node colours mark the strongly connected components; a red ring marks a frictionally
+    unstable state (Def. 4.1) when the graph was built with ``mu``. A legend explains the arcs
+    and rings. Returns the path written.
+    """
+    return _save(graph_figure(graph, label_openings=label_openings), path)
 
 
 # ---------------------------------------------------------------------------------- plan

@@ -334,7 +334,7 @@ def lemma9_outcome(part: Part, edge: Any, palm: Any, opening: Any,
     opening:
         :math:`\phi \in (0, \pi]` (rad), else :class:`InputError`.
     sliding_transfer:
-        Whether the device lets the part slide over the hinge (Lemma 9 item 3).
+        Whether the device lets the part slide across the hinge (Lemma 9 item 3).
     """
     e = check_stable_edge(part, edge)
     p = check_palm(palm)
