@@ -202,6 +202,7 @@ def _spread_labels(points: list[tuple[float, float]]) -> list[tuple[float, float
 
 def graph_figure(graph: TransitionGraph, *, label_openings: bool | None = None) -> Any:
     """The matplotlib ``Figure`` of :func:`plot_graph` (to adjust or embed it yourself)."""
+    require("matplotlib", "plot", "plotting")
     from matplotlib.lines import Line2D
 
     states = graph.states
