@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quasistatic import Part, builtin_part, feasible_motions, mu_crit, mu_crit_table
+from quasistatic import Part, SolverError, builtin_part, feasible_motions, mu_crit, mu_crit_table
 from quasistatic.mu_crit import behavior, derive
 from quasistatic.palms.sampling import random_polygon
 from quasistatic.progress import progress
@@ -35,7 +35,13 @@ def onset(part: Part, e: int, sign: float, mu: float, test, hi: float = 1.5) -> 
     lo = 0.0
     while hi - lo > 1e-6:
         mid = 0.5 * (lo + hi)
-        if test(feasible_motions(part, e, sign * mid, mu)):
+        try:
+            holds = test(feasible_motions(part, e, sign * mid, mu))
+        except SolverError:
+            # no class certified: mid is within round-off of a boundary between motions, which
+            # is the onset this bisection looks for (to its 1e-6 rad resolution)
+            holds = True
+        if holds:
             hi = mid
         else:
             lo = mid

@@ -427,9 +427,11 @@ def feasible_motions(part: Part, edge: Any, tilt: float, mu: float) -> MotionsRe
                                   None if center is None else center.copy(),
                                   _SENSE[c.sense], c.kind, v.margin))
     if not out:  # some motion (sticking included) always satisfies eq. (2.3): never say none
-        methods = sorted({v.method for v in verdicts})
+        methods = sorted({v.lp_method for v in verdicts})
         raise SolverError("/".join(methods), "no motion class certified",
-                          f"edge {int(edge)}, tilt {float(tilt):g}, mu {mu:g}: the LPs are too "
+                          f"edge {int(edge)}, tilt {float(tilt):g}, mu {mu:g}: no class has a "
+                          f"margin above MOTION_TOL = {MOTION_TOL:g}; the tilt is within "
+                          "round-off of a boundary between motions, or the LPs are "
                           "ill-conditioned for this part")
     return MotionsResult(part.name, int(edge), float(tilt), mu, tuple(out), len(verdicts),
                          verdicts)

@@ -182,3 +182,21 @@ def test_bad_inputs():
         feasible_motions(RECT, 4, 0.1, 0.3)
     with pytest.raises(InputError, match="tilt"):
         feasible_motions(RECT, 0, float("inf"), 0.3)
+
+
+def test_no_certified_class_is_a_solver_error_never_an_empty_answer(monkeypatch):
+    # Every class's LP reported without a certified margin (as at a tilt within round-off of a
+    # boundary between motions): the answer is a SolverError naming the LP methods, not [].
+    import dataclasses
+
+    import quasistatic.motions as motions
+    from quasistatic.errors import SolverError
+
+    real = motions.feasible_classes
+
+    def uncertified(*args, **kwargs):
+        return [dataclasses.replace(v, feasible=False) for v in real(*args, **kwargs)]
+
+    monkeypatch.setattr(motions, "feasible_classes", uncertified)
+    with pytest.raises(SolverError, match="no class has a margin above MOTION_TOL"):
+        motions.feasible_motions(builtin_part("rectangle-3x2"), 0, 0.3, 0.5)
