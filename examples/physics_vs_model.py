@@ -34,7 +34,7 @@ def arcs_of(part):
 
 
 def tilt_sequence(arc) -> tuple[MotionSequence, float]:
-    phi = candidate_openings(arc)[0]
+    phi = candidate_openings(arc, margin=0.0)[0]  # the widest interval's midpoint, narrow or not
     src, dst = arc.source, arc.target
     step = PlanStep("tilt", (phi, baseline_tilt(src.palm, phi)),
                     (phi, baseline_tilt(dst.palm, phi)))
