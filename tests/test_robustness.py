@@ -150,6 +150,8 @@ def test_robustness_json_contract_and_plot(capsys, tmp_path):
     ["--trials", "5", "--calibration-rms", "1", "--workers", "-1"],
     ["--trials", "5", "--calibration-rms", "1", "--cg-error", "2"],
     ["--trials", "x", "--calibration-rms", "1"],
+    ["--trials", "1000000000", "--calibration-rms", "1"],       # beyond MAX_TRIALS: no endless run
+    ["--trials", "5", "--calibration-rms", *["1"] * 101],       # beyond MAX_LEVELS
 ])
 def test_robustness_bad_input_is_one_line_exit_2(extra, capsys):
     code, out, err = run(["robustness", "rectangle-3x2", "--start", "0:left", "--goal", "3:left",
@@ -163,3 +165,12 @@ def test_unreachable_scheduler_is_one_line_exit_2(capsys):
                           "tcp://127.0.0.1:9"], capsys)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert "scheduler" in err
+
+
+def test_study_size_limits_name_the_constant():
+    from quasistatic.dynamics.robustness import MAX_LEVELS, MAX_TRIALS
+
+    with pytest.raises(InputError, match="MAX_TRIALS"):
+        robustness_study(RECT, SEQ, MAX_TRIALS + 1, [1.0], workers=0)
+    with pytest.raises(InputError, match="MAX_LEVELS"):
+        robustness_study(RECT, SEQ, 5, [1.0] * (MAX_LEVELS + 1), workers=0)

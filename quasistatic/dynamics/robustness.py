@@ -68,6 +68,8 @@ __all__ = [
     "LEFT_RANGE_DEG",
     "RIGHT_RANGE_DEG",
     "DEFAULT_MU",
+    "MAX_TRIALS",
+    "MAX_LEVELS",
     "DeviceErrors",
     "RobustnessLevel",
     "RobustnessResult",
@@ -80,6 +82,13 @@ __all__ = [
 ]
 
 ENGINES = ("model", "mujoco")
+
+#: Trials per error level at most: one model-engine trial costs ~10 ms of CPU, so the cap is
+#: about 20 min of CPU per level (a larger study is several runs with other seeds), and a typo
+#: such as ``--trials 1000000000`` is one line instead of a run that never ends.
+MAX_TRIALS = 100_000
+#: Error levels per study at most (each level is a full set of trials).
+MAX_LEVELS = 100
 
 #: The standard normal quantile of 0.975 (two-sided 95 %).
 Z95 = 1.959963984540054
@@ -372,6 +381,8 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
     if not sequence.goals:
         raise InputError("goal", None, "a sequence with a goal state")
     n = _check_int("trials", trials, 1)
+    if n > MAX_TRIALS:
+        raise InputError("trials", trials, f"at most MAX_TRIALS = {MAX_TRIALS} trials per level")
     s = _check_int("seed", seed, 0)
     try:
         levels = [float(x) for x in calibration_rms]
@@ -379,6 +390,9 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
         raise InputError("calibration_rms", calibration_rms, "RMS errors in degrees") from err
     if not levels:
         raise InputError("calibration_rms", calibration_rms, "at least one RMS error (deg)")
+    if len(levels) > MAX_LEVELS:
+        raise InputError("calibration_rms", f"{len(levels)} levels",
+                         f"at most MAX_LEVELS = {MAX_LEVELS} RMS errors")
     levels = [_check_nonneg("calibration_rms", x, 45.0) for x in levels]
     m = check_mu(mu)
     options = dict(engine=engine, mu=0.0 if m is None else float(m),
