@@ -351,3 +351,14 @@ def test_quadrilateral_hand_derived_three_tilts():
             if b.palm == a.palm:
                 continue
             assert len(state_sets(t, [a, b])[-1]) > 1
+
+
+def test_home_refuses_parts_beyond_max_graph_edges():
+    from quasistatic.palms.graph import MAX_GRAPH_EDGES
+    from quasistatic.palms.homing import home
+
+    n = MAX_GRAPH_EDGES + 1
+    part = Part.create([(math.cos(2 * math.pi * k / n), math.sin(2 * math.pi * k / n))
+                        for k in range(n)], name=f"regular-{n}")
+    with pytest.raises(InputError, match="MAX_GRAPH_EDGES"):
+        home(part)

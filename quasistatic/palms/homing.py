@@ -71,7 +71,7 @@ from typing import Any
 from ..errors import InputError
 from ..mu_crit import frictionally_unstable
 from ..part import GEOMETRY_TOL, Part
-from .graph import PALMS, Node, check_mu, check_opening
+from .graph import PALMS, Node, check_graph_size, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
 from .plan import VALIDATION_STEP, PlanStep, controls_of, parse_state
 from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
@@ -694,6 +694,7 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     """
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    check_graph_size(part)  # the same MAX_GRAPH_EDGES as graphs and plans
     mu_v = check_mu(mu)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     sliding = bool(sliding_transfer)
