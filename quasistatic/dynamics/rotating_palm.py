@@ -64,6 +64,7 @@ from typing import Any
 
 from ..errors import InputError, SolverError
 from ..wrench import _real
+from .impact import _restitution  # the one restitution check of the impact model
 
 __all__ = [
     "TRANSFER_MODELS",
@@ -288,13 +289,6 @@ def _opening(value: Any) -> float:
     if not 0.0 < x <= math.pi:
         raise InputError("opening", value, "a cone opening in (0, pi] (rad)")
     return x
-
-
-def _restitution(value: Any) -> float:
-    e = _real(value, "restitution", "a coefficient of restitution in [0, 1]")
-    if not 0.0 <= e <= 1.0:
-        raise InputError("restitution", value, "a coefficient of restitution in [0, 1]")
-    return e
 
 
 def _mu(value: Any) -> float:
