@@ -24,7 +24,8 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["MAX_INPUT_BYTES", "atomic_write", "check_output_path", "read_json_file"]
+__all__ = ["MAX_INPUT_BYTES", "atomic_write", "check_output_path", "read_json_file",
+           "write_json_file"]
 
 #: Largest input file (part files, system files) read, in bytes: 4 MiB. The largest valid inputs
 #: (a part of MAX_VERTICES vertices, a system of MAX_CONTACTS contacts) take well under 1 MiB as
@@ -90,6 +91,17 @@ def atomic_write(path: str, write: Callable[[str], None], field: str = "output f
     finally:
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def write_json_file(path: str, doc: Any, field: str = "output file") -> None:
+    """Write ``doc`` as indented JSON (with a final newline) through :func:`atomic_write`."""
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=2)
+            fh.write("\n")
+
+    atomic_write(path, write, field)
 
 
 def read_json_file(path: Any, field: str) -> Any:

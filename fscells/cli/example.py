@@ -10,11 +10,10 @@ same report), ``fscells.example.block_finger_sweep("x", values, mu=MU, ...)`` fo
 from __future__ import annotations
 
 import argparse
-import json
 
 from quasistatic.cli.framework import csv_text
 from quasistatic.errors import InputError
-from quasistatic.files import atomic_write, check_output_path
+from quasistatic.files import check_output_path, write_json_file
 
 from ..analysis import format_report
 from ..example import (
@@ -68,14 +67,7 @@ def run(args: argparse.Namespace) -> ExampleResult | SweepResult:
         check_output_path(args.export, "--export")
     result = block_finger_report(**fixed)
     if args.export is not None:
-        doc = result.system.to_dict()
-
-        def write(path: str) -> None:
-            with open(path, "w", encoding="utf-8") as fh:
-                json.dump(doc, fh, indent=2)
-                fh.write("\n")
-
-        atomic_write(args.export, write, "--export")
+        write_json_file(args.export, result.system.to_dict(), "--export")
     return result
 
 

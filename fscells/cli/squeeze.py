@@ -10,10 +10,9 @@ analyses the squeeze that opens the cone instead (it breaks the contact with the
 from __future__ import annotations
 
 import argparse
-import json
 
 from quasistatic.cli.framework import add_part_argument
-from quasistatic.files import atomic_write, check_output_path
+from quasistatic.files import check_output_path, write_json_file
 from quasistatic.part import load_part
 
 from ..analysis import format_report
@@ -45,14 +44,7 @@ def run(args: argparse.Namespace) -> SqueezeResult:
     result = squeeze(load_part(args.part), args.edge, args.palm, args.opening, args.mu,
                      closing=args.closing)
     if args.export is not None:
-        doc = result.system.to_dict()
-
-        def write(path: str) -> None:
-            with open(path, "w", encoding="utf-8") as fh:
-                json.dump(doc, fh, indent=2)
-                fh.write("\n")
-
-        atomic_write(args.export, write, "--export")
+        write_json_file(args.export, result.system.to_dict(), "--export")
     return result
 
 
