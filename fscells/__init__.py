@@ -12,10 +12,13 @@ from quasistatic.errors import InputError, QuasistaticError, SolverError
 from .analysis import FSCellReport, analyze
 from .device import (
     MU_JAM_MAX,
+    JamAwareHoming,
     JamAwarePlan,
     SqueezeGraph,
     SqueezeResult,
     SqueezeWalk,
+    annotate_homing,
+    jam_aware_home,
     jam_aware_plan,
     mu_jam,
     squeeze,
@@ -136,7 +139,8 @@ __all__ = ["InputError", "QuasistaticError", "SolverError",
     # the two-palm device: squeezes, mu_jam (sympy on first use), jam-aware plans, graph
     "MU_JAM_MAX", "squeeze_configuration", "squeeze_system", "squeeze", "SqueezeResult",
     "mu_jam", "squeeze_walk", "SqueezeWalk", "squeeze_predicate", "jam_aware_plan",
-    "JamAwarePlan", "squeeze_graph", "SqueezeGraph",
+    "JamAwarePlan", "squeeze_graph", "SqueezeGraph", "annotate_homing", "jam_aware_home",
+    "JamAwareHoming",
     # FS-cells and jamming (symbolic route)
     "SymbolicContact", "SymbolicSystem", "applicable_intensities", "symbolic_jamming_matrix",
     "sliding_velocities", "with_sliding_from_velocity", "lambdify_fscell", "LambdifiedFSCell",

@@ -13,7 +13,7 @@ from quasistatic.cli.framework import run_cli
 __all__ = ["main", "COMMAND_MODULES"]
 
 #: Sub-command modules in help order (a module not present yet is skipped).
-COMMAND_MODULES = ("example", "check", "forceflow", "parts", "squeeze", "plan", "graph")
+COMMAND_MODULES = ("example", "check", "forceflow", "parts", "squeeze", "plan", "home", "graph")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -9,12 +9,14 @@ that rejects closing squeezes that may jam at MU; the JSON is that of ``quasista
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 
 from quasistatic.cli import plan as qs_plan
 from quasistatic.extras import require
+from quasistatic.palms.plan import PlanStep
 from quasistatic.part import load_part
 
-from ..device.annotate import JamAwarePlan, jam_aware_plan
+from ..device.annotate import JamAwarePlan, SqueezeWalk, jam_aware_plan
 
 NAME = "plan"
 HELP = "reorientation plan of the two-palm device whose closing squeezes cannot jam at MU"
@@ -43,15 +45,21 @@ def run(args: argparse.Namespace) -> JamAwarePlan:
 parameters = qs_plan.parameters
 
 
-def format_text(p: JamAwarePlan) -> str:
-    lines = [qs_plan.format_text(p.plan), f"squeezes at mu = {p.mu:g} (closing, first-order "
-             "stable, jamming possible, mu_jam, configurations):"]
-    for k, (s, w) in enumerate(zip(p.plan.steps, p.jamming, strict=True), 1):
+def jamming_table(steps: Sequence[PlanStep], jamming: Sequence[SqueezeWalk], mu: float) -> str:
+    """The squeeze rows of a plan's or homing sequence's annotation (step number, closing or
+    opening, first-order stable, jamming possible, mu_jam, configurations)."""
+    lines = [f"squeezes at mu = {mu:g} (closing, first-order stable, jamming possible, mu_jam, "
+             "configurations):"]
+    yes = {True: "yes", False: "no", None: "-"}
+    for k, (s, w) in enumerate(zip(steps, jamming, strict=True), 1):
         if s.motion != "squeeze":
             continue
         mj = "-" if w.mu_jam is None else f"{w.mu_jam:.4g}"
-        yes = {True: "yes", False: "no", None: "-"}
         lines.append(f"  {k:>2}. {'closing' if w.closing else 'opening'}  "
                      f"{yes[w.first_order_stable]:<3}  {yes[w.jamming_possible]:<3}  {mj}  "
                      f"{w.configurations}")
     return "\n".join(lines)
+
+
+def format_text(p: JamAwarePlan) -> str:
+    return qs_plan.format_text(p.plan) + "\n" + jamming_table(p.plan.steps, p.jamming, p.mu)

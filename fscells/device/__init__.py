@@ -3,7 +3,8 @@ system, mu_jam derived in sympy (imported on first use), jam-aware plans and gra
 
 Modules: :mod:`~fscells.device.squeeze` (the configuration, its system, the verdict),
 :mod:`~fscells.device.mu_jam` (the symbolic derivation, lambdified), :mod:`~fscells.device.annotate`
-(squeeze walks, the plan predicate, graph annotations), :mod:`~fscells.device.plot` (matplotlib).
+(squeeze walks, the plan predicate, graph annotations), :mod:`~fscells.device.homing` (homing
+sequences: annotation and jam-aware search), :mod:`~fscells.device.plot` (matplotlib).
 Derivation and mapping to the FS-cell paper's Fig. 4: ``notes/squeeze-jamming.md``.
 """
 
@@ -21,6 +22,7 @@ from .annotate import (
     squeeze_predicate,
     squeeze_walk,
 )
+from .homing import JamAwareHoming, annotate_homing, homing_squeezed_states, jam_aware_home
 from .mu_jam import classify, mu_jam, mu_jam_batch, squeeze_derivation
 from .plot import plot_squeeze_graph
 from .squeeze import (
@@ -40,4 +42,5 @@ __all__ = [
     "squeeze_predicate", "annotate_plan", "JamAwarePlan", "jam_aware_plan", "NodeSqueeze",
     "node_squeeze",
     "SqueezeGraph", "squeeze_graph", "plot_squeeze_graph",
+    "homing_squeezed_states", "annotate_homing", "JamAwareHoming", "jam_aware_home",
 ]

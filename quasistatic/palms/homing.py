@@ -73,7 +73,7 @@ from ..mu_crit import frictionally_unstable
 from ..part import GEOMETRY_TOL, Part
 from .graph import PALMS, Node, check_graph_size, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
-from .plan import VALIDATION_STEP, PlanStep, controls_of, parse_state
+from .plan import VALIDATION_STEP, PlanStep, SqueezePredicate, controls_of, parse_state
 from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
 
 __all__ = [
@@ -393,10 +393,13 @@ def _execute(part: Part, state: Node, controls: Sequence[tuple[float, float]],
 class _Search:
     """The power-set search with its outcome caches (one part, one device, one mu)."""
 
-    def __init__(self, tables: OutcomeTables, mu: float | None) -> None:
+    def __init__(self, tables: OutcomeTables, mu: float | None,
+                 accept: SqueezePredicate | None = None) -> None:
         self.t = tables
         self.part = tables.part
         self.mu = mu
+        self.accept = accept
+        self.accepted: dict[tuple[Node, tuple[float, float], int], bool] = {}
         self.stable = frozenset(tables.states)
         self.openings = {p: sorted({mo.opening for mo in tables.motions if mo.palm == p})
                          for p in PALMS}
@@ -466,6 +469,38 @@ class _Search:
         if r is not None and self.markov(r, mo.palm):
             return _rolls(self.part, r, self.mu), True
         return frozenset(() if r is None else (r,)), False
+
+    def squeezed(self, state: Node, pose: tuple[float, float], k: int) -> Node | None:
+        """The state pressed against the rising palm by the squeeze before tilt ``k``: ``state``
+        itself if it rests on a stable edge of the horizontal palm, else the state the model
+        leaves it in at the tilt's start if that is one (it came onto the horizontal palm during
+        the squeeze: it slid across the hinge or tipped off the other palm), else None (held in
+        the hinge on the other palm: no squeeze between the palms)."""
+        palm = self.t.motions[k].palm
+        if self.markov(state, palm):
+            return state
+        r = self.sweep(state, pose, palm).get(self.t.motions[k].opening)
+        return r if r is not None and self.markov(r, palm) else None
+
+    def squeeze_accepted(self, mask: int, pose: tuple[float, float], k: int) -> bool:
+        """Whether the squeeze predicate accepts the squeeze from ``pose`` to the start of tilt
+        ``k`` for every state of ``mask`` it squeezes (always without a predicate)."""
+        if self.accept is None:
+            return True
+        mo = self.t.motions[k]
+        start = _baseline(mo.opening, mo.palm)
+        if abs(start[0] - pose[0]) <= 1e-12 and abs(start[1] - pose[1]) <= 1e-12:
+            return True  # no squeeze
+        for st in self.states_of(mask):
+            r = self.squeezed(st, pose, k)
+            if r is None:
+                continue
+            key = (r, pose, k)
+            if key not in self.accepted:
+                self.accepted[key] = bool(self.accept(r, pose, start))
+            if not self.accepted[key]:
+                return False
+        return True
 
     def tilt_image(self, r: Node, k: int) -> frozenset[Node]:
         """Outcome of tilt ``k`` for ``r`` resting on the palm it tilts from (Markov: the part
@@ -584,7 +619,9 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     by_palm = {p: [k for k, mo in enumerate(motions) if mo.palm == p] for p in PALMS}
     goals_m = [search.mask(g) for g in goal_sets]
     markov = search.markov_mask
-    # node: (state mask, horizontal palm or None at the flat pose, pose if it matters else None)
+    # node: (state mask, horizontal palm or None at the flat pose, pose if it matters else None);
+    # with a squeeze predicate the pose always matters (it is where the next squeeze starts)
+    keep_pose = search.accept is not None
     root = (search.mask(starts), None, FLAT_POSE)
     info: dict[Any, tuple[float, Any, int]] = {root: (math.inf, None, -1)}
     level = [root]
@@ -598,10 +635,12 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
             slack = info[node][0]
             for k in (range(len(motions)) if palm is None else by_palm[palm]):
                 mo = motions[k]
+                if not search.squeeze_accepted(mask, here, k):
+                    continue
                 img = search.mask_image(mask, here, k)
                 new_palm = "right" if mo.palm == "left" else "left"
                 held = img & ~markov[new_palm]
-                child = (img, new_palm, search.after[k] if held else None)
+                child = (img, new_palm, search.after[k] if held or keep_pose else None)
                 if child in info:
                     continue
                 cand = min(slack, mo.slack)
@@ -668,7 +707,8 @@ def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
 
 def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool = True,
          min_opening: Any = 0.0, starts: Any = None,
-         tables: OutcomeTables | None = None) -> HomingSequence:
+         tables: OutcomeTables | None = None,
+         accept_squeeze: SqueezePredicate | None = None) -> HomingSequence:
     r"""A validated homing sequence for ``part`` (Def. 5.1, Thm. 16; Sec. 8.1.1 symmetry).
 
     Parameters
@@ -688,6 +728,16 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
         The possible start states (``"I:palm"`` or ``(I, palm)``); default: every stable state.
     tables:
         Precomputed :func:`outcome_tables` of ``part`` with the same device limits.
+    accept_squeeze:
+        Optional caller-supplied predicate ``accept_squeeze(node, start, end) -> bool``, as in
+        :func:`quasistatic.palms.plan.plan`, on each squeeze before a tilt: ``node`` is a state
+        the squeeze presses against the rising palm (every state the part may be in that rests
+        on a stable edge of the horizontal palm when the tilt starts; one that came onto that
+        palm during the squeeze, across the hinge or tipping off the other palm, is passed with
+        the squeeze's whole extent),
+        ``start``/``end`` the cone configurations ``(phi, beta)`` of the squeeze. The search uses
+        only motions whose squeezes it accepts for every such state (``fscells`` supplies one
+        that rejects closing squeezes that may jam at a given mu).
 
     Returns a frozen :class:`HomingSequence`; ``found=False`` with a reason when no set reachable
     from the starts lies inside the goal. Bad input raises :class:`~quasistatic.errors.InputError`.
@@ -697,6 +747,9 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     check_graph_size(part)  # the same MAX_GRAPH_EDGES as graphs and plans
     mu_v = check_mu(mu)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    if accept_squeeze is not None and not callable(accept_squeeze):
+        raise InputError("accept_squeeze", type(accept_squeeze).__name__,
+                         "None or a callable (node, start, end) -> bool")
     sliding = bool(sliding_transfer)
     m = len(part.edges)
     all_states = tuple(Node(e, p) for p in PALMS for e in part.stable_edges)
@@ -749,14 +802,16 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     if not tables.motions:
         return not_found(f"no tilt is possible: the minimum opening {phi_min:.6g} leaves no "
                          "opening below pi")
-    search = _Search(tables, mu_v)
+    search = _Search(tables, mu_v, accept_squeeze)
     expanded_total = 0
     for attempt in range(1, MAX_ATTEMPTS + 1):
         seq, sets, expanded = _bfs(search, start_set, goal_sets)
         expanded_total += expanded
         if seq is None:
             return not_found(_no_sequence_reason(part, start_set, goal_key, order, expanded,
-                                                 mu_v, sliding, phi_min), expanded_total, size)
+                                                 mu_v, sliding, phi_min,
+                                                 accept_squeeze is not None),
+                             expanded_total, size)
         bad = _validate(search, start_set, seq, sets)
         if bad is None:
             motions = tuple(tables.motions[k] for k in seq)
@@ -818,7 +873,7 @@ def _symmetry_note(part: Part, order: int, final: Sequence[Node]) -> str | None:
 
 def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, str | None] | None,
                         order: int, expanded: int, mu: float | None, sliding: bool,
-                        phi_min: float) -> str:
+                        phi_min: float, predicate: bool = False) -> str:
     what = "one state" if order == 1 else f"one orbit of the rotation group (order {order})"
     if goal is not None:
         what = f"{goal[0]}:{goal[1] or 'any'}" + ("" if order == 1 else " (modulo symmetry)")
@@ -829,6 +884,8 @@ def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, st
         limits.append(f"min opening {phi_min:.6g}")
     if mu is not None:
         limits.append(f"friction up to mu = {mu:.6g}")
+    if predicate:
+        limits.append("only squeezes the squeeze predicate accepts")
     lim = f" with {' and '.join(limits)}" if limits else ""
     return (f"No homing sequence to {what}{lim}: none of the {expanded} state sets reachable "
             f"from the {len(starts)} start states by the motion set lies inside the goal")
