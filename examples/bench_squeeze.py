@@ -4,7 +4,8 @@
    lambdified derivation (:func:`fscells.device.mu_jam_batch`, one vectorized call) against the
    numeric route, ``fscells.analyze`` of the contact system plus bisection on mu (to 1e-6, on a
    subset: it costs ~25 analyses per squeeze), per squeeze; agreement on the subset.
-2. ``fscells graph`` of a 20-gon with squeeze annotations (in process, derivation done once).
+2. ``fscells graph --mu 0.5`` of a regular and a seeded random 20-gon: in process and as a CLI
+   process (start-up included).
 3. Plans on the benchmark polygons: how often the plain plan has a closing squeeze that may jam
    at mu, and how often the jam-aware plan then differs (or none exists).
 
@@ -98,24 +99,71 @@ def bench_mu_jam(n: int, n_numeric: int) -> None:
           f"mu_jam = 0: {int((sym == 0).sum())}")
 
 
-def bench_graph(repeats: int) -> None:
-    k = 20
-    ang = 2 * math.pi * np.arange(k) / k
+def _graph_parts() -> list:
+    from bench_graph import random_ngon
+
     from quasistatic import Part
 
-    part = Part.create(np.c_[np.cos(ang), np.sin(ang)], name="20-gon")
-    squeeze_graph(part, 0.5)  # warm-up
-    t_g, t_sg = [], []
-    for _ in range(repeats):
-        t0 = time.process_time()
-        transition_graph(part, mu=0.5)
-        t_g.append(time.process_time() - t0)
-        t0 = time.process_time()
-        sg = squeeze_graph(part, 0.5)
-        t_sg.append(time.process_time() - t0)
-    print(f"graph of a regular 20-gon ({len(sg.squeeze)} nodes), mu = 0.5, median of {repeats}:")
-    print(f"  transition graph alone: {np.median(t_g) * 1e3:.1f} ms; with squeeze annotations: "
-          f"{np.median(t_sg) * 1e3:.1f} ms (target < 1000 ms)")
+    k = 20
+    ang = 2 * math.pi * np.arange(k) / k
+    return [Part.create(np.c_[np.cos(ang), np.sin(ang)], name="regular 20-gon"),
+            random_ngon(np.random.default_rng(GRAPH_SEED), k)]
+
+
+#: Seed of the random 20-gon (``examples/bench_graph.py``'s ``random_ngon``).
+GRAPH_SEED = 0
+
+
+def bench_graph(repeats: int) -> None:
+    """``fscells graph --mu 0.5`` of a regular and a random 20-gon: in process (CPU time, a new
+    part object each time, imports warmed up) and as a CLI process (wall-clock and the child's
+    CPU time, interpreter start-up included)."""
+    import json
+    import os
+    import resource
+    import subprocess
+    import sys
+    import tempfile
+
+    from quasistatic import Part
+
+    exe = os.path.join(os.path.dirname(sys.executable), "fscells")
+    for part in _graph_parts():
+        def fresh(part: Part = part) -> Part:
+            # a new Part object: the outcome partitions are cached per part object
+            return Part.create(part.vertices, cg=part.cg, name=part.name)
+
+        squeeze_graph(fresh(), 0.5)  # warm-up of the lazy imports
+        t_g, t_sg = [], []
+        for _ in range(repeats):
+            q = fresh()
+            t0 = time.process_time()
+            transition_graph(q, mu=0.5)
+            t_g.append(time.process_time() - t0)
+            q = fresh()
+            t0 = time.process_time()
+            sg = squeeze_graph(q, 0.5)
+            t_sg.append(time.process_time() - t0)
+        walls, cpus = [], []
+        with tempfile.TemporaryDirectory() as tmp:
+            f = os.path.join(tmp, "part.json")
+            with open(f, "w", encoding="utf-8") as fh:
+                json.dump({"name": part.name, "vertices": part.vertices.tolist(),
+                           "cg": list(map(float, part.cg))}, fh)
+            for _ in range(repeats):
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t0 = time.perf_counter()
+                subprocess.run([exe, "graph", f, "--mu", "0.5", "--json"], check=True,
+                               stdout=subprocess.DEVNULL)
+                walls.append(time.perf_counter() - t0)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        print(f"fscells graph of the {part.name} ({len(sg.squeeze)} nodes), mu = 0.5, median of "
+              f"{repeats}:")
+        print(f"  in process: transition graph alone {np.median(t_g) * 1e3:.0f} ms, with squeeze "
+              f"annotations {np.median(t_sg) * 1e3:.0f} ms (CPU)")
+        print(f"  CLI process: {np.median(walls) * 1e3:.0f} ms wall-clock, "
+              f"{np.median(cpus) * 1e3:.0f} ms CPU (target < 1000 ms)")
 
 
 def bench_plans(n_parts: int, mus: tuple[float, ...]) -> None:

@@ -39,3 +39,20 @@ def test_mu_crit_table_needs_no_sympy():
         "mu_crit_table(builtin_part('rectangle-3x2'), mus=('0.2',))"
     )
     assert "sympy" not in loaded
+
+
+def test_fscells_squeeze_plan_graph_home_need_no_sympy():
+    """mu_jam and the squeeze classification are served by the generated module
+    ``fscells/device/_mu_jam_lambdified.py``: no derivation at run time."""
+    loaded = _loaded_after(
+        "import contextlib, io\n"
+        "from fscells.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['squeeze', 'rectangle-3x2', '--edge', '0', '--palm', 'right',\n"
+        "                 '--opening', '1.2', '--mu', '0.5']) == 0\n"
+        "    assert main(['plan', 'rectangle-3x2', '--start', '0:left', '--goal', '3:any',\n"
+        "                 '--mu', '0.3']) == 0\n"
+        "    assert main(['graph', 'rectangle-3x2', '--mu', '0.5']) == 0\n"
+        "    assert main(['home', 'rectangle-3x2', '--mu', '0.5']) == 0\n"
+    )
+    assert "sympy" not in loaded

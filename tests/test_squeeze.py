@@ -163,6 +163,47 @@ def test_mu_jam_is_where_the_numeric_route_changes_verdict():
     assert seen >= 5
 
 
+def test_stored_lambdified_module_equals_the_derivation():
+    """The numeric functions evaluate the generated module; it must be the derivation's text."""
+    import importlib
+    import pathlib
+
+    mj = importlib.import_module("fscells.device.mu_jam")  # the function mu_jam shadows the name
+    stored = pathlib.Path(mj.__file__).with_name(mj._CACHE_MODULE).read_text("utf-8")
+    assert stored == mj.lambdified_source(), (
+        "fscells/device/_mu_jam_lambdified.py is stale: run python -c 'from "
+        "fscells.device.mu_jam import write_lambdified; write_lambdified()'")
+
+
+#: The generated functions and sympy's lambdify of the derivation evaluate the same rational
+#: expressions (common subexpressions possibly grouped differently): a few ulps of round-off
+#: relative to the entries' scale.
+LAMBDIFY_RTOL = 1e-12
+
+
+def test_generated_functions_agree_with_the_derivation_on_random_inputs():
+    from fscells.device.mu_jam import lambdified
+
+    d, gen = squeeze_derivation(), lambdified()
+    rng = np.random.default_rng(12)
+    n = 2000
+    a = rng.uniform(-2, 2, n)
+    b = a + rng.uniform(0.1, 3, n)
+    r, g = rng.uniform(0.1, 4, n), rng.uniform(-2, 4, n)
+    phi = rng.uniform(0.05, math.pi - 0.05, n)
+    s, c = np.sin(phi), np.cos(phi)
+    u, mu = rng.choice([-1.0, 1.0], n), rng.uniform(0, 2, n)
+    geo = (a, b, r, g, s, c)
+    for name, args in (("f_c_A", (*geo, u, mu)), ("f_det", (*geo, u, mu)),
+                       ("f_jam", (*geo, u, mu)), ("f_slide", geo),
+                       ("f_coefficients", (*geo, u))):
+        want, got = getattr(d, name)(*args), getattr(gen, name)(*args)
+        assert got.shape == want.shape
+        scale = np.maximum(1.0, np.abs(want))
+        assert np.all(np.abs(got - want) <= LAMBDIFY_RTOL * scale), name
+    assert gen.n_polynomials == d.n_polynomials
+
+
 def test_mu_jam_batch_matches_single_and_broadcasts():
     cases = _random_cases(11, 12)
     arrs = canonical_arrays([c for _, c, _ in cases])

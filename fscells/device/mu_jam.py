@@ -28,7 +28,12 @@ sign, so
 is found from the roots (closed-form quadratics, vectorized) and one classification per root
 interval: 0 when not FS as :math:`\mu \to 0^+`, None when FS up to ``MU_JAM_MAX``.
 
-sympy is imported on first use only (:func:`squeeze_derivation`, cached).
+The derivation (:func:`squeeze_derivation`, sympy, cached) is the source of truth. The numeric
+functions below (:func:`slide_sign`, :func:`classify`, :func:`mu_jam_batch`) evaluate its
+expressions from the generated module :mod:`fscells.device._mu_jam_lambdified` (plain Python,
+no sympy import, no derivation at run time); :func:`lambdified_source` generates that module's
+text from the derivation, :func:`write_lambdified` rewrites it, and the test suite checks that
+the stored module equals the derivation.
 """
 
 from __future__ import annotations
@@ -49,6 +54,10 @@ __all__ = [
     "ROOT_TOL",
     "SqueezeDerivation",
     "squeeze_derivation",
+    "lambdified_source",
+    "write_lambdified",
+    "lambdified",
+    "LambdifiedSqueeze",
     "canonical_arrays",
     "slide_sign",
     "classify",
@@ -74,7 +83,8 @@ class SqueezeDerivation:
     speed), and
     ``f_coefficients``: for the numerator and the denominator of every entry of c_A and of the
     row (``n_polynomials`` of them), its 3 coefficients in mu (highest first) as one function of
-    ``(a, b, r, g, s, c, u)``, shape ``(..., 3 * n_polynomials)``.
+    ``(a, b, r, g, s, c, u)``, shape ``(..., 3 * n_polynomials)`` (the expressions:
+    ``coefficients``).
     """
 
     symbols: tuple[Any, ...]
@@ -88,12 +98,18 @@ class SqueezeDerivation:
     f_slide: Callable[..., np.ndarray]
     f_coefficients: Callable[..., np.ndarray]
     n_polynomials: int
+    coefficients: Any = None
 
 
 def _vectorized(exprs: list[Any], args: tuple[Any, ...]) -> Callable[..., np.ndarray]:
     import sympy as sp
 
-    f = sp.lambdify(args, exprs, modules="numpy", cse=True)
+    return _broadcast(sp.lambdify(args, exprs, modules="numpy", cse=True))
+
+
+def _broadcast(f: Callable[..., Any]) -> Callable[..., np.ndarray]:
+    """``f`` (returning a list of expressions' values) on broadcast float arrays, the values
+    stacked on a last axis."""
 
     def call(*values: Any) -> np.ndarray:
         arrays = [np.asarray(x, dtype=float) for x in values]
@@ -174,7 +190,90 @@ def squeeze_derivation() -> SqueezeDerivation:
         symbols=args, c_A=sp.ImmutableMatrix(c_A), det=det, jamming=sp.ImmutableMatrix([jam]),
         slide=slide, f_c_A=_vectorized(c_A, args), f_det=_vectorized([det], args),
         f_jam=_vectorized(jam, args), f_slide=_vectorized([slide], args[:-2]),
-        f_coefficients=f_coeffs, n_polynomials=len(coeffs) // 3)
+        f_coefficients=f_coeffs, n_polynomials=len(coeffs) // 3,
+        coefficients=sp.ImmutableMatrix([coeffs]))
+
+
+#: The generated functions: name, arguments (a prefix of the derivation's symbols) and the
+#: expressions of :class:`SqueezeDerivation` they return (a list each).
+_LAMBDIFIED = (
+    ("c_A", 8, "c_A"),
+    ("det", 8, "det"),
+    ("jamming", 8, "jamming"),
+    ("slide", 6, "slide"),
+    ("coefficients", 7, "coefficients"),
+)
+
+_CACHE_MODULE = "_mu_jam_lambdified.py"
+
+
+def lambdified_source() -> str:
+    """The text of :mod:`fscells.device._mu_jam_lambdified`, generated from
+    :func:`squeeze_derivation` (common subexpressions eliminated, plain Python arithmetic that
+    numpy arrays broadcast through)."""
+    import sympy as sp
+
+    d = squeeze_derivation()
+    lines = [
+        '"""The expressions of :func:`fscells.device.mu_jam.squeeze_derivation`, lambdified',
+        "(generated).",
+        "",
+        "Do not edit: ``fscells.device.mu_jam.write_lambdified()`` regenerates this module from",
+        "the sympy derivation, and the test suite checks that it equals the derivation.",
+        '"""',
+        "",
+        "__all__ = [" + ", ".join(f'"{n}"' for n, _, _ in _LAMBDIFIED) + "]",
+        "",
+        f"N_POLYNOMIALS = {d.n_polynomials}",
+    ]
+    for name, nargs, attr in _LAMBDIFIED:
+        e = getattr(d, attr)
+        exprs = list(e) if isinstance(e, sp.MatrixBase) else [e]
+        reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x_"))
+        args = ", ".join(str(x) for x in d.symbols[:nargs])
+        lines += ["", "", f"def {name}({args}):"]
+        lines += [f"    {x} = {sp.pycode(y)}" for x, y in reps]
+        lines += ["    return ["] + [f"        {sp.pycode(y)}," for y in reduced] + ["    ]"]
+    return "\n".join(lines) + "\n"
+
+
+def write_lambdified() -> str:
+    """Regenerate :mod:`fscells.device._mu_jam_lambdified` from :func:`squeeze_derivation`;
+    return its path."""
+    import os
+
+    from quasistatic.files import atomic_write
+
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), _CACHE_MODULE)
+    text = lambdified_source()
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+    atomic_write(path, write)
+    return path
+
+
+@dataclass(frozen=True)
+class LambdifiedSqueeze:
+    """The generated functions with the interface of :class:`SqueezeDerivation`'s ``f_*``."""
+
+    f_c_A: Callable[..., np.ndarray]
+    f_det: Callable[..., np.ndarray]
+    f_jam: Callable[..., np.ndarray]
+    f_slide: Callable[..., np.ndarray]
+    f_coefficients: Callable[..., np.ndarray]
+    n_polynomials: int
+
+
+@functools.lru_cache(maxsize=1)
+def lambdified() -> LambdifiedSqueeze:
+    """The derivation's functions from the generated module (no sympy import)."""
+    from . import _mu_jam_lambdified as m
+
+    return LambdifiedSqueeze(_broadcast(m.c_A), _broadcast(m.det), _broadcast(m.jamming),
+                             _broadcast(m.slide), _broadcast(m.coefficients), m.N_POLYNOMIALS)
 
 
 def canonical_arrays(configs: Any) -> tuple[np.ndarray, ...]:
@@ -191,7 +290,7 @@ def canonical_arrays(configs: Any) -> tuple[np.ndarray, ...]:
 def slide_sign(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any) -> np.ndarray:
     """u: the sign of the Q contact's sliding velocity from eq. (4) (0 where it does not slide:
     Q perpendicular to P)."""
-    d = squeeze_derivation()
+    d = lambdified()
     v = d.f_slide(a, b, r, g, s, c)[..., 0]
     scale = np.abs(np.asarray(r, dtype=float)) / np.maximum(np.abs(s), np.finfo(float).tiny)
     return np.where(np.abs(v) <= 1e-12 * scale, 0.0, np.sign(v))
@@ -206,7 +305,7 @@ def classify(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any, u: Any, mu: Any
     Q contact sliding (u != 0). Jamming possible: some entry of the row > 0 (Cor. 2 is exact
     for one row); False for mu = 0 (no friction, nothing converts to rolling).
     """
-    d = squeeze_derivation()
+    d = lambdified()
     ca = d.f_c_A(a, b, r, g, s, c, u, mu)
     M = d.f_jam(a, b, r, g, s, c, u, mu)
     det = d.f_det(a, b, r, g, s, c, u, mu)[..., 0]
@@ -250,7 +349,7 @@ def mu_jam_batch(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any, u: Any | None =
     Arguments are broadcast arrays of the canonical lengths and :math:`\\sin\\phi`,
     :math:`\\cos\\phi`; ``u`` (the Q contact's sliding sign) defaults to eq. (4)'s.
     """
-    d = squeeze_derivation()
+    d = lambdified()
     geo = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (a, b, r, g, s, c)))
     if u is None:
         u = slide_sign(*geo)
