@@ -25,7 +25,7 @@ from typing import Any
 from .errors import InputError
 
 __all__ = ["MAX_INPUT_BYTES", "atomic_write", "check_output_path", "read_json_file",
-           "write_json_file"]
+           "write_json_file", "write_text_file"]
 
 #: Largest input file (part files, system files) read, in bytes: 4 MiB. The largest valid inputs
 #: (a part of MAX_VERTICES vertices, a system of MAX_CONTACTS contacts) take well under 1 MiB as
@@ -91,6 +91,16 @@ def atomic_write(path: str, write: Callable[[str], None], field: str = "output f
     finally:
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def write_text_file(path: str, text: str, field: str = "output file") -> None:
+    """Write ``text`` (UTF-8) through :func:`atomic_write`."""
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+    atomic_write(path, write, field)
 
 
 def write_json_file(path: str, doc: Any, field: str = "output file") -> None:

@@ -224,16 +224,10 @@ def write_lambdified() -> str:
     """Regenerate :mod:`quasistatic._mu_crit_lambdified` from :func:`derive`; return its path."""
     import os
 
-    from .files import atomic_write
+    from .files import write_text_file
 
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), _CACHE_MODULE)
-    text = lambdified_source()
-
-    def write(tmp: str) -> None:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-
-    atomic_write(path, write)
+    write_text_file(path, lambdified_source())
     return path
 
 

@@ -242,16 +242,10 @@ def write_lambdified() -> str:
     return its path."""
     import os
 
-    from quasistatic.files import atomic_write
+    from quasistatic.files import write_text_file
 
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), _CACHE_MODULE)
-    text = lambdified_source()
-
-    def write(tmp: str) -> None:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-
-    atomic_write(path, write)
+    write_text_file(path, lambdified_source())
     return path
 
 
