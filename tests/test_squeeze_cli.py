@@ -180,3 +180,34 @@ def test_graph_plot_and_missing_matplotlib(capsys, tmp_path, monkeypatch):
     code, out, err = run(capsys, "graph", "square", "--mu", "0.5", "--plot",
                          str(tmp_path / "h.png"))
     assert code == 2 and "[plot]" in err and len(err.strip().splitlines()) == 1
+
+
+def test_jam_openings_and_the_predicate_agree_with_single_squeezes_and_walks():
+    """Inside a jam interval a closing squeeze may jam, between them it may not; a squeeze the
+    predicate accepts has no sampled opening of its walk where jamming is possible."""
+    from fscells.device import baseline_shape, squeeze, squeeze_predicate, squeeze_walk
+    from fscells.device.annotate import jam_openings
+    from quasistatic.palms.graph import Node
+
+    rng = np.random.default_rng(9)
+    part = random_polygon(rng, 7)
+    accept = squeeze_predicate(part, 0.6)
+    rejected = 0
+    for e in part.stable_edges:
+        for palm in ("left", "right"):
+            jams = jam_openings(baseline_shape(part, e, palm), 0.6)
+            ends = [0.0, *[x for iv in jams for x in iv], math.pi]
+            for lo, hi in zip(ends[:-1], ends[1:], strict=True):
+                if hi - lo < 1e-3:
+                    continue
+                r = squeeze(part, e, palm, 0.5 * (lo + hi), 0.6)
+                inside = any(a <= lo and hi <= b for a, b in jams)
+                assert (r.jamming_possible is True) == inside
+            for p0, p1 in rng.uniform(0.05, math.pi - 0.05, (6, 2)):
+                start, end = max(p0, p1), min(p0, p1)
+                ok = accept(Node(e, palm), (start, 0.0), (end, 0.0))
+                w = squeeze_walk(part, e, palm, start, end, 0.6)
+                rejected += not ok
+                if ok:
+                    assert w.jamming_possible is not True
+    assert rejected >= 1

@@ -17,6 +17,7 @@ from .annotate import (
     annotate_plan,
     baseline_shape,
     jam_aware_plan,
+    jam_openings,
     node_squeeze,
     squeeze_graph,
     squeeze_predicate,
@@ -39,8 +40,8 @@ __all__ = [
     "MU_JAM_MAX", "SqueezeContact", "SqueezeConfiguration", "SqueezeResult",
     "squeeze_configuration", "squeeze_system", "squeeze", "squeeze_derivation", "classify",
     "mu_jam", "mu_jam_batch", "BaselineShape", "baseline_shape", "SqueezeWalk", "squeeze_walk",
-    "squeeze_predicate", "annotate_plan", "JamAwarePlan", "jam_aware_plan", "NodeSqueeze",
-    "node_squeeze",
+    "squeeze_predicate", "jam_openings", "annotate_plan", "JamAwarePlan", "jam_aware_plan",
+    "NodeSqueeze", "node_squeeze",
     "SqueezeGraph", "squeeze_graph", "plot_squeeze_graph",
     "homing_squeezed_states", "annotate_homing", "JamAwareHoming", "jam_aware_home",
 ]

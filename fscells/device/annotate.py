@@ -50,6 +50,7 @@ __all__ = [
     "SqueezeWalk",
     "squeeze_walk",
     "squeeze_predicate",
+    "jam_openings",
     "annotate_plan",
     "JamAwarePlan",
     "jam_aware_plan",
@@ -233,20 +234,22 @@ def squeeze_walk(part: Part, edge: Any, palm: Any, start: Any, end: Any, mu: Any
 
 def squeeze_predicate(part: Part, mu: Any) -> Callable[[Node, tuple[float, float],
                                                         tuple[float, float]], bool]:
-    """The predicate for :func:`quasistatic.palms.plan.plan` (``accept_squeeze``): rejects a
-    closing squeeze along which jamming is possible at ``mu`` (memoized per squeeze)."""
+    """The predicate for :func:`quasistatic.palms.plan.plan` and
+    :func:`quasistatic.palms.homing.home` (``accept_squeeze``): rejects a closing squeeze whose
+    openings meet the :func:`jam_openings` of its node at ``mu`` (located once per node, then
+    one interval test per squeeze). The jam openings are bisected to BOUNDARY_TOL, so a squeeze
+    it accepts has no opening where jamming is possible, in particular none of the openings that
+    :func:`squeeze_walk` samples."""
     f = check_mu(mu)
-    shapes: dict[Node, BaselineShape] = {}
-    memo: dict[tuple[Node, float, float], bool] = {}
+    jams: dict[Node, tuple[tuple[float, float], ...]] = {}
 
     def accept(node: Node, start: tuple[float, float], end: tuple[float, float]) -> bool:
-        key = (node, float(start[0]), float(end[0]))
-        if key not in memo:
-            if node not in shapes:
-                shapes[node] = baseline_shape(part, node.edge, node.palm)
-            w = squeeze_walk(part, node.edge, node.palm, start[0], end[0], f, shapes[node])
-            memo[key] = not (w.closing and w.jamming_possible is True)
-        return memo[key]
+        p0, p1 = float(start[0]), float(end[0])
+        if p1 >= p0 - ANGLE_TOL:
+            return True  # an opening squeeze (the contact with Q breaks) or none
+        if node not in jams:
+            jams[node] = jam_openings(baseline_shape(part, node.edge, node.palm), f)
+        return not any(a <= p0 and b >= p1 for a, b in jams[node])
 
     return accept
 
@@ -343,10 +346,11 @@ class SqueezeGraph:
         return doc
 
 
-def _fs_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
-             ) -> list[np.ndarray]:
-    """FS without jamming of closing squeezes at the openings ``phis[i]`` of ``shapes[i]``, with
-    one classification call for all of them."""
+def _verdicts_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float, jam: bool
+                   ) -> list[np.ndarray]:
+    """Per opening ``phis[i]`` of ``shapes[i]``, with one classification call for all of them:
+    a closing squeeze FS without jamming (``jam`` False) or one that may jam (``jam`` True);
+    False where the part is at the hinge."""
     from .mu_jam import classify, slide_sign
 
     cols: list[list[np.ndarray]] = [[] for _ in range(7)]
@@ -354,9 +358,70 @@ def _fs_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
         for k, v in enumerate(sh.parameters(ph)):
             cols[k].append(np.asarray(v))
     a, b, r, g, s, c, hinge = (np.concatenate(x) if x else np.zeros(0) for x in cols)
-    stable, _ = classify(a, b, r, g, s, c, slide_sign(a, b, r, g, s, c), mu)
-    ok = stable & ~hinge.astype(bool)
+    stable, jams = classify(a, b, r, g, s, c, slide_sign(a, b, r, g, s, c), mu)
+    ok = (jams if jam else stable) & ~hinge.astype(bool)
     return np.split(ok, np.cumsum([len(p) for p in phis])[:-1])
+
+
+def _fs_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
+             ) -> list[np.ndarray]:
+    """FS without jamming of closing squeezes at the openings ``phis[i]`` of ``shapes[i]``."""
+    return _verdicts_many(shapes, phis, mu, jam=False)
+
+
+def _jam_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
+              ) -> list[np.ndarray]:
+    """Jamming possible for closing squeezes at the openings ``phis[i]`` of ``shapes[i]``."""
+    return _verdicts_many(shapes, phis, mu, jam=True)
+
+
+def _opening_runs(shapes: list[BaselineShape], verdict: Callable[..., list[np.ndarray]],
+                  mu: float, lo: float) -> list[tuple[tuple[float, float], ...]]:
+    """Per shape, the intervals of ``[lo, pi]`` where ``verdict`` holds: located on a grid of
+    FS_GRID openings and bisected to BOUNDARY_TOL (all shapes per classification call)."""
+    grid = lo + (math.pi - lo) * (np.arange(FS_GRID) + 0.5) / FS_GRID
+    oks = verdict(shapes, [grid] * len(shapes), mu)
+    lefts, rights, wants = [], [], []
+    for ok in oks:
+        change = np.flatnonzero(ok[1:] != ok[:-1])
+        lefts.append(grid[change].copy())
+        rights.append(grid[change + 1].copy())
+        wants.append(ok[change])  # True: the verdict holds on the left of the boundary
+    while any(x.size and np.max(y - x) > BOUNDARY_TOL for x, y in zip(lefts, rights,
+                                                                       strict=True)):
+        mids = [0.5 * (x + y) for x, y in zip(lefts, rights, strict=True)]
+        m_ok = verdict(shapes, mids, mu)
+        for i, (m, w) in enumerate(zip(m_ok, wants, strict=True)):
+            go_right = m == w
+            lefts[i] = np.where(go_right, mids[i], lefts[i])
+            rights[i] = np.where(go_right, rights[i], mids[i])
+    out = []
+    for i in range(len(shapes)):
+        runs: list[tuple[float, float]] = []
+        start = lo if oks[i][0] else None
+        for x, w in zip(0.5 * (lefts[i] + rights[i]), wants[i], strict=True):
+            if w and start is not None:
+                runs.append((start, float(x)))
+                start = None
+            elif not w:
+                start = float(x)
+        if start is not None:
+            runs.append((start, math.pi))
+        out.append(tuple(runs))
+    return out
+
+
+def jam_openings(shape: BaselineShape, mu: Any, min_opening: float = 0.0
+                 ) -> tuple[tuple[float, float], ...]:
+    """The intervals of openings in ``[min_opening, pi]`` of ``shape``'s baseline where a closing
+    squeeze may jam at ``mu`` (grid of FS_GRID openings, ends bisected to BOUNDARY_TOL).
+
+    >>> from quasistatic import builtin_part
+    >>> [(round(a, 6), round(b, 6)) for a, b in jam_openings(
+    ...     baseline_shape(builtin_part("rectangle-3x2"), 0, "right"), 0.5)]
+    [(0.0, 0.927295)]
+    """
+    return _opening_runs([shape], _jam_many, check_mu(mu), max(min_opening, 0.0))[0]
 
 
 def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0.0
@@ -367,22 +432,7 @@ def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0
     from .mu_jam import mu_jam_batch, slide_sign
 
     lo = max(min_opening, 0.0)
-    grid = lo + (math.pi - lo) * (np.arange(FS_GRID) + 0.5) / FS_GRID
-    oks = _fs_many(shapes, [grid] * len(shapes), mu)
-    lefts, rights, wants = [], [], []
-    for ok in oks:
-        change = np.flatnonzero(ok[1:] != ok[:-1])
-        lefts.append(grid[change].copy())
-        rights.append(grid[change + 1].copy())
-        wants.append(ok[change])  # True: FS on the left of the boundary
-    while any(x.size and np.max(y - x) > BOUNDARY_TOL for x, y in zip(lefts, rights,
-                                                                       strict=True)):
-        mids = [0.5 * (x + y) for x, y in zip(lefts, rights, strict=True)]
-        m_ok = _fs_many(shapes, mids, mu)
-        for i, (m, w) in enumerate(zip(m_ok, wants, strict=True)):
-            go_right = m == w
-            lefts[i] = np.where(go_right, mids[i], lefts[i])
-            rights[i] = np.where(go_right, rights[i], mids[i])
+    fs_runs = _opening_runs(shapes, _fs_many, mu, lo)
     phis = lo + (math.pi - lo) * (np.arange(GRAPH_SAMPLES) + 0.5) / GRAPH_SAMPLES
     cols: list[list[np.ndarray]] = [[] for _ in range(7)]
     for sh in shapes:
@@ -396,20 +446,10 @@ def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0
         mj[keep] = mu_jam_batch(*args, slide_sign(*args))
     out = []
     for i, sh in enumerate(shapes):
-        runs: list[tuple[float, float]] = []
-        start = lo if oks[i][0] else None
-        for x, w in zip(0.5 * (lefts[i] + rights[i]), wants[i], strict=True):
-            if w and start is not None:
-                runs.append((start, float(x)))
-                start = None
-            elif not w:
-                start = float(x)
-        if start is not None:
-            runs.append((start, math.pi))
         vals = mj[i * GRAPH_SAMPLES:(i + 1) * GRAPH_SAMPLES]
         curve = tuple((float(p), None if math.isnan(v) else float(v))
                       for p, v in zip(phis, vals, strict=True))
-        out.append(NodeSqueeze(Node(sh.edge, sh.palm), tuple(runs), curve))
+        out.append(NodeSqueeze(Node(sh.edge, sh.palm), fs_runs[i], curve))
     return out
 
 
