@@ -399,7 +399,9 @@ class _Search:
         self.part = tables.part
         self.mu = mu
         self.accept = accept
-        self.accepted: dict[tuple[Node, tuple[float, float], int], bool] = {}
+        # squeeze verdicts per (pose, motion): bit masks of states accepted and rejected
+        self.verdicts: dict[tuple[tuple[float, float], int], tuple[int, int]] = {}
+        self.rolled: dict[Node, frozenset[Node]] = {}
         self.stable = frozenset(tables.states)
         self.openings = {p: sorted({mo.opening for mo in tables.motions if mo.palm == p})
                          for p in PALMS}
@@ -464,11 +466,17 @@ class _Search:
         for the tilt to carry)."""
         mo = self.t.motions[k]
         if self.markov(state, mo.palm):  # on the palm that is horizontal: the squeeze keeps it
-            return _rolls(self.part, state, self.mu), True
+            return self.rolls(state), True
         r = self.sweep(state, pose, mo.palm).get(mo.opening)
         if r is not None and self.markov(r, mo.palm):
-            return _rolls(self.part, r, self.mu), True
+            return self.rolls(r), True
         return frozenset(() if r is None else (r,)), False
+
+    def rolls(self, state: Node) -> frozenset[Node]:
+        """:func:`_rolls` of ``state`` at the search's mu (cached: it depends on nothing else)."""
+        if state not in self.rolled:
+            self.rolled[state] = _rolls(self.part, state, self.mu)
+        return self.rolled[state]
 
     def squeezed(self, state: Node, pose: tuple[float, float], k: int) -> Node | None:
         """The state pressed against the rising palm by the squeeze before tilt ``k``: ``state``
@@ -484,23 +492,32 @@ class _Search:
 
     def squeeze_accepted(self, mask: int, pose: tuple[float, float], k: int) -> bool:
         """Whether the squeeze predicate accepts the squeeze from ``pose`` to the start of tilt
-        ``k`` for every state of ``mask`` it squeezes (always without a predicate)."""
+        ``k`` for every state of ``mask`` it squeezes (always without a predicate). Each state's
+        verdict is asked once per (pose, motion) and kept as bits of two masks."""
         if self.accept is None:
             return True
         mo = self.t.motions[k]
         start = _baseline(mo.opening, mo.palm)
         if abs(start[0] - pose[0]) <= 1e-12 and abs(start[1] - pose[1]) <= 1e-12:
             return True  # no squeeze
-        for st in self.states_of(mask):
-            r = self.squeezed(st, pose, k)
-            if r is None:
-                continue
-            key = (r, pose, k)
-            if key not in self.accepted:
-                self.accepted[key] = bool(self.accept(r, pose, start))
-            if not self.accepted[key]:
-                return False
-        return True
+        key = (pose, k)
+        ok, bad = self.verdicts.get(key, (0, 0))
+        if mask & bad:
+            return False
+        todo = mask & ~ok
+        accepted = True
+        while todo:
+            low = todo & -todo
+            todo ^= low
+            r = self.squeezed(self.nodes[low.bit_length() - 1], pose, k)
+            if r is None or self.accept(r, pose, start):
+                ok |= low
+            else:
+                bad |= low
+                accepted = False
+                break
+        self.verdicts[key] = (ok, bad)
+        return accepted
 
     def tilt_image(self, r: Node, k: int) -> frozenset[Node]:
         """Outcome of tilt ``k`` for ``r`` resting on the palm it tilts from (Markov: the part
