@@ -6,7 +6,9 @@
    subset: it costs ~25 analyses per squeeze), per squeeze; agreement on the subset.
 2. ``fscells graph --mu 0.5`` of a regular and a seeded random 20-gon: in process and as a CLI
    process (start-up included).
-3. Plans on the benchmark polygons: how often the plain plan has a closing squeeze that may jam
+3. Homing sequences of random N-gons: plain (and how many of its squeezes may jam) against
+   jam-aware.
+4. Plans on the benchmark polygons: how often the plain plan has a closing squeeze that may jam
    at mu, and how often the jam-aware plan then differs (or none exists).
 
 Times are process CPU times (``time.process_time``), which a shared machine inflates less than
@@ -114,10 +116,10 @@ def _graph_parts() -> list:
 GRAPH_SEED = 0
 
 
-def bench_graph(repeats: int) -> None:
+def bench_graph(repeats: int, quick: bool = False) -> None:
     """``fscells graph --mu 0.5`` of a regular and a random 20-gon: in process (CPU time, a new
     part object each time, imports warmed up) and as a CLI process (wall-clock and the child's
-    CPU time, interpreter start-up included)."""
+    CPU time, interpreter start-up included). ``quick``: the random 20-gon only."""
     import json
     import os
     import resource
@@ -128,7 +130,7 @@ def bench_graph(repeats: int) -> None:
     from quasistatic import Part
 
     exe = os.path.join(os.path.dirname(sys.executable), "fscells")
-    for part in _graph_parts():
+    for part in _graph_parts()[1:] if quick else _graph_parts():
         def fresh(part: Part = part) -> Part:
             # a new Part object: the outcome partitions are cached per part object
             return Part.create(part.vertices, cg=part.cg, name=part.name)
@@ -166,6 +168,38 @@ def bench_graph(repeats: int) -> None:
               f"{np.median(cpus) * 1e3:.0f} ms CPU (target < 1000 ms)")
 
 
+def bench_homing(ns: tuple[int, ...], slidings: tuple[bool, ...], mu: float = 0.5) -> None:
+    """Homing sequences of ``random_ngon`` parts (one per N, seed GRAPH_SEED): the plain search
+    (``quasistatic home --mu``) and its annotation against the jam-aware one (``fscells
+    home``), process CPU times; the outcome tables are built once and shared."""
+    from bench_graph import random_ngon
+
+    from fscells.device import annotate_homing, jam_aware_home
+    from quasistatic.palms.homing import home, outcome_tables
+
+    rng = np.random.default_rng(GRAPH_SEED)
+    print(f"homing at mu = {mu} (random_ngon, seed {GRAPH_SEED}, one part per N):")
+    print("   N  sliding  stable  plain: tilts jamming  jam-aware: found tilts  "
+          "tables s  plain s  annotate s  jam-aware s")
+    for n in ns:
+        part = random_ngon(rng, n)
+        for sliding in slidings:
+            t0 = time.process_time()
+            tb = outcome_tables(part, sliding_transfer=sliding)
+            t1 = time.process_time()
+            h = home(part, mu=mu, sliding_transfer=sliding, tables=tb)
+            t2 = time.process_time()
+            walks = annotate_homing(part, h, mu)
+            t3 = time.process_time()
+            j = jam_aware_home(part, mu=mu, sliding_transfer=sliding, tables=tb)
+            t4 = time.process_time()
+            assert all(w.jamming_possible is not True for w in j.jamming)
+            jams = sum(w.jamming_possible is True for w in walks)
+            print(f"  {n:>2}  {str(sliding):<7}  {len(part.stable_edges):>6}  "
+                  f"{len(h.motions):>12} {jams:>8}  {str(j.found):>16} {len(j.homing.motions):>5}  "
+                  f"{t1 - t0:>8.2f}  {t2 - t1:>7.2f}  {t3 - t2:>10.2f}  {t4 - t3:>11.2f}")
+
+
 def bench_plans(n_parts: int, mus: tuple[float, ...]) -> None:
     rng = np.random.default_rng(7)
     parts = [random_polygon(rng, int(rng.integers(5, 9))) for _ in range(n_parts)]
@@ -199,11 +233,13 @@ def main() -> None:
     a = ap.parse_args()
     if a.quick:
         bench_mu_jam(1000, 2)
-        bench_graph(1)
+        bench_graph(1, quick=True)
+        bench_homing((5, 8), (True,))
         bench_plans(1, (1.0,))
     else:
         bench_mu_jam(10_000, 30)
         bench_graph(5)
+        bench_homing((5, 8, 12, 20), (True, False))
         bench_plans(12, (0.3, 0.6, 1.0))
 
 
