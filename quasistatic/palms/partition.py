@@ -110,6 +110,11 @@ class _Batch:
         self.tie = ANGLE_TOL * geo.size
         self.tol = SLOPE_TOL * geo.size
         self.left_code = np.arange(2 * self.m) < self.m
+        normals = _wrap(geo.alpha - 0.5 * math.pi)  # outward normal of edge e (vertex e to e + 1)
+        self.n_order = np.argsort(normals, kind="stable")
+        self.n_sorted = normals[self.n_order]
+        self.r0, self.r1 = geo.r[:, 0], geo.r[:, 1]
+        self.j0, self.j1 = geo.jr[:, 0], geo.jr[:, 1]
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -293,31 +298,109 @@ def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: n
     return valid, out_lo, out_hi
 
 
-def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
+#: Vertices on each side of the support vertex found by angle that :func:`_support_at` compares
+#: (the tie rule of ``energy._one_sided`` among them); a tie reaching the window's end (a run of
+#: nearly collinear hull vertices) is resolved over all vertices.
+_WINDOW = 2
+
+
+def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
+    r"""``energy._one_sided`` for the direction :math:`u(A)` in the part frame (``ang`` = A):
+    ``(dl, dr, kl, kr)`` of :math:`g_k = r_k \cdot u(A)`, :math:`d_k = (J r_k) \cdot u(A)`.
+
+    The support vertex is the one whose normal cone holds A (vertex e lies between the outward
+    normals of edges e - 1 and e), found by bisection on the sorted normals; the tie rule runs on
+    the vertices within :data:`_WINDOW` of it."""
+    a = _wrap(ang)
+    pos = np.searchsorted(b.n_sorted, a) % b.m
+    e = b.n_order[pos]
+    ks = (e[None, :] + np.arange(-_WINDOW, _WINDOW + 1)[:, None]) % b.m
+    ux, uy = np.cos(a), np.sin(a)
+    g = b.r0[ks] * ux + b.r1[ks] * uy
+    smax = g.max(axis=0)
+    ties = g >= smax - b.tie
+    d = b.j0[ks] * ux + b.j1[ks] * uy
+    dmin = np.where(ties, d, np.inf)
+    dmax = np.where(ties, d, -np.inf)
+    il, ir = dmin.argmin(axis=0), dmax.argmax(axis=0)
+    cols = np.arange(a.size)
+    dl, dr, kl, kr = dmin[il, cols], dmax[ir, cols], ks[il, cols], ks[ir, cols]
+    wide = ties[0] | ties[-1]
+    if wide.any():
+        w = np.flatnonzero(wide)
+        mx, my = ux[w][None, :], uy[w][None, :]
+        gw = b.rx * mx + b.ry * my
+        tw = gw >= gw.max(axis=0) - b.tie
+        dw = b.jx * mx + b.jy * my
+        dmn, dmx = np.where(tw, dw, np.inf), np.where(tw, dw, -np.inf)
+        kl[w], kr[w] = dmn.argmin(axis=0), dmx.argmax(axis=0)
+        dl[w], dr[w] = dmn.min(axis=0), dmx.max(axis=0)
+    return dl, dr, kl, kr
+
+
+def _bp_data(b: _Batch, code: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, ...]:
+    r"""The breakpoint of node ``code`` at opening ``phi`` (tilt 0) and the one-sided support
+    derivatives there, ``(theta, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r)``: they do not
+    depend on the tilt (tilting turns the palms and the part together).
+
+    In the part frame the direction :math:`-R(\theta)^T n_P` is at a fixed angle: edge i flat on
+    the left palm gives :math:`\alpha_i - \pi/2` for the left palm and
+    :math:`\alpha_i + \pi/2 - \phi` for the right one; edge j flat on the right palm gives
+    :math:`\alpha_j - \pi/2` for the right palm and :math:`\alpha_j + \pi/2 + \phi` for the left.
+    """
+    left = code < b.m
+    a = b.alpha2[code]
+    own = a - 0.5 * math.pi
+    other = np.where(left, a + 0.5 * math.pi - phi, a + 0.5 * math.pi + phi)
+    dl_o, dr_o, kl_o, kr_o = _support_at(b, np.concatenate([own, other]))
+    n = code.size
+    dl_l, dl_r = np.where(left, dl_o[:n], dl_o[n:]), np.where(left, dl_o[n:], dl_o[:n])
+    dr_l, dr_r = np.where(left, dr_o[:n], dr_o[n:]), np.where(left, dr_o[n:], dr_o[:n])
+    kl_l, kl_r = np.where(left, kl_o[:n], kl_o[n:]), np.where(left, kl_o[n:], kl_o[:n])
+    kr_l, kr_r = np.where(left, kr_o[:n], kr_o[n:]), np.where(left, kr_o[n:], kr_o[:n])
+    psi_l0, psi_r0 = 0.5 * (math.pi + phi), 0.5 * (math.pi - phi)
+    th = _wrap(np.where(left, psi_l0 + math.pi - a, psi_r0 - a))
+    return th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r
+
+
+def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.ndarray,
+                dr_r: np.ndarray, size: float) -> tuple[np.ndarray, ...]:
+    """The two sinusoids of the region's conditions in beta: ``U'(-) <= 0`` is
+    ``pa cos(beta) + qa sin(beta) >= -tol`` and ``U'(+) >= 0`` is ``pb cos + qb sin >= -tol``
+    (``x sin(d + beta) + y sin(d - beta) = (x + y) sin d cos beta + (x - y) cos d sin beta``)."""
     d = 0.5 * (math.pi - phi)
-    c = _Cones(phi, np.zeros_like(phi))
-    th = _bp(b, c, code)
-    _, dl_l, dr_l, bl_l, ab_l = _one_sided(b, c.nlx, c.nly, th)
-    _, dl_r, dr_r, bl_r, ab_r = _one_sided(b, c.nrx, c.nry, th)
-    n = phi.size
-    free_minus = np.zeros(n, dtype=bool)
-    free_plus = np.zeros(n, dtype=bool)
-    if forbid:
-        bps = _all_bps(b, c)
-        free_minus = _transfer_ahead(b, c, bps, th, -np.ones(n), bl_l, bl_r)
-        free_plus = _transfer_ahead(b, c, bps, th, np.ones(n), ab_l, ab_r)
     k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
-    tol = SLOPE_TOL * b.size * k
+    tol = SLOPE_TOL * size * k
     sd, cd = np.sin(d), np.cos(d)
-    va, a0, a1 = _nonneg(-(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, -d, d, tol)
-    vb, b0, b1 = _nonneg((dr_l + dr_r) * sd, (dr_l - dr_r) * cd, -d, d, tol)
+    return (d, tol, -(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, (dr_l + dr_r) * sd,
+            (dr_l - dr_r) * cd)
+
+
+def _stay_from(d: np.ndarray, tol: np.ndarray, pa: np.ndarray, qa: np.ndarray, pb: np.ndarray,
+               qb: np.ndarray, free_minus: np.ndarray, free_plus: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    va, a0, a1 = _nonneg(pa, qa, -d, d, tol)
+    vb, b0, b1 = _nonneg(pb, qb, -d, d, tol)
     va, a0, a1 = va | free_minus, np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     vb, b0, b1 = vb | free_plus, np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi = np.maximum(a0, b0), np.minimum(a1, b1)
     valid = va & vb & ~(lo > hi + BETA_TOL)
     return valid, lo, np.maximum(lo, hi)
+
+
+def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
+    th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, code, phi)
+    n = phi.size
+    free_minus = np.zeros(n, dtype=bool)
+    free_plus = np.zeros(n, dtype=bool)
+    if forbid:
+        c = _Cones(phi, np.zeros_like(phi))
+        bps = _all_bps(b, c)
+        free_minus = _transfer_ahead(b, c, bps, th, -np.ones(n), bl_l, bl_r)
+        free_plus = _transfer_ahead(b, c, bps, th, np.ones(n), ab_l, ab_r)
+    return _stay_from(*_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size), free_minus, free_plus)
 
 
 def _batched(b: _Batch, code0: np.ndarray, phis: np.ndarray, forbid: bool
@@ -605,6 +688,116 @@ def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     return nxt, crossed, nb, last, valid, lo, hi
 
 
+#: Two breakpoints of one opening closer than this (rad) make the opening degenerate for the
+#: tabulated walk (a four-point contact within reach of ANGLE_TOL, where the model merges
+#: breakpoints and ties support vertices): its hops are left to the model's descent.
+_COINCIDE_TOL = 16.0 * ANGLE_TOL
+
+
+def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarray]:
+    """Per opening (columns), the breakpoints of all 2m nodes and everything the descent of U
+    decides with at them, independent of the tilt: the one-sided support derivatives on both
+    palms, the next breakpoint each way, and whether the piece ahead each way is a sliding
+    transfer (``energy._transfer_ahead``)."""
+    m2, k = 2 * b.m, phi.size
+    codes = np.repeat(np.arange(m2), k)
+    ph = np.tile(phi, m2)
+    th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = (
+        a.reshape(m2, k) for a in _bp_data(b, codes, ph))
+    cols = np.arange(k)[None, :]
+    order = np.argsort(th, axis=0, kind="stable")
+    srt = np.take_along_axis(th, order, axis=0)
+    gap = np.diff(np.vstack([srt, srt[:1] + _TWO_PI]), axis=0)
+    degenerate = (gap <= _COINCIDE_TOL).any(axis=0)
+    nxt_p = np.empty((m2, k), dtype=np.intp)
+    nxt_m = np.empty((m2, k), dtype=np.intp)
+    nxt_p[order, cols] = np.roll(order, -1, axis=0)
+    nxt_m[order, cols] = np.roll(order, 1, axis=0)
+
+    def flat(edge: np.ndarray, at: np.ndarray) -> np.ndarray:
+        t = th[at, cols]
+        return ((np.abs(_wrap(t - th[edge, cols])) <= REST_TOL)
+                | (np.abs(_wrap(t - th[edge + b.m, cols])) <= REST_TOL))
+
+    here = np.arange(m2)[:, None] + 0 * cols
+    ta_p = (kr_r == (kr_l + 1) % b.m) & flat(kr_l, here) & flat(kr_l, nxt_p)
+    ta_m = (kl_r == (kl_l + 1) % b.m) & flat(kl_l, here) & flat(kl_l, nxt_m)
+    return {"th": th, "dl_l": dl_l, "dr_l": dr_l, "dl_r": dl_r, "dr_r": dr_r,
+            "nxt_p": nxt_p, "nxt_m": nxt_m, "ta_p": ta_p, "ta_m": ta_m,
+            "degenerate": degenerate}
+
+
+def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
+                t: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
+    """:func:`_hops` of every node code (rows) at every opening of ``phi`` (columns), the
+    descent walked on :func:`_walk_tables` (one gather per breakpoint passed instead of the
+    support functions at every step). Also returns the codes each hop's descent visits
+    (``visited[code, col, code']``). Openings with coinciding breakpoints are ``_UNSURE``.
+    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms)."""
+    m2, k = 2 * b.m, phi.size
+    if t is None:
+        t = _walk_tables(b, phi, forbid)
+    d, tol, pa, qa, pb, qb = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
+                                         t["dr_r"], b.size)
+    if forbid:
+        free_minus, free_plus = t["ta_m"], t["ta_p"]
+    else:
+        free_minus = free_plus = np.zeros((m2, k), dtype=bool)
+    shape = (m2, k)
+    valid, lo, hi = (a.reshape(shape) for a in _stay_from(
+        *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
+        free_minus.ravel(), free_plus.ravel()))
+    from .tilt import EVENT_STEP
+
+    dd = np.broadcast_to(d, shape)
+    b_end = s * dd
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(shape, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(shape, dtype=bool)
+    visited = np.zeros((m2, k, m2), dtype=bool)
+    rows, cols = np.nonzero(valid & ~stays)
+    if rows.size:
+        phg = phi[cols]
+        dg = 0.5 * (math.pi - phg)
+        kk = 2.0 * np.sin(0.5 * phg) * np.sin(dg)
+        bb = nb[rows, cols]
+        c_l, c_r = np.sin(dg + bb) / kk, np.sin(dg - bb) / kk
+        cur = rows.copy()
+        cr = np.zeros(rows.size, dtype=bool)
+        stop = np.full(rows.size, -1)
+        act = np.arange(rows.size)
+        tl = b.tol
+        for _ in range(4 * m2 + 4):
+            if act.size == 0:
+                break
+            c, col = cur[act], cols[act]
+            visited[rows[act], col, c] = True
+            dl = c_l[act] * t["dl_l"][c, col] + c_r[act] * t["dl_r"][c, col]
+            dr = c_l[act] * t["dr_l"][c, col] + c_r[act] * t["dr_r"][c, col]
+            down_plus, down_minus = dr < -tl, dl > tl
+            done = ~(down_plus | down_minus)
+            plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
+            ta = np.where(plus, t["ta_p"][c, col], t["ta_m"][c, col]) & ~done
+            if forbid:
+                done |= ta
+            else:
+                cr[act] |= ta
+            stop[act[done]] = c[done]
+            keep = ~done
+            act = act[keep]
+            cur[act] = np.where(plus[keep], t["nxt_p"][c[keep], col[keep]],
+                                t["nxt_m"][c[keep], col[keep]])
+        new = np.where((stop < 0) | (stop == rows) | t["degenerate"][cols], _UNSURE, stop)
+        nxt[rows, cols] = new
+        crossed[rows, cols] = cr
+    return nxt, crossed, nb, last, valid, lo, hi, visited, t["degenerate"]
+
+
 def _relabel(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float) -> np.ndarray:
     """The node reported at the end of the tilt for a part resting on ``codes`` (the horizontal
     palm wins a four-point contact), as at the end of ``tilt._model_tilt``."""
@@ -616,15 +809,20 @@ def _relabel(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float) -> np.ndar
 class _HopTable:
     """Hops of every node code at a set of openings (columns)."""
 
-    def __init__(self, b: _Batch, phi: np.ndarray, s: float, forbid: bool) -> None:
+    def __init__(self, b: _Batch, phi: np.ndarray, s: float, forbid: bool,
+                 tables: dict[str, np.ndarray] | None = None) -> None:
         n2 = 2 * b.m
         k = phi.size
-        codes = np.repeat(np.arange(n2), k)
-        ph = np.tile(phi, n2)
-        out = _hops(b, codes, ph, s, forbid)
-        self.next, self.crossed, self.entry, self.last, self.valid, self.lo, self.hi = (
-            a.reshape(n2, k) for a in out)
-        self.final = _relabel(b, codes, ph, s).reshape(n2, k)
+        (self.next, self.crossed, self.entry, self.last, self.valid, self.lo, self.hi,
+         self.visited, degenerate) = _table_hops(b, phi, s, forbid, tables)
+        # the node reported at the end of the tilt is the node itself unless breakpoints
+        # coincide (a four-point contact: the horizontal palm wins), as in _relabel
+        self.final = np.repeat(np.arange(n2)[:, None], k, axis=1)
+        dcols = np.flatnonzero(degenerate)
+        if dcols.size:
+            codes = np.repeat(np.arange(n2), dcols.size)
+            self.final[:, dcols] = _relabel(b, codes, np.tile(phi[dcols], n2), s).reshape(
+                n2, dcols.size)
         self.phi = phi
 
     def hop(self, code: int, col: int) -> tuple[int, bool, bool]:
@@ -752,12 +950,15 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     xs = lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID)
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
+    walk = None
     for palm in ("left", "right"):
         mine = [n for n in nodes if n[1] == palm]
         if not mine:
             continue
         s = -1.0 if palm == "left" else 1.0
-        table = _HopTable(b, _clamp(xs), s, forbid)
+        if walk is None:
+            walk = _walk_tables(b, _clamp(xs), forbid)
+        table = _HopTable(b, _clamp(xs), s, forbid, walk)
         starts = np.array([e + (0 if palm == "left" else b.m) for e, _ in mine])
         final, crossed, unsure, hist = _compose(b, table, starts, s)
         if unsure.any():
