@@ -580,26 +580,12 @@ def _batch_of(part: Part) -> _Batch:
     return _CACHE[1]
 
 
-def _partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
-                lo_lim: float) -> list[tuple[Any, ...]]:
-    from .tilt import _finish_runs
-
-    forbid = not sliding
-    codes = np.array([e + (0 if p == "left" else b.m) for e, p in nodes])
-    width = math.pi - lo_lim
-    xs = lo_lim + (np.arange(PARTITION_GRID) + 0.5) * (width / PARTITION_GRID)
-    k = xs.size
-    c_all = np.repeat(codes, k)
-    keys = _keys(b, c_all, *_batched(b, c_all, np.tile(xs, codes.size), forbid))
-    # brackets [node, a, b, key at a, key at b] of every change between neighbouring samples
-    brackets = []
-    first_key = []
-    for j in range(codes.size):
-        kj = keys[j * k:(j + 1) * k]
-        first_key.append(kj[0])
-        brackets += [(j, float(xs[i]), float(xs[i + 1]), kj[i], kj[i + 1])
-                     for i in range(k - 1) if kj[i] != kj[i + 1]]
-    changes: list[list[tuple[float, Any, Any]]] = [[] for _ in nodes]
+def _multisect(b: _Batch, codes: np.ndarray, brackets: list[tuple[int, float, float, Any, Any]],
+               count: int, forbid: bool) -> list[list[tuple[float, Any, Any]]]:
+    """Changes of the model's outcome inside ``brackets`` ``(j, a, z, key at a, key at z)`` of
+    start node ``codes[j]``, by batched multisection to LOCATE_TOL: ``[(opening, key left,
+    key right)]`` per j (unsorted)."""
+    changes: list[list[tuple[float, Any, Any]]] = [[] for _ in range(count)]
     q = MULTISECTION_POINTS
     t = (np.arange(1, q + 1) / (q + 1))[None, :]
     while brackets:
@@ -621,6 +607,29 @@ def _partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bo
             nxt += [(br[0], seq_x[i], seq_x[i + 1], seq_k[i], seq_k[i + 1])
                     for i in range(q + 1) if seq_k[i] != seq_k[i + 1]]
         brackets = nxt
+    return changes
+
+
+def _partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
+                lo_lim: float) -> list[tuple[Any, ...]]:
+    from .tilt import _finish_runs
+
+    forbid = not sliding
+    codes = np.array([e + (0 if p == "left" else b.m) for e, p in nodes])
+    width = math.pi - lo_lim
+    xs = lo_lim + (np.arange(PARTITION_GRID) + 0.5) * (width / PARTITION_GRID)
+    k = xs.size
+    c_all = np.repeat(codes, k)
+    keys = _keys(b, c_all, *_batched(b, c_all, np.tile(xs, codes.size), forbid))
+    # brackets [node, a, b, key at a, key at b] of every change between neighbouring samples
+    brackets = []
+    first_key = []
+    for j in range(codes.size):
+        kj = keys[j * k:(j + 1) * k]
+        first_key.append(kj[0])
+        brackets += [(j, float(xs[i]), float(xs[i + 1]), kj[i], kj[i + 1])
+                     for i in range(k - 1) if kj[i] != kj[i + 1]]
+    changes = _multisect(b, codes, brackets, len(nodes), forbid)
     out = []
     cands = {p: closed_form_openings(part, p) for p in {p for _, p in nodes}}
     for j, (_, p) in enumerate(nodes):
@@ -728,12 +737,14 @@ def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarr
 
 
 def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
-                t: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
+                t: dict[str, np.ndarray] | None = None, only: np.ndarray | None = None
+                ) -> tuple[np.ndarray, ...]:
     """:func:`_hops` of every node code (rows) at every opening of ``phi`` (columns), the
     descent walked on :func:`_walk_tables` (one gather per breakpoint passed instead of the
     support functions at every step). Also returns the codes each hop's descent visits
     (``visited[code, col, code']``). Openings with coinciding breakpoints are ``_UNSURE``.
-    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms)."""
+    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms);
+    ``only``: the one code per column whose hop is wanted (the other rows are not walked)."""
     m2, k = 2 * b.m, phi.size
     if t is None:
         t = _walk_tables(b, phi, forbid)
@@ -760,7 +771,13 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     nxt[~valid] = _UNSURE
     crossed = np.zeros(shape, dtype=bool)
     visited = np.zeros((m2, k, m2), dtype=bool)
-    rows, cols = np.nonzero(valid & ~stays)
+    visited[np.arange(m2), :, np.arange(m2)] = True  # the node's own region conditions
+    walk = valid & ~stays
+    if only is not None:
+        sel = np.zeros(shape, dtype=bool)
+        sel[only, np.arange(k)] = True
+        walk &= sel
+    rows, cols = np.nonzero(walk)
     if rows.size:
         phg = phi[cols]
         dg = 0.5 * (math.pi - phg)
@@ -928,6 +945,311 @@ def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tupl
     return out
 
 
+# ------------------------------------------------ locating a hop's change by its root
+#: Kinds of the continuous conditions a hop decides with (:func:`_conditions`); a hop changes
+#: only where one of them changes sign (or at a four-point contact, where the breakpoints'
+#: order and support vertices change).
+_STAY, _LAST, _GAP, _VALID_A, _VALID_B, _DOWN_PLUS, _DOWN_MINUS = range(7)
+
+
+def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """max of ``p cos x + q sin x`` over ``[-d, d]`` (d <= pi / 2)."""
+    x0 = np.arctan2(q, p)
+    inside = np.abs(x0) <= d
+    ends = np.maximum(p * np.cos(d) - q * np.sin(d), p * np.cos(d) + q * np.sin(d))
+    return np.where(inside, np.hypot(p, q), ends)
+
+
+def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
+               ) -> tuple[np.ndarray, ...]:
+    r"""The region conditions of the hop of node ``n`` at opening ``phi`` and its re-settling
+    tilt: ``(values, nb, c_l, c_r)``, ``values[:, kind]`` for the kinds ``_STAY`` ..
+    ``_VALID_B`` below ``_DOWN_PLUS`` (each decision of :func:`_hops` is the sign of one):
+
+    * ``_STAY``: :math:`(\beta_{exit} - \beta_{end}) s` (>= 0: the part stays to the end);
+    * ``_LAST``: the same plus the re-settling push (>= 0: the hop re-settles at the end);
+    * ``_GAP``, ``_VALID_A``, ``_VALID_B``: the region interval is not empty (>= 0 each).
+
+    ``nb`` is the tilt the hop re-settles at, ``c_l``, ``c_r`` the energy weights there.
+    """
+    from .tilt import EVENT_STEP
+
+    th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
+    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    size = phi.size
+    free_minus = np.zeros(size, dtype=bool)
+    free_plus = np.zeros(size, dtype=bool)
+    if forbid:
+        cz = _Cones(phi, np.zeros_like(phi))
+        bps = _all_bps(b, cz)
+        free_minus = _transfer_ahead(b, cz, bps, th, -np.ones(size), bl_l, bl_r)
+        free_plus = _transfer_ahead(b, cz, bps, th, np.ones(size), ab_l, ab_r)
+    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
+    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
+    b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
+    lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
+    exit_b = np.maximum(lo, hi_raw) if s > 0 else lo
+    b_end = s * d
+    stay = (exit_b - b_end) * s
+    nb = np.where(stay + EVENT_STEP >= 0.0, b_end, exit_b + s * EVENT_STEP)
+    values = np.empty((size, _DOWN_PLUS))
+    values[:, _STAY] = stay
+    values[:, _LAST] = stay + EVENT_STEP
+    values[:, _GAP] = hi_raw - lo + BETA_TOL
+    values[:, _VALID_A] = np.where(free_minus, 1.0, _sinusoid_max(pa, qa, d) + tol)
+    values[:, _VALID_B] = np.where(free_plus, 1.0, _sinusoid_max(pb, qb, d) + tol)
+    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    return values, nb, np.sin(d + nb) / k, np.sin(d - nb) / k
+
+
+def _slope_conditions(b: _Batch, c: np.ndarray, phi: np.ndarray, c_l: np.ndarray,
+                      c_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` at breakpoint ``c`` with the energy weights
+    ``c_l``, ``c_r``: :math:`U'(\theta_c^+) + tol` (< 0: the descent goes on past c) and
+    :math:`U'(\theta_c^-) - tol` (> 0: it goes back)."""
+    _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, c, phi)
+    return c_l * dr_l + c_r * dr_r + b.tol, c_l * dl_l + c_r * dl_r - b.tol
+
+
+def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: np.ndarray,
+                s: float, forbid: bool) -> np.ndarray:
+    """Condition ``kind`` (:func:`_hop_state`, :func:`_slope_conditions` at breakpoint ``c``) of
+    the hop of node ``n`` at opening ``phi``, elementwise."""
+    values, _, c_l, c_r = _hop_state(b, n, phi, s, forbid)
+    region = kind < _DOWN_PLUS
+    out = np.empty(phi.size)
+    out[region] = values[np.flatnonzero(region), kind[region]]
+    i = np.flatnonzero(~region)
+    if i.size:
+        plus, minus = _slope_conditions(b, c[i], phi[i], c_l[i], c_r[i])
+        out[i] = np.where(kind[i] == _DOWN_PLUS, plus, minus)
+    return out
+
+
+#: Iterations of the bracketing root finder (:func:`_roots`): smooth conditions converge in
+#: well under ten; a condition that jumps inside its segment is bisected (about 28 halvings of
+#: a cell to LOCATE_TOL); a root not located by then fails the sub-cell check and its cell is
+#: located by multisection.
+_ROOT_ITERATIONS = 40
+
+
+def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
+           ) -> np.ndarray:
+    """Vectorized bracketing root finder (Chandrupatla's method: inverse quadratic steps where
+    they are safe, bisection elsewhere): a sign change of ``fun(x, idx)`` in each
+    ``[lo, hi]`` (``flo``, ``fhi`` of opposite signs), to LOCATE_TOL where it converges within
+    _ROOT_ITERATIONS. Returns the best end of each final bracket."""
+    x1, x2, f1, f2 = hi.copy(), lo.copy(), fhi.copy(), flo.copy()
+    x3, f3 = x2.copy(), f2.copy()
+    t = np.full(lo.size, 0.5)
+    best = np.where(np.abs(f1) < np.abs(f2), x1, x2)
+    act = np.arange(lo.size)
+    for _ in range(_ROOT_ITERATIONS):
+        if act.size == 0:
+            break
+        xt = x1[act] + t[act] * (x2[act] - x1[act])
+        ft = fun(xt, act)
+        same = (ft >= 0.0) == (f1[act] >= 0.0)
+        i_s, i_o = act[same], act[~same]
+        x3[i_s], f3[i_s] = x1[i_s], f1[i_s]
+        x3[i_o], f3[i_o] = x2[i_o], f2[i_o]
+        x2[i_o], f2[i_o] = x1[i_o], f1[i_o]
+        x1[act], f1[act] = xt, ft
+        a1, a2, a3 = x1[act], x2[act], x3[act]
+        g1, g2, g3 = f1[act], f2[act], f3[act]
+        best[act] = np.where(np.abs(g1) < np.abs(g2), a1, a2)
+        span = np.abs(a2 - a1)
+        tl = np.where(span > 0.0, 0.5 * LOCATE_TOL / np.maximum(span, 1e-300), 1.0)
+        done = (tl > 0.5) | (g1 == 0.0) | (g2 == 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = (a1 - a2) / (a3 - a2)
+            ph = (g1 - g2) / (g3 - g2)
+            quad = (1.0 - np.sqrt(np.clip(1.0 - xi, 0.0, None)) < ph) & (ph < np.sqrt(
+                np.clip(xi, 0.0, None)))
+            tq = (g1 / (g2 - g1) * g3 / (g2 - g3)
+                  + (a3 - a1) / (a2 - a1) * g1 / (g3 - g1) * g2 / (g3 - g2))
+        tn = np.where(quad & np.isfinite(tq), tq, 0.5)
+        t[act] = np.clip(tn, np.minimum(tl, 0.5), np.maximum(1.0 - tl, 0.5))
+        act = act[~done]
+    return best
+
+
+def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""The four-point contacts in (0, pi): openings :math:`\alpha_i - \alpha_j - \pi` and the
+    two node codes (edge i on the left palm, edge j on the right) whose breakpoints meet."""
+    i, j = np.meshgrid(np.arange(b.m), np.arange(b.m), indexing="ij")
+    phi = np.mod(b.alpha[i] - b.alpha[j] - math.pi, _TWO_PI).ravel()
+    keep = (phi > 0.0) & (phi < math.pi)
+    return phi[keep], i.ravel()[keep], j.ravel()[keep] + b.m
+
+
+def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
+            s: float, forbid: bool) -> np.ndarray:
+    """``moving[n, i]``: the hop of node n may change inside the cell ``(xs[i], xs[i + 1])``:
+    it differs at the cell's ends, or one of its conditions (:func:`_hop_state` and
+    :func:`_slope_conditions` at the breakpoints its descent visits at either end) changes
+    sign across the cell, or a four-point contact inside the cell involves one of those
+    breakpoints. A hop that changes and changes back inside one cell is seen by its
+    conditions (each one sign change) unless a single condition changes sign twice there."""
+    m2, k = 2 * b.m, xs.size
+    ph = _clamp(xs)
+    codes = np.repeat(np.arange(m2), k)
+    region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid)
+    region = region.reshape(m2, k, -1) >= 0.0
+    c_l, c_r = c_l.reshape(m2, k, 1), c_r.reshape(m2, k, 1)
+    vis = table.visited
+    near = vis[:, :-1] | vis[:, 1:]
+    out = (table.next[:, :-1] != table.next[:, 1:]) | (table.crossed[:, :-1] != table.crossed[:, 1:])
+    out |= (table.last[:, :-1] != table.last[:, 1:])
+    out |= (region[:, :-1] != region[:, 1:]).any(axis=2)
+    for name_l, name_r, off in (("dr_l", "dr_r", b.tol), ("dl_l", "dl_r", -b.tol)):
+        val = c_l * walk[name_l].T[None, :, :] + c_r * walk[name_r].T[None, :, :] + off
+        pos = val >= 0.0
+        out |= ((pos[:, :-1] != pos[:, 1:]) & near).any(axis=2)
+    cf, c1, c2 = _four_point_contacts(b)
+    cell = np.searchsorted(xs, cf) - 1
+    ok = (cell >= 0) & (cell < k - 1)
+    for i, a, z in zip(cell[ok].tolist(), c1[ok].tolist(), c2[ok].tolist(), strict=True):
+        out[:, i] |= near[:, i, a] | near[:, i, z]
+    return out
+
+
+def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
+                    ) -> list[tuple[int, bool, bool]]:
+    """:func:`_hop_keys` by :func:`_table_hops` (one column per point)."""
+    ph = _clamp(xs)
+    nxt, cr, _, last, *_ = _table_hops(b, ph, s, forbid, only=codes)
+    cols = np.arange(xs.size)
+    return list(zip(nxt[codes, cols].tolist(), cr[codes, cols].tolist(),
+                    last[codes, cols].tolist(), strict=True))
+
+
+def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
+                     jobs: list[tuple[int, int, float, float, tuple, tuple]], s: float,
+                     forbid: bool, palm: str
+                     ) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+    """:func:`_locate_hops` by the roots of the hop's conditions (:func:`_conditions`) instead of
+    multisection: the conditions of the node and of every breakpoint its descent visits at
+    either end of the cell that change sign across it are solved for their roots; with the
+    four-point contacts inside the cell these are the candidate changes. The hop is then
+    evaluated in each sub-cell (middle and FLICKER_WIDTH from its ends); a job whose sub-cells
+    are not constant, or do not match the hops at the cell's ends, is located by multisection."""
+    if not jobs:
+        return {}
+    cf = _closed_forms(part, palm)
+    # segments of each cell between its four-point contacts (where a condition may jump)
+    seg_lo, seg_hi, seg_job = [], [], []
+    cuts: list[list[float]] = [[] for _ in jobs]
+    for j, job in enumerate(jobs):
+        i0, i1 = np.searchsorted(cf, [job[2], job[3]])
+        inner = [x for x in cf[i0:i1].tolist() if job[2] < x < job[3]]
+        cuts[j].extend(inner)
+        bounds = [job[2], *inner, job[3]]
+        for p, q in zip(bounds[:-1], bounds[1:], strict=True):
+            p2 = p if p == job[2] else p + FLICKER_WIDTH
+            q2 = q if q == job[3] else q - FLICKER_WIDTH
+            if q2 > p2:
+                seg_lo.append(p2)
+                seg_hi.append(q2)
+                seg_job.append(j)
+    m2 = 2 * b.m
+    sj = np.array(seg_job, dtype=np.intp)
+    nodes = np.array([job[0] for job in jobs], dtype=np.intp)[sj]
+    ns = sj.size
+    x_ends = np.concatenate([seg_lo, seg_hi])
+    ph = _clamp(x_ends)
+    n2 = np.concatenate([nodes, nodes])
+    region, _, c_l, c_r = _hop_state(b, n2, ph, s, forbid)
+    # the slope conditions at every breakpoint (columns: code, then kind)
+    codes = np.tile(np.arange(m2), 2 * ns)
+    rep = np.repeat(np.arange(2 * ns), m2)
+    plus, minus = _slope_conditions(b, codes, ph[rep], c_l[rep], c_r[rep])
+    vals = np.concatenate([region, plus.reshape(2 * ns, m2), minus.reshape(2 * ns, m2)], axis=1)
+    seg, col = np.nonzero((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0))
+    if seg.size:
+        kind = np.where(col < _DOWN_PLUS, col,
+                        np.where(col < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
+        cc = np.where(col < _DOWN_PLUS, 0, (col - _DOWN_PLUS) % m2)
+        nn = nodes[seg]
+
+        def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
+            return _conditions(b, nn[idx], cc[idx], kind[idx], _clamp(x), s, forbid)
+
+        roots = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, col], vals[ns + seg, col])
+        for j, x in zip(sj[seg].tolist(), roots.tolist(), strict=True):
+            cuts[j].append(x)
+    # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
+    pts, owner = [], []
+    plan: list[list[tuple[float, float, list[int]]]] = []
+    for j, job in enumerate(jobs):
+        merged: list[float] = []
+        for x in sorted(cuts[j]):
+            if job[2] < x < job[3]:
+                if merged and x - merged[-1] <= FLICKER_WIDTH:
+                    merged[-1] = 0.5 * (merged[-1] + x)
+                else:
+                    merged.append(x)
+        ends = [job[2], *merged, job[3]]
+        subs = []
+        for p, q in zip(ends[:-1], ends[1:], strict=True):
+            xs = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            if q - p > 4.0 * FLICKER_WIDTH:
+                if p != job[2]:
+                    xs.append(p + 2.0 * FLICKER_WIDTH)
+                if q != job[3]:
+                    xs.append(q - 2.0 * FLICKER_WIDTH)
+            idx = list(range(len(pts), len(pts) + len(xs)))
+            pts += xs
+            owner += [job[0]] * len(xs)
+            subs.append((p, q, idx))
+        plan.append(subs)
+    ks = _point_hop_keys(b, np.array(owner), np.array(pts), s, forbid)
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
+    failed = []
+    for j, job in enumerate(jobs):
+        vals = []
+        good = True
+        for _, _, idx in plan[j]:
+            v = {ks[t] for t in idx}
+            good &= len(v) == 1
+            vals.append(ks[idx[0]])
+        good = good and vals[0] == job[4] and vals[-1] == job[5]
+        if not good:
+            if _DEBUG:
+                print("FAILED", job, [(p, q, [ks[t] for t in idx], [pts[t] for t in idx]) for p, q, idx in plan[j]])
+            failed.append(job)
+            continue
+        out[(job[0], job[1])] = [(plan[j][t][0], vals[t]) for t in range(1, len(vals))
+                                 if vals[t] != vals[t - 1]]
+    if failed:
+        out.update(_locate_hops(b, failed, s, forbid))
+    return out
+
+
+#: Points per sub-cell at which :func:`_locate_by_roots` checks that the hop is constant there
+#: (besides 2 * FLICKER_WIDTH from each cut): a condition that changes sign twice inside one
+#: sub-cell shows up as a different hop at one of them when the excursion is wider than about
+#: a quarter of the sub-cell.
+_SUB_POINTS = 4
+
+
+def _closed_forms(part: Part, palm: str) -> np.ndarray:
+    """:func:`closed_form_openings` of ``part`` (kept for the last part used)."""
+    key = (id(part), palm)
+    hit = _CF_CACHE.get(key)
+    if hit is None or hit[0] is not part:
+        if len(_CF_CACHE) > 4:
+            _CF_CACHE.clear()
+        hit = (part, closed_form_openings(part, palm))
+        _CF_CACHE[key] = hit
+    return hit[1]
+
+
+_DEBUG = False
+_CF_CACHE: dict[tuple[int, str], tuple[Part, np.ndarray]] = {}
+
+
 _HOP_POINTS = 16
 
 #: Several changes of one hop within this width (rad) are one critical opening: right at it the
@@ -947,7 +1269,9 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     forbid = not sliding
     out: dict[tuple[int, str], tuple[Any, ...]] = {}
     width = math.pi - lo_lim
-    xs = lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID)
+    # the grid with both ends of [phi_min, pi] (evaluated at the model's limits there)
+    xs = np.concatenate([[lo_lim], lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID),
+                         [math.pi]])
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
     walk = None
@@ -968,18 +1292,23 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             crossed[jj, ii] = c2
         keys = [[_key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
                  for i in range(k)] for j in range(starts.size)]
+        moving = _moving(b, table, walk, xs, s, forbid)
+        # cells whose outcome may change inside: the keys differ at the ends, or a hop on the
+        # chain at either end may change inside
+        on_chain = np.zeros((starts.size, k, 2 * b.m), dtype=bool)
+        for h in hist:
+            jj, ii = np.nonzero(h >= 0)
+            on_chain[jj, ii, h[jj, ii]] = True
+        chain_moves = ((on_chain[:, :-1] | on_chain[:, 1:]) & moving.T[None, :, :]).any(axis=2)
         cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
-                 if keys[j][i] != keys[j][i + 1]]
+                 if keys[j][i] != keys[j][i + 1] or chain_moves[j, i]]
         refined: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
 
-        def differs(n: int, i: int, table: _HopTable = table) -> bool:
-            return table.hop(n, i) != table.hop(n, i + 1)
+        def differs(n: int, i: int, moving: np.ndarray = moving) -> bool:
+            return bool(moving[n, i])
 
-        def chain_nodes(j: int, i: int, hist: list = hist) -> set[int]:
-            return {int(h[j, i]) for h in hist if h[j, i] >= 0}
-
-        need = {(n, i) for j, i in cells for n in chain_nodes(j, i) | chain_nodes(j, i + 1)
-                if differs(n, i)}
+        need = {(int(n), i) for j, i in cells
+                for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
         ends: dict[int, list[tuple[float, tuple]]] = {j: [] for j in range(starts.size)}
         bad_cells: set[tuple[int, int]] = set()
         todo = list(cells)
@@ -987,7 +1316,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
                     for n, i in need if (n, i) not in refined]
             if jobs:
-                refined.update(_locate_hops(b, jobs, s, forbid))
+                refined.update(_locate_by_roots(part, b, table, jobs, s, forbid, palm))
             need = set()
             again = []
             for j, i in todo:
@@ -1003,10 +1332,15 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             if not todo:
                 break
         bad_cells |= set(todo)
+        if bad_cells:
+            # a chain the hops cannot follow inside its cell: the model's outcome there is
+            # located by multisection of the batched tilt on that cell alone
+            bad = sorted(bad_cells)
+            found = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
+                                            keys[j][i + 1]) for j, i in bad], starts.size, forbid)
+            for j, changes in enumerate(found):
+                ends[j] += [(x, right) for x, _, right in changes]
         for j, (e, p) in enumerate(mine):
-            if any(c[0] == j for c in bad_cells):
-                out[(e, p)] = ()  # resolved by the batched tilt below
-                continue
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
             for c, key_right in sorted(ends[j], key=lambda x: x[0]):
                 runs[-1][1] = c
@@ -1026,6 +1360,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for n, runs in pending:
             good = True
             for r in runs:
+                if kk[pos] != r[2] and _DEBUG:
+                    print("MISMATCH", n, r, kk[pos])
                 good &= kk[pos] == r[2]
                 pos += 1
             if good:
@@ -1041,7 +1377,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
 
 def _snap(part: Part, runs: list[list[Any]], palm: str) -> list[list[Any]]:
     """Inner run ends moved to a closed-form critical opening within SNAP_TOL."""
-    cf = closed_form_openings(part, palm)
+    cf = _closed_forms(part, palm)
     for r, nxt in zip(runs[:-1], runs[1:], strict=True):
         c = r[1]
         i = int(np.searchsorted(cf, c))
