@@ -737,14 +737,12 @@ def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarr
 
 
 def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
-                t: dict[str, np.ndarray] | None = None, only: np.ndarray | None = None
-                ) -> tuple[np.ndarray, ...]:
+                t: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
     """:func:`_hops` of every node code (rows) at every opening of ``phi`` (columns), the
     descent walked on :func:`_walk_tables` (one gather per breakpoint passed instead of the
     support functions at every step). Also returns the codes each hop's descent visits
     (``visited[code, col, code']``). Openings with coinciding breakpoints are ``_UNSURE``.
-    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms);
-    ``only``: the one code per column whose hop is wanted (the other rows are not walked)."""
+    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms)."""
     m2, k = 2 * b.m, phi.size
     if t is None:
         t = _walk_tables(b, phi, forbid)
@@ -772,44 +770,9 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     crossed = np.zeros(shape, dtype=bool)
     visited = np.zeros((m2, k, m2), dtype=bool)
     visited[np.arange(m2), :, np.arange(m2)] = True  # the node's own region conditions
-    walk = valid & ~stays
-    if only is not None:
-        sel = np.zeros(shape, dtype=bool)
-        sel[only, np.arange(k)] = True
-        walk &= sel
-    rows, cols = np.nonzero(walk)
+    rows, cols = np.nonzero(valid & ~stays)
     if rows.size:
-        phg = phi[cols]
-        dg = 0.5 * (math.pi - phg)
-        kk = 2.0 * np.sin(0.5 * phg) * np.sin(dg)
-        bb = nb[rows, cols]
-        c_l, c_r = np.sin(dg + bb) / kk, np.sin(dg - bb) / kk
-        cur = rows.copy()
-        cr = np.zeros(rows.size, dtype=bool)
-        stop = np.full(rows.size, -1)
-        act = np.arange(rows.size)
-        tl = b.tol
-        for _ in range(4 * m2 + 4):
-            if act.size == 0:
-                break
-            c, col = cur[act], cols[act]
-            visited[rows[act], col, c] = True
-            dl = c_l[act] * t["dl_l"][c, col] + c_r[act] * t["dl_r"][c, col]
-            dr = c_l[act] * t["dr_l"][c, col] + c_r[act] * t["dr_r"][c, col]
-            down_plus, down_minus = dr < -tl, dl > tl
-            done = ~(down_plus | down_minus)
-            plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
-            ta = np.where(plus, t["ta_p"][c, col], t["ta_m"][c, col]) & ~done
-            if forbid:
-                done |= ta
-            else:
-                cr[act] |= ta
-            stop[act[done]] = c[done]
-            keep = ~done
-            act = act[keep]
-            cur[act] = np.where(plus[keep], t["nxt_p"][c[keep], col[keep]],
-                                t["nxt_m"][c[keep], col[keep]])
-        new = np.where((stop < 0) | (stop == rows) | t["degenerate"][cols], _UNSURE, stop)
+        new, cr = _walk(b, t, rows, cols, phi[cols], nb[rows, cols], forbid, visited)
         nxt[rows, cols] = new
         crossed[rows, cols] = cr
     return nxt, crossed, nb, last, valid, lo, hi, visited, t["degenerate"]
@@ -1028,10 +991,10 @@ def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: 
 
 
 #: Iterations of the bracketing root finder (:func:`_roots`): smooth conditions converge in
-#: well under ten; a condition that jumps inside its segment is bisected (about 28 halvings of
-#: a cell to LOCATE_TOL); a root not located by then fails the sub-cell check and its cell is
-#: located by multisection.
-_ROOT_ITERATIONS = 40
+#: well under ten; where the steps fall back to bisection, 20 iterations leave a bracket of
+#: about 1e-6 rad of the cell, below MIN_INTERVAL_WIDTH: it becomes a sliver between two cuts,
+#: which the runs give to their neighbours.
+_ROOT_ITERATIONS = 20
 
 
 def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
@@ -1039,11 +1002,10 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
     """Vectorized bracketing root finder (Chandrupatla's method: inverse quadratic steps where
     they are safe, bisection elsewhere): a sign change of ``fun(x, idx)`` in each
     ``[lo, hi]`` (``flo``, ``fhi`` of opposite signs), to LOCATE_TOL where it converges within
-    _ROOT_ITERATIONS. Returns the best end of each final bracket."""
+    _ROOT_ITERATIONS. Returns the final brackets ``(lo, hi)``."""
     x1, x2, f1, f2 = hi.copy(), lo.copy(), fhi.copy(), flo.copy()
     x3, f3 = x2.copy(), f2.copy()
     t = np.full(lo.size, 0.5)
-    best = np.where(np.abs(f1) < np.abs(f2), x1, x2)
     act = np.arange(lo.size)
     for _ in range(_ROOT_ITERATIONS):
         if act.size == 0:
@@ -1058,7 +1020,6 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
         x1[act], f1[act] = xt, ft
         a1, a2, a3 = x1[act], x2[act], x3[act]
         g1, g2, g3 = f1[act], f2[act], f3[act]
-        best[act] = np.where(np.abs(g1) < np.abs(g2), a1, a2)
         span = np.abs(a2 - a1)
         tl = np.where(span > 0.0, 0.5 * LOCATE_TOL / np.maximum(span, 1e-300), 1.0)
         done = (tl > 0.5) | (g1 == 0.0) | (g2 == 0.0)
@@ -1072,7 +1033,7 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
         tn = np.where(quad & np.isfinite(tq), tq, 0.5)
         t[act] = np.clip(tn, np.minimum(tl, 0.5), np.maximum(1.0 - tl, 0.5))
         act = act[~done]
-    return best
+    return np.minimum(x1, x2), np.maximum(x1, x2)
 
 
 def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -1117,12 +1078,130 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
 
 def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
                     ) -> list[tuple[int, bool, bool]]:
-    """:func:`_hop_keys` by :func:`_table_hops` (one column per point)."""
+    """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
+    :func:`_hops`): the region interval from the node's breakpoint data, then the descent of U
+    with the support data of each breakpoint it reaches computed there (:func:`_bp_data`) and
+    the next breakpoint found among the 2m closed-form ones."""
+    from .tilt import EVENT_STEP
+
     ph = _clamp(xs)
-    nxt, cr, _, last, *_ = _table_hops(b, ph, s, forbid, only=codes)
-    cols = np.arange(xs.size)
-    return list(zip(nxt[codes, cols].tolist(), cr[codes, cols].tolist(),
-                    last[codes, cols].tolist(), strict=True))
+    n = ph.size
+    th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = _bp_data(b, codes, ph)
+    psi_l0, psi_r0 = 0.5 * (math.pi + ph), 0.5 * (math.pi - ph)
+    bps = _wrap(np.concatenate([psi_l0[None, :] + math.pi - b.alpha[:, None],
+                                psi_r0[None, :] - b.alpha[:, None]]))
+    cols = np.arange(n)
+
+    def nearest(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray) -> tuple[np.ndarray, ...]:
+        sgn = np.where(plus, 1.0, -1.0)
+        dist = np.mod(sgn * (bps[:, cl] - theta), _TWO_PI)
+        dist = np.where(dist > ANGLE_TOL, dist, np.inf)
+        nx = dist.argmin(axis=0)
+        dm = dist[nx, np.arange(cl.size)]
+        return nx, theta + sgn * dm, dm
+
+    def flat(edge: np.ndarray, theta: np.ndarray, cl: np.ndarray) -> np.ndarray:
+        return ((np.abs(_wrap(theta - bps[edge, cl])) <= REST_TOL)
+                | (np.abs(_wrap(theta - bps[edge + b.m, cl])) <= REST_TOL))
+
+    def ahead(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray, kl: np.ndarray,
+              kr: np.ndarray) -> np.ndarray:
+        _, nxt_th, _ = nearest(theta, cl, plus)
+        return (kr == (kl + 1) % b.m) & flat(kl, theta, cl) & flat(kl, nxt_th, cl)
+
+    if forbid:
+        fm = ahead(th, cols, np.zeros(n, dtype=bool), kl_l, kl_r)
+        fp = ahead(th, cols, np.ones(n, dtype=bool), kr_l, kr_r)
+    else:
+        fm = fp = np.zeros(n, dtype=bool)
+    valid, lo, hi = _stay_from(*_stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size), fm, fp)
+    d = 0.5 * (math.pi - ph)
+    b_end = s * d
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(n, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(n, dtype=bool)
+    act = np.flatnonzero(valid & ~stays)
+    kk = 2.0 * np.sin(0.5 * ph) * np.sin(d)
+    c_l, c_r = np.sin(d + nb) / kk, np.sin(d - nb) / kk
+    cur = codes.copy()
+    data = (dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r)
+    here = [a[act] for a in data]
+    theta = th[act]
+    for _ in range(8 * b.m + 4):
+        if act.size == 0:
+            break
+        e_dl_l, e_dr_l, e_dl_r, e_dr_r, e_kl_l, e_kr_l, e_kl_r, e_kr_r = here
+        dl = c_l[act] * e_dl_l + c_r[act] * e_dl_r
+        dr = c_l[act] * e_dr_l + c_r[act] * e_dr_r
+        down_plus, down_minus = dr < -b.tol, dl > b.tol
+        done = ~(down_plus | down_minus)
+        plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
+        kl = np.where(plus, e_kr_l, e_kl_l)
+        kr = np.where(plus, e_kr_r, e_kl_r)
+        nx, nxt_th, dm = nearest(theta, act, plus)
+        ta = ((kr == (kl + 1) % b.m) & flat(kl, theta, act) & flat(kl, nxt_th, act)) & ~done
+        if forbid:
+            done |= ta
+        else:
+            crossed[act] |= ta
+        fin = act[done]
+        nxt[fin] = np.where(cur[fin] == codes[fin], _UNSURE, cur[fin])
+        go = ~done
+        # a breakpoint within _COINCIDE_TOL ahead: the model merges them (left to it)
+        close = go & (dm <= _COINCIDE_TOL)
+        nxt[act[close]] = _UNSURE
+        go &= ~close
+        act = act[go]
+        cur[act] = nx[go]
+        theta = _wrap(nxt_th[go])
+        res = _bp_data(b, cur[act], ph[act])
+        here = list(res[1:])
+    nxt[act] = _UNSURE
+    return list(zip(nxt.tolist(), crossed.tolist(), last.tolist(), strict=True))
+
+
+def _walk(b: _Batch, t: dict[str, np.ndarray], start: np.ndarray, cols: np.ndarray,
+          phi: np.ndarray, nb: np.ndarray, forbid: bool,
+          visited: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The descent of U from the breakpoint of ``start`` at the cone ``(phi, nb)`` on the walk
+    tables ``t`` (column ``cols``): (node code it stops at or ``_UNSURE``, sliding transfer
+    crossed). Marks ``visited[start, col, code]`` if given."""
+    dg = 0.5 * (math.pi - phi)
+    kk = 2.0 * np.sin(0.5 * phi) * np.sin(dg)
+    c_l, c_r = np.sin(dg + nb) / kk, np.sin(dg - nb) / kk
+    cur = start.copy()
+    cr = np.zeros(start.size, dtype=bool)
+    stop = np.full(start.size, -1)
+    act = np.arange(start.size)
+    tl = b.tol
+    for _ in range(8 * b.m + 4):
+        if act.size == 0:
+            break
+        c, col = cur[act], cols[act]
+        if visited is not None:
+            visited[start[act], col, c] = True
+        dl = c_l[act] * t["dl_l"][c, col] + c_r[act] * t["dl_r"][c, col]
+        dr = c_l[act] * t["dr_l"][c, col] + c_r[act] * t["dr_r"][c, col]
+        down_plus, down_minus = dr < -tl, dl > tl
+        done = ~(down_plus | down_minus)
+        plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
+        ta = np.where(plus, t["ta_p"][c, col], t["ta_m"][c, col]) & ~done
+        if forbid:
+            done |= ta
+        else:
+            cr[act] |= ta
+        stop[act[done]] = c[done]
+        keep = ~done
+        act = act[keep]
+        cur[act] = np.where(plus[keep], t["nxt_p"][c[keep], col[keep]],
+                            t["nxt_m"][c[keep], col[keep]])
+    new = np.where((stop < 0) | (stop == start) | t["degenerate"][cols], _UNSURE, stop)
+    return new, cr
 
 
 def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
@@ -1161,11 +1240,15 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
     ph = _clamp(x_ends)
     n2 = np.concatenate([nodes, nodes])
     region, _, c_l, c_r = _hop_state(b, n2, ph, s, forbid)
-    # the slope conditions at every breakpoint (columns: code, then kind)
-    codes = np.tile(np.arange(m2), 2 * ns)
-    rep = np.repeat(np.arange(2 * ns), m2)
-    plus, minus = _slope_conditions(b, codes, ph[rep], c_l[rep], c_r[rep])
-    vals = np.concatenate([region, plus.reshape(2 * ns, m2), minus.reshape(2 * ns, m2)], axis=1)
+    # the slope conditions at every breakpoint (columns: code, then kind); the support data
+    # depend on the opening alone, shared by the segments that end there
+    uniq, inv = np.unique(ph, return_inverse=True)
+    _, dl_l, dr_l, dl_r, dr_r, *_ = (a.reshape(m2, uniq.size) for a in _bp_data(
+        b, np.repeat(np.arange(m2), uniq.size), np.tile(uniq, m2)))
+    cl2, cr2 = c_l[:, None], c_r[:, None]
+    plus = cl2 * dr_l[:, inv].T + cr2 * dr_r[:, inv].T + b.tol
+    minus = cl2 * dl_l[:, inv].T + cr2 * dl_r[:, inv].T - b.tol
+    vals = np.concatenate([region, plus, minus], axis=1)
     seg, col = np.nonzero((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0))
     if seg.size:
         kind = np.where(col < _DOWN_PLUS, col,
@@ -1176,9 +1259,12 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
         def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
             return _conditions(b, nn[idx], cc[idx], kind[idx], _clamp(x), s, forbid)
 
-        roots = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, col], vals[ns + seg, col])
-        for j, x in zip(sj[seg].tolist(), roots.tolist(), strict=True):
-            cuts[j].append(x)
+        lo_r, hi_r = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, col],
+                            vals[ns + seg, col])
+        for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
+            cuts[j].append(0.5 * (x + y))
+            if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
+                cuts[j] += [x, y]
     # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
     pts, owner = [], []
     plan: list[list[tuple[float, float, list[int]]]] = []
@@ -1194,11 +1280,6 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
             xs = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
-            if q - p > 4.0 * FLICKER_WIDTH:
-                if p != job[2]:
-                    xs.append(p + 2.0 * FLICKER_WIDTH)
-                if q != job[3]:
-                    xs.append(q - 2.0 * FLICKER_WIDTH)
             idx = list(range(len(pts), len(pts) + len(xs)))
             pts += xs
             owner += [job[0]] * len(xs)
@@ -1227,11 +1308,10 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
     return out
 
 
-#: Points per sub-cell at which :func:`_locate_by_roots` checks that the hop is constant there
-#: (besides 2 * FLICKER_WIDTH from each cut): a condition that changes sign twice inside one
-#: sub-cell shows up as a different hop at one of them when the excursion is wider than about
-#: a quarter of the sub-cell.
-_SUB_POINTS = 4
+#: Points per sub-cell at which :func:`_locate_by_roots` evaluates the hop: between two
+#: consecutive cuts every condition keeps its sign (up to a condition changing sign twice
+#: there), so the hop is constant and one point, the middle, tells it.
+_SUB_POINTS = 1
 
 
 def _closed_forms(part: Part, palm: str) -> np.ndarray:
