@@ -100,6 +100,8 @@ class _Batch:
 
     def __init__(self, part: Part) -> None:
         geo = _Geometry(part)
+        self.part = part
+        self.cache: dict[Any, Any] = {}
         self.geo = geo
         self.m = geo.m
         self.rx, self.ry = geo.r[:, 0][:, None], geo.r[:, 1][:, None]
@@ -1076,16 +1078,19 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     return out
 
 
-def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
-                    ) -> list[tuple[int, bool, bool]]:
+def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
+                    visited: np.ndarray | None = None) -> list[tuple[int, bool, bool]]:
     """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
     :func:`_hops`): the region interval from the node's breakpoint data, then the descent of U
     with the support data of each breakpoint it reaches computed there (:func:`_bp_data`) and
-    the next breakpoint found among the 2m closed-form ones."""
+    the next breakpoint found among the 2m closed-form ones. Marks ``visited[i, code]`` for
+    the node and every breakpoint the descent stands on, if given."""
     from .tilt import EVENT_STEP
 
     ph = _clamp(xs)
     n = ph.size
+    if visited is not None:
+        visited[np.arange(n), codes] = True
     th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = _bp_data(b, codes, ph)
     psi_l0, psi_r0 = 0.5 * (math.pi + ph), 0.5 * (math.pi - ph)
     bps = _wrap(np.concatenate([psi_l0[None, :] + math.pi - b.alpha[:, None],
@@ -1158,6 +1163,8 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         go &= ~close
         act = act[go]
         cur[act] = nx[go]
+        if visited is not None:
+            visited[act, cur[act]] = True
         theta = _wrap(nxt_th[go])
         res = _bp_data(b, cur[act], ph[act])
         here = list(res[1:])
@@ -1204,27 +1211,100 @@ def _walk(b: _Batch, t: dict[str, np.ndarray], start: np.ndarray, cols: np.ndarr
     return new, cr
 
 
-def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
-                     jobs: list[tuple[int, int, float, float, tuple, tuple]], s: float,
-                     forbid: bool, palm: str
-                     ) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
+                     xs: np.ndarray, jobs: list[tuple[int, int, float, float, tuple, tuple]],
+                     s: float, forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
     """:func:`_locate_hops` by the roots of the hop's conditions (:func:`_conditions`) instead of
-    multisection: the conditions of the node and of every breakpoint its descent visits at
-    either end of the cell that change sign across it are solved for their roots; with the
-    four-point contacts inside the cell these are the candidate changes. The hop is then
-    evaluated in each sub-cell (middle and FLICKER_WIDTH from its ends); a job whose sub-cells
-    are not constant, or do not match the hops at the cell's ends, is located by multisection."""
+    multisection.
+
+    A hop changes only where one of its conditions changes sign or at a four-point contact
+    that involves a breakpoint its descent stands on (the breakpoints' order or a support
+    vertex changes there; the conditions at those breakpoints jump). For each cell: the
+    contacts involving the breakpoints visited at either end split the cell into segments; the
+    conditions of the node and at every breakpoint that change sign across a segment are solved
+    for their roots (:func:`_roots`); the roots and contacts cut the cell, and the hop is
+    evaluated in the middle of each piece. Where a piece's descent stands on a breakpoint of a
+    contact not yet used, the cell is done again with it. A cell whose pieces do not end in the
+    hops at its ends is located by multisection (:func:`_locate_hops`)."""
     if not jobs:
         return {}
-    cf = _closed_forms(part, palm)
-    # segments of each cell between its four-point contacts (where a condition may jump)
+    cf, c1, c2 = _four_point_contacts(b)
+    cell = np.searchsorted(xs, cf) - 1
+    by_cell: dict[int, list[int]] = {}
+    for t, i in enumerate(cell.tolist()):
+        by_cell.setdefault(i, []).append(t)
+    near = table.visited[:, :-1] | table.visited[:, 1:]
+    # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end)
+    bal = _balance_openings(b, s)
+    bcell = np.searchsorted(xs, bal) - 1
+    balance: dict[int, list[float]] = {}
+    for x, i in zip(bal.tolist(), bcell.tolist(), strict=True):
+        balance.setdefault(i, []).append(x)
+    balance = {i: balance.get(i, []) for i in {job[1] for job in jobs}}
+
+    def touching(j: int, codes: np.ndarray) -> set[int]:
+        i = jobs[j][1]
+        return {t for t in by_cell.get(i, ()) if _ALLCF or codes[c1[t]] or codes[c2[t]]}
+
+    use = [touching(j, near[job[0], job[1]]) for j, job in enumerate(jobs)]
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
+    failed = []
+    todo = list(range(len(jobs)))
+    for _ in range(_CONTACT_PASSES):
+        if not todo:
+            break
+        sub = [jobs[j] for j in todo]
+        res, seen = _locate_pass(b, walk, xs, sub, [sorted(cf[list(use[j])].tolist()
+                                                           + balance[jobs[j][1]])
+                                                    for j in todo], s, forbid)
+        again = []
+        for j, r, v in zip(todo, res, seen, strict=True):
+            extra = touching(j, v) - use[j]
+            if extra:
+                use[j] |= extra
+                again.append(j)
+            elif r is None:
+                failed.append(jobs[j])
+            else:
+                out[(jobs[j][0], jobs[j][1])] = r
+        todo = again
+    failed += [jobs[j] for j in todo]
+    if failed:
+        out.update(_locate_hops(b, failed, s, forbid))
+    return out
+
+
+def _balance_openings(b: _Batch, s: float) -> np.ndarray:
+    """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
+    :func:`closed_form_openings`), kept per part."""
+    key = ("balance", s)
+    hit = b.cache.get(key)
+    if hit is None:
+        hit = b.cache[key] = np.array(
+            [x for x in _closed_forms(b.part, "left" if s < 0 else "right").tolist()
+             if x not in set(_four_point_contacts(b)[0].tolist())])
+    return hit
+
+
+#: Rounds of :func:`_locate_by_roots` adding the four-point contacts met by the pieces' descents.
+_CONTACT_PASSES = 4
+
+
+def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
+                 jobs: list[tuple[int, int, float, float, tuple, tuple]],
+                 contacts: list[list[float]], s: float, forbid: bool
+                 ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
+    """One round of :func:`_locate_by_roots` with the given contacts per cell: the changes
+    ``[(opening, hop right of it)]`` per job (None if the pieces do not end in the hops at the
+    cell's ends), and the codes the pieces' descents stood on."""
+    m2 = 2 * b.m
+    nodes = np.array([job[0] for job in jobs], dtype=np.intp)
+    cuts: list[list[float]] = [list(c) for c in contacts]
+    # segments of each cell between those contacts (where a condition may jump); every
+    # condition at both ends of each segment
     seg_lo, seg_hi, seg_job = [], [], []
-    cuts: list[list[float]] = [[] for _ in jobs]
     for j, job in enumerate(jobs):
-        i0, i1 = np.searchsorted(cf, [job[2], job[3]])
-        inner = [x for x in cf[i0:i1].tolist() if job[2] < x < job[3]]
-        cuts[j].extend(inner)
-        bounds = [job[2], *inner, job[3]]
+        bounds = [job[2], *sorted(cuts[j]), job[3]]
         for p, q in zip(bounds[:-1], bounds[1:], strict=True):
             p2 = p if p == job[2] else p + FLICKER_WIDTH
             q2 = q if q == job[3] else q - FLICKER_WIDTH
@@ -1232,35 +1312,42 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
                 seg_lo.append(p2)
                 seg_hi.append(q2)
                 seg_job.append(j)
-    m2 = 2 * b.m
     sj = np.array(seg_job, dtype=np.intp)
-    nodes = np.array([job[0] for job in jobs], dtype=np.intp)[sj]
-    ns = sj.size
+    segn = nodes[sj]
     x_ends = np.concatenate([seg_lo, seg_hi])
     ph = _clamp(x_ends)
-    n2 = np.concatenate([nodes, nodes])
-    region, _, c_l, c_r = _hop_state(b, n2, ph, s, forbid)
-    # the slope conditions at every breakpoint (columns: code, then kind); the support data
-    # depend on the opening alone, shared by the segments that end there
-    uniq, inv = np.unique(ph, return_inverse=True)
-    _, dl_l, dr_l, dl_r, dr_r, *_ = (a.reshape(m2, uniq.size) for a in _bp_data(
-        b, np.repeat(np.arange(m2), uniq.size), np.tile(uniq, m2)))
+    region, _, c_l, c_r = _hop_state(b, np.concatenate([segn, segn]), ph, s, forbid)
+    # support data: from the walk tables at grid openings, computed at the others
+    gcol = np.searchsorted(xs, x_ends)
+    on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_ends)
+    data = {}
+    for name in ("dl_l", "dr_l", "dl_r", "dr_r"):
+        data[name] = np.empty((m2, x_ends.size))
+        data[name][:, on_grid] = walk[name][:, gcol[on_grid]]
+    off = np.flatnonzero(~on_grid)
+    if off.size:
+        uniq, inv = np.unique(ph[off], return_inverse=True)
+        _, dl_l, dr_l, dl_r, dr_r, *_ = (a.reshape(m2, uniq.size) for a in _bp_data(
+            b, np.repeat(np.arange(m2), uniq.size), np.tile(uniq, m2)))
+        for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
+            data[name][:, off] = arr[:, inv]
     cl2, cr2 = c_l[:, None], c_r[:, None]
-    plus = cl2 * dr_l[:, inv].T + cr2 * dr_r[:, inv].T + b.tol
-    minus = cl2 * dl_l[:, inv].T + cr2 * dl_r[:, inv].T - b.tol
+    plus = cl2 * data["dr_l"].T + cr2 * data["dr_r"].T + b.tol
+    minus = cl2 * data["dl_l"].T + cr2 * data["dl_r"].T - b.tol
     vals = np.concatenate([region, plus, minus], axis=1)
-    seg, col = np.nonzero((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0))
+    ns = sj.size
+    seg, cc = np.nonzero((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0))
     if seg.size:
-        kind = np.where(col < _DOWN_PLUS, col,
-                        np.where(col < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
-        cc = np.where(col < _DOWN_PLUS, 0, (col - _DOWN_PLUS) % m2)
-        nn = nodes[seg]
+        kind = np.where(cc < _DOWN_PLUS, cc,
+                        np.where(cc < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
+        code = np.where(cc < _DOWN_PLUS, 0, (cc - _DOWN_PLUS) % m2)
+        nn = segn[seg]
 
         def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
-            return _conditions(b, nn[idx], cc[idx], kind[idx], _clamp(x), s, forbid)
+            return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), s, forbid)
 
-        lo_r, hi_r = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, col],
-                            vals[ns + seg, col])
+        lo_r, hi_r = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, cc],
+                            vals[ns + seg, cc])
         for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
             cuts[j].append(0.5 * (x + y))
             if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
@@ -1279,33 +1366,26 @@ def _locate_by_roots(part: Part, b: _Batch, table: _HopTable,
         ends = [job[2], *merged, job[3]]
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
-            xs = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
-            idx = list(range(len(pts), len(pts) + len(xs)))
-            pts += xs
-            owner += [job[0]] * len(xs)
+            probe = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            idx = list(range(len(pts), len(pts) + len(probe)))
+            pts += probe
+            owner += [job[0]] * len(probe)
             subs.append((p, q, idx))
         plan.append(subs)
-    ks = _point_hop_keys(b, np.array(owner), np.array(pts), s, forbid)
-    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
-    failed = []
+    seen_pts = np.zeros((len(pts), m2), dtype=bool)
+    ks = _point_hop_keys(b, np.array(owner), np.array(pts), s, forbid, seen_pts)
+    results: list[list[tuple[float, tuple]] | None] = []
+    seen = []
     for j, job in enumerate(jobs):
-        vals = []
-        good = True
-        for _, _, idx in plan[j]:
-            v = {ks[t] for t in idx}
-            good &= len(v) == 1
-            vals.append(ks[idx[0]])
-        good = good and vals[0] == job[4] and vals[-1] == job[5]
-        if not good:
-            if _DEBUG:
-                print("FAILED", job, [(p, q, [ks[t] for t in idx], [pts[t] for t in idx]) for p, q, idx in plan[j]])
-            failed.append(job)
+        idx = [t for _, _, ii in plan[j] for t in ii]
+        seen.append(seen_pts[idx].any(axis=0))
+        vals = [ks[ii[0]] for _, _, ii in plan[j]]
+        if vals[0] != job[4] or vals[-1] != job[5]:
+            results.append(None)
             continue
-        out[(job[0], job[1])] = [(plan[j][t][0], vals[t]) for t in range(1, len(vals))
-                                 if vals[t] != vals[t - 1]]
-    if failed:
-        out.update(_locate_hops(b, failed, s, forbid))
-    return out
+        results.append([(plan[j][t][0], vals[t]) for t in range(1, len(vals))
+                        if vals[t] != vals[t - 1]])
+    return results, seen
 
 
 #: Points per sub-cell at which :func:`_locate_by_roots` evaluates the hop: between two
@@ -1327,6 +1407,8 @@ def _closed_forms(part: Part, palm: str) -> np.ndarray:
 
 
 _DEBUG = False
+_ALLCF = False
+_MSBAD = False
 _CF_CACHE: dict[tuple[int, str], tuple[Part, np.ndarray]] = {}
 
 
@@ -1337,6 +1419,50 @@ _HOP_POINTS = 16
 #: decide, and the decisions may alternate over ~1e-8 rad. Below MIN_INTERVAL_WIDTH (1e-6), so
 #: no run a device could hold is lost.
 FLICKER_WIDTH = 1e-7
+
+
+def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refined: dict,
+               xs: np.ndarray, keys: list[list[Any]], forbid: bool
+               ) -> dict[int, list[tuple[float, Any]]]:
+    """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
+    (a hop that re-settles without moving). Between the located cuts of the cell's hops the
+    outcome is taken from one batched model tilt in the middle and checked at both ends
+    (2 * FLICKER_WIDTH inside); a cell where that check fails is located by multisection."""
+    pieces = []
+    for j, i in bad:
+        cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
+        pts = [float(xs[i]), *cuts, float(xs[i + 1])]
+        pieces += [(j, i, p, q) for p, q in zip(pts[:-1], pts[1:], strict=True) if q > p]
+    eps = 2.0 * FLICKER_WIDTH
+    probe = np.array([[0.5 * (p + q), min(p + eps, 0.5 * (p + q)), max(q - eps, 0.5 * (p + q))]
+                      for _, _, p, q in pieces]).ravel()
+    pc = np.repeat(starts[[p[0] for p in pieces]], 3)
+    pk = _keys(b, pc, *_batched(b, pc, probe, forbid))
+    good: dict[tuple[int, int], bool] = {}
+    found: dict[tuple[int, int], list[tuple[float, Any]]] = {}
+    prev: dict[tuple[int, int], Any] = {}
+    for t, (j, i, p, _) in enumerate(pieces):
+        mid, a, z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
+        cell = (j, i)
+        good[cell] = good.get(cell, True) and mid == a == z
+        left = prev.get(cell, keys[j][i])
+        if mid != left:
+            found.setdefault(cell, []).append((p, mid))
+        prev[cell] = mid
+    for cell, key in prev.items():
+        j, i = cell
+        good[cell] = good[cell] and key == keys[j][i + 1]
+    out: dict[int, list[tuple[float, Any]]] = {}
+    redo = [cell for cell, ok in good.items() if not ok or _MSBAD]
+    for cell, ok in good.items():
+        if ok and not _MSBAD:
+            out.setdefault(cell[0], []).extend(found.get(cell, []))
+    if redo:
+        changes = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
+                                          keys[j][i + 1]) for j, i in redo], starts.size, forbid)
+        for j, ch in enumerate(changes):
+            out.setdefault(j, []).extend((x, right) for x, _, right in ch)
+    return out
 
 
 def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
@@ -1396,7 +1522,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
                     for n, i in need if (n, i) not in refined]
             if jobs:
-                refined.update(_locate_by_roots(part, b, table, jobs, s, forbid, palm))
+                refined.update(_locate_by_roots(b, table, walk, xs, jobs, s, forbid))
             need = set()
             again = []
             for j, i in todo:
@@ -1413,13 +1539,9 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                 break
         bad_cells |= set(todo)
         if bad_cells:
-            # a chain the hops cannot follow inside its cell: the model's outcome there is
-            # located by multisection of the batched tilt on that cell alone
-            bad = sorted(bad_cells)
-            found = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
-                                            keys[j][i + 1]) for j, i in bad], starts.size, forbid)
-            for j, changes in enumerate(found):
-                ends[j] += [(x, right) for x, _, right in changes]
+            for j, changes in _bad_cells(b, starts, sorted(bad_cells), refined, xs, keys,
+                                         forbid).items():
+                ends[j] += changes
         for j, (e, p) in enumerate(mine):
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
             for c, key_right in sorted(ends[j], key=lambda x: x[0]):
