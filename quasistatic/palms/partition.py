@@ -1221,11 +1221,12 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
     that involves a breakpoint its descent stands on (the breakpoints' order or a support
     vertex changes there; the conditions at those breakpoints jump). For each cell: the
     contacts involving the breakpoints visited at either end split the cell into segments; the
-    conditions of the node and at every breakpoint that change sign across a segment are solved
+    conditions of the node and at those breakpoints that change sign across a segment are solved
     for their roots (:func:`_roots`); the roots and contacts cut the cell, and the hop is
     evaluated in the middle of each piece. Where a piece's descent stands on a breakpoint of a
-    contact not yet used, the cell is done again with it. A cell whose pieces do not end in the
-    hops at its ends is located by multisection (:func:`_locate_hops`)."""
+    contact not yet used, or on a breakpoint whose conditions were not solved, the cell is done
+    again with it. A cell whose pieces do not end in the hops at its ends is located by
+    multisection (:func:`_locate_hops`)."""
     if not jobs:
         return {}
     cf, c1, c2 = _four_point_contacts(b)
@@ -1247,6 +1248,7 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
         return {t for t in by_cell.get(i, ()) if _ALLCF or codes[c1[t]] or codes[c2[t]]}
 
     use = [touching(j, near[job[0], job[1]]) for j, job in enumerate(jobs)]
+    cand = np.array([near[job[0], job[1]] for job in jobs])
     out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
     failed = []
     todo = list(range(len(jobs)))
@@ -1256,12 +1258,14 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
         sub = [jobs[j] for j in todo]
         res, seen = _locate_pass(b, walk, xs, sub, [sorted(cf[list(use[j])].tolist()
                                                            + balance[jobs[j][1]])
-                                                    for j in todo], s, forbid)
+                                                    for j in todo], cand[todo], s, forbid)
         again = []
         for j, r, v in zip(todo, res, seen, strict=True):
             extra = touching(j, v) - use[j]
-            if extra:
+            new_codes = v & ~cand[j]
+            if extra or new_codes.any():
                 use[j] |= extra
+                cand[j] |= v
                 again.append(j)
             elif r is None:
                 failed.append(jobs[j])
@@ -1277,24 +1281,29 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
 def _balance_openings(b: _Batch, s: float) -> np.ndarray:
     """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
     :func:`closed_form_openings`), kept per part."""
+    from .tilt import lemma9_openings
+
     key = ("balance", s)
     hit = b.cache.get(key)
     if hit is None:
-        hit = b.cache[key] = np.array(
-            [x for x in _closed_forms(b.part, "left" if s < 0 else "right").tolist()
-             if x not in set(_four_point_contacts(b)[0].tolist())])
+        palm = "left" if s < 0 else "right"
+        hit = b.cache[key] = np.unique(np.array(
+            [c.opening for e in range(b.m) for c in lemma9_openings(b.part, e, palm)],
+            dtype=float))
     return hit
 
 
-#: Rounds of :func:`_locate_by_roots` adding the four-point contacts met by the pieces' descents.
-_CONTACT_PASSES = 4
+#: Rounds of :func:`_locate_by_roots` adding the breakpoints and four-point contacts met by the
+#: pieces' descents (a cell still growing after them is located by multisection).
+_CONTACT_PASSES = 6
 
 
 def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
-                 contacts: list[list[float]], s: float, forbid: bool
+                 contacts: list[list[float]], cand: np.ndarray, s: float, forbid: bool
                  ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
-    """One round of :func:`_locate_by_roots` with the given contacts per cell: the changes
+    """One round of :func:`_locate_by_roots` with the given contacts per cell and the
+    breakpoints whose conditions are solved (``cand[job, code]``): the changes
     ``[(opening, hop right of it)]`` per job (None if the pieces do not end in the hops at the
     cell's ends), and the codes the pieces' descents stood on."""
     m2 = 2 * b.m
@@ -1317,26 +1326,28 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     x_ends = np.concatenate([seg_lo, seg_hi])
     ph = _clamp(x_ends)
     region, _, c_l, c_r = _hop_state(b, np.concatenate([segn, segn]), ph, s, forbid)
-    # support data: from the walk tables at grid openings, computed at the others
+    # support data at the candidate breakpoints: from the walk tables at grid openings,
+    # computed at the others
+    ne = x_ends.size
+    want = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
     gcol = np.searchsorted(xs, x_ends)
     on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_ends)
-    data = {}
-    for name in ("dl_l", "dr_l", "dl_r", "dr_r"):
-        data[name] = np.empty((m2, x_ends.size))
-        data[name][:, on_grid] = walk[name][:, gcol[on_grid]]
-    off = np.flatnonzero(~on_grid)
-    if off.size:
-        uniq, inv = np.unique(ph[off], return_inverse=True)
-        _, dl_l, dr_l, dl_r, dr_r, *_ = (a.reshape(m2, uniq.size) for a in _bp_data(
-            b, np.repeat(np.arange(m2), uniq.size), np.tile(uniq, m2)))
+    data = {name: np.zeros((ne, m2)) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
+    ee, cc0 = np.nonzero(want & on_grid[:, None])
+    for name in data:
+        data[name][ee, cc0] = walk[name][cc0, gcol[ee]]
+    ee, cc0 = np.nonzero(want & ~on_grid[:, None])
+    if ee.size:
+        _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, cc0, ph[ee])
         for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
-            data[name][:, off] = arr[:, inv]
+            data[name][ee, cc0] = arr
     cl2, cr2 = c_l[:, None], c_r[:, None]
-    plus = cl2 * data["dr_l"].T + cr2 * data["dr_r"].T + b.tol
-    minus = cl2 * data["dl_l"].T + cr2 * data["dl_r"].T - b.tol
+    plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
+    minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
     vals = np.concatenate([region, plus, minus], axis=1)
+    mask = np.concatenate([np.ones((ne, _DOWN_PLUS), dtype=bool), want, want], axis=1)
     ns = sj.size
-    seg, cc = np.nonzero((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0))
+    seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
     if seg.size:
         kind = np.where(cc < _DOWN_PLUS, cc,
                         np.where(cc < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
@@ -1594,40 +1605,52 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
               z: float, differs: Any, need: set) -> tuple[bool, list | None]:
     """The outcome changes of the chain from ``start`` inside the cell ``(a, z)`` (column i to
     i + 1) from the located hop changes; (False, None) when a node whose hop changes in the cell
-    is not located yet (added to ``need``), (True, None) when the chain is not conclusive."""
-    cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
-    pts = [a, *cuts, z]
+    is not located yet (added to ``need``), (True, None) when the chain is not conclusive.
+
+    The chain's outcome changes only where the hop of a node on it changes: the cell is cut at
+    the located changes of the nodes the chains pass, first those at the cell's ends, then any
+    node a piece's chain reaches as well."""
 
     def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
-        if (n, i) not in refined:
-            return table.hop(n, i)
         val = table.hop(n, i)
-        for c, right in refined[(n, i)]:
+        for c, right in refined.get((n, i), ()):
             if c < x:
                 val = right
         return val
 
-    keys = []
-    for lo, hi in zip(pts[:-1], pts[1:], strict=True):
-        x = 0.5 * (lo + hi)
-        node, crossed, final = start, False, None
-        for _ in range(8 * b.m + 8):
-            if differs(node, i) and (node, i) not in refined:
-                need.add((node, i))
-                return False, None
-            nx, cr, last = hop_at(node, x)
-            if nx == _TERMINAL:
-                final = int(table.final[node, i])
-                break
-            if nx < 0:
+    involved: set[int] = set()
+    frontier = {start}
+    for _ in range(2 * b.m + 2):
+        involved |= frontier
+        cuts = sorted({c for n in involved for c, _ in refined.get((n, i), ())})
+        pts = [a, *cuts, z]
+        keys = []
+        reached: set[int] = set()
+        for lo, hi in zip(pts[:-1], pts[1:], strict=True):
+            x = 0.5 * (lo + hi)
+            node, crossed, final = start, False, None
+            for _ in range(8 * b.m + 8):
+                reached.add(node)
+                if differs(node, i) and (node, i) not in refined:
+                    need.add((node, i))
+                    return False, None
+                nx, cr, last = hop_at(node, x)
+                if nx == _TERMINAL:
+                    final = int(table.final[node, i])
+                    break
+                if nx < 0:
+                    return True, None
+                crossed |= cr
+                node = nx
+                if last:
+                    reached.add(node)
+                    final = int(table.final[node, i])
+                    break
+            if final is None:
                 return True, None
-            crossed |= cr
-            node = nx
-            if last:
-                final = int(table.final[node, i])
-                break
-        if final is None:
-            return True, None
-        keys.append(_key_of(b, start, final, crossed))
+            keys.append(_key_of(b, start, final, crossed))
+        frontier = {n for n in reached - involved if (n, i) in refined}
+        if not frontier:
+            break
     found = [(pts[n + 1], keys[n + 1]) for n in range(len(keys) - 1) if keys[n] != keys[n + 1]]
     return True, found
