@@ -806,6 +806,15 @@ class _HopTable:
             self.final[:, dcols] = _relabel(b, codes, np.tile(phi[dcols], n2), s).reshape(
                 n2, dcols.size)
         self.phi = phi
+        self._cols: dict[int, tuple[list, list, list, list]] = {}
+
+    def columns(self, col: int) -> tuple[list, list, list, list]:
+        """Column ``col`` as lists: (next, crossed, last, final) per code."""
+        hit = self._cols.get(col)
+        if hit is None:
+            hit = self._cols[col] = (self.next[:, col].tolist(), self.crossed[:, col].tolist(),
+                                     self.last[:, col].tolist(), self.final[:, col].tolist())
+        return hit
 
     def hop(self, code: int, col: int) -> tuple[int, bool, bool]:
         return (int(self.next[code, col]), bool(self.crossed[code, col]),
@@ -998,6 +1007,12 @@ def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: 
 #: which the runs give to their neighbours.
 _ROOT_ITERATIONS = 20
 
+#: Chandrupatla steps before the brackets still open are located by multisection of their
+#: condition (:data:`_ROOT_POINTS` points per round, each round shrinks a bracket 17-fold):
+#: smooth conditions converge within these steps; a kink would take ~25 bisections.
+_ROOT_FAST = 6
+_ROOT_POINTS = 16
+
 
 def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
            ) -> np.ndarray:
@@ -1009,7 +1024,7 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
     x3, f3 = x2.copy(), f2.copy()
     t = np.full(lo.size, 0.5)
     act = np.arange(lo.size)
-    for _ in range(_ROOT_ITERATIONS):
+    for it in range(_ROOT_ITERATIONS):
         if act.size == 0:
             break
         xt = x1[act] + t[act] * (x2[act] - x1[act])
@@ -1035,7 +1050,32 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
         tn = np.where(quad & np.isfinite(tq), tq, 0.5)
         t[act] = np.clip(tn, np.minimum(tl, 0.5), np.maximum(1.0 - tl, 0.5))
         act = act[~done]
-    return np.minimum(x1, x2), np.maximum(x1, x2)
+        if it + 1 >= _ROOT_FAST and act.size:
+            break
+    lo_out, hi_out = np.minimum(x1, x2), np.maximum(x1, x2)
+    if act.size:
+        # brackets still wide after the fast steps (a kink or a steep condition): multisection
+        # on the condition, _ROOT_POINTS per bracket and round
+        q = _ROOT_POINTS
+        frac = np.arange(1, q + 1) / (q + 1)
+        lo_a, hi_a = lo_out[act], hi_out[act]
+        f_lo = np.where(x1[act] < x2[act], f1[act], f2[act])
+        for _ in range(_ROOT_ITERATIONS):
+            wide = hi_a - lo_a > LOCATE_TOL
+            if not wide.any():
+                break
+            w = np.flatnonzero(wide)
+            pts = lo_a[w, None] + frac[None, :] * (hi_a[w] - lo_a[w])[:, None]
+            fv = fun(pts.ravel(), np.repeat(act[w], q)).reshape(w.size, q)
+            same = (fv >= 0.0) == (f_lo[w] >= 0.0)[:, None]
+            first = np.argmin(same, axis=1)  # the first point past a sign change
+            k = np.where(same.all(axis=1), q, first)
+            new_lo = np.where(k > 0, pts[np.arange(w.size), np.maximum(k - 1, 0)], lo_a[w])
+            new_hi = np.where(k < q, pts[np.arange(w.size), np.minimum(k, q - 1)], hi_a[w])
+            f_lo[w] = np.where(k > 0, fv[np.arange(w.size), np.maximum(k - 1, 0)], f_lo[w])
+            lo_a[w], hi_a[w] = new_lo, new_hi
+        lo_out[act], hi_out[act] = lo_a, hi_a
+    return lo_out, hi_out
 
 
 def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -1611,8 +1651,11 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
     the located changes of the nodes the chains pass, first those at the cell's ends, then any
     node a piece's chain reaches as well."""
 
+    col = table.columns(i)
+    fin = col[3]
+
     def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
-        val = table.hop(n, i)
+        val = col[0][n], col[1][n], col[2][n]
         for c, right in refined.get((n, i), ()):
             if c < x:
                 val = right
@@ -1636,7 +1679,7 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
                     return False, None
                 nx, cr, last = hop_at(node, x)
                 if nx == _TERMINAL:
-                    final = int(table.final[node, i])
+                    final = fin[node]
                     break
                 if nx < 0:
                     return True, None
@@ -1644,7 +1687,7 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
                 node = nx
                 if last:
                     reached.add(node)
-                    final = int(table.final[node, i])
+                    final = fin[node]
                     break
             if final is None:
                 return True, None
