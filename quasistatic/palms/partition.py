@@ -277,13 +277,10 @@ def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: n
     """regions._nonneg_interval per column: (valid, lo, hi)."""
     has = (p != 0.0) | (q != 0.0)
     z0 = -np.arctan2(p, q)
-    z = np.zeros_like(p)
-    found = np.zeros(p.shape, dtype=bool)
-    for k in range(-3, 4):
-        zk = z0 + k * math.pi
-        inside = has & (lo < zk) & (zk < hi) & ~found
-        z = np.where(inside, zk, z)
-        found |= inside
+    # the zeros are z0 + k pi; [lo, hi] lies inside (-pi/2, pi/2), so only the one there counts
+    zc = z0 - math.pi * np.round(z0 / math.pi)
+    found = has & (lo < zc) & (zc < hi)
+    z = np.where(found, zc, 0.0)
 
     def f(x: np.ndarray) -> np.ndarray:
         return p * np.cos(x) + q * np.sin(x) >= -tol
