@@ -1050,6 +1050,10 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
         if it + 1 >= _ROOT_FAST and act.size:
             break
     lo_out, hi_out = np.minimum(x1, x2), np.maximum(x1, x2)
+    for x, f in ((x1, f1), (x2, f2)):  # an exact zero is the root
+        z = f == 0.0
+        lo_out[z] = hi_out[z] = x[z]
+    act = act[lo_out[act] < hi_out[act]]
     if act.size:
         # brackets still wide after the fast steps (a kink or a steep condition): multisection
         # on the condition, _ROOT_POINTS per bracket and round
@@ -1100,8 +1104,9 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     c_l, c_r = c_l.reshape(m2, k, 1), c_r.reshape(m2, k, 1)
     vis = table.visited
     near = vis[:, :-1] | vis[:, 1:]
-    out = (table.next[:, :-1] != table.next[:, 1:]) | (table.crossed[:, :-1] != table.crossed[:, 1:])
-    out |= (table.last[:, :-1] != table.last[:, 1:])
+    out = table.next[:, :-1] != table.next[:, 1:]
+    out |= table.crossed[:, :-1] != table.crossed[:, 1:]
+    out |= table.last[:, :-1] != table.last[:, 1:]
     out |= (region[:, :-1] != region[:, 1:]).any(axis=2)
     for name_l, name_r, off in (("dr_l", "dr_r", b.tol), ("dl_l", "dl_r", -b.tol)):
         val = c_l * walk[name_l].T[None, :, :] + c_r * walk[name_r].T[None, :, :] + off
@@ -1282,7 +1287,7 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
 
     def touching(j: int, codes: np.ndarray) -> set[int]:
         i = jobs[j][1]
-        return {t for t in by_cell.get(i, ()) if _ALLCF or codes[c1[t]] or codes[c2[t]]}
+        return {t for t in by_cell.get(i, ()) if codes[c1[t]] or codes[c2[t]]}
 
     use = [touching(j, near[job[0], job[1]]) for j, job in enumerate(jobs)]
     cand = np.array([near[job[0], job[1]] for job in jobs])
@@ -1454,9 +1459,6 @@ def _closed_forms(part: Part, palm: str) -> np.ndarray:
     return hit[1]
 
 
-_DEBUG = False
-_ALLCF = False
-_MSBAD = False
 _CF_CACHE: dict[tuple[int, str], tuple[Part, np.ndarray]] = {}
 
 
@@ -1501,9 +1503,9 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
         j, i = cell
         good[cell] = good[cell] and key == keys[j][i + 1]
     out: dict[int, list[tuple[float, Any]]] = {}
-    redo = [cell for cell, ok in good.items() if not ok or _MSBAD]
+    redo = [cell for cell, ok in good.items() if not ok]
     for cell, ok in good.items():
-        if ok and not _MSBAD:
+        if ok:
             out.setdefault(cell[0], []).extend(found.get(cell, []))
     if redo:
         changes = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
@@ -1610,8 +1612,6 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for n, runs in pending:
             good = True
             for r in runs:
-                if kk[pos] != r[2] and _DEBUG:
-                    print("MISMATCH", n, r, kk[pos])
                 good &= kk[pos] == r[2]
                 pos += 1
             if good:

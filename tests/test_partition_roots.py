@@ -1,0 +1,135 @@
+"""The hop machinery of the exact partition: tables, point hops, support data and roots.
+
+Each fast route is checked against an independent one on seeded random polygons: the per-opening
+walk tables against the model's descent (``_hops``), the normal-cone support data against the
+full support search (``_one_sided``), the root finder against closed-form roots, and the whole
+partition against the scalar model tilt in the middle of every run of 16- and 20-gons (where
+narrow runs inside one grid cell occur).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from quasistatic.palms import partition as P
+from quasistatic.palms.energy import _Geometry
+from quasistatic.palms.partition import LOCATE_TOL, tilt_partitions
+from quasistatic.palms.tilt import _model_tilt, _tilt_key
+from tests.polygons import random_part
+
+#: Round-off of the support data by angle against the support search at the breakpoint's
+#: orientation: a few ulps of O(size) products.
+DATA_TOL = 1e-12
+
+
+def _grid(k=64):
+    return P._clamp((np.arange(k) + 0.5) * (math.pi / k))
+
+
+@pytest.mark.parametrize("n", [3, 5, 9, 24])
+def test_support_data_by_angle_equals_the_support_search(n):
+    rng = np.random.default_rng(100 + n)
+    part = random_part(rng, n)
+    b = P._Batch(part)
+    phi = rng.uniform(1e-6, math.pi - 1e-5, 500)
+    codes = rng.integers(0, 2 * b.m, phi.size)
+    got = P._bp_data(b, codes, phi)
+    c = P._Cones(phi, np.zeros_like(phi))
+    th = P._bp(b, c, codes)
+    left = P._one_sided(b, c.nlx, c.nly, th)
+    right = P._one_sided(b, c.nrx, c.nry, th)
+    want = (th, left[1], left[2], right[1], right[2], left[3], left[4], right[3], right[4])
+    assert np.abs(P._wrap(got[0] - want[0])).max() <= DATA_TOL
+    for g, w in zip(got[1:5], want[1:5], strict=True):
+        assert np.abs(g - w).max() <= DATA_TOL * part.size
+    for g, w in zip(got[5:], want[5:], strict=True):
+        assert np.array_equal(g, w)
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_tabulated_hops_equal_the_model_descent(sliding):
+    """Every hop of every node at 64 openings, both tilt directions: the walk on the tables
+    takes the decisions of the model's batched descent."""
+    rng = np.random.default_rng(7)
+    for n in (4, 7, 12, 20):
+        part = random_part(rng, n)
+        b = P._Batch(part)
+        ph = _grid()
+        m2 = 2 * b.m
+        codes = np.repeat(np.arange(m2), ph.size)
+        for s in (-1.0, 1.0):
+            old = [a.reshape(m2, ph.size) for a in P._hops(b, codes, np.tile(ph, m2), s,
+                                                              not sliding)]
+            new = P._table_hops(b, ph, s, not sliding)
+            # the tables leave only openings with coinciding breakpoints to the model
+            extra = (new[0] == P._UNSURE) & (old[0] != P._UNSURE)
+            assert not extra[:, ~new[8]].any()
+            sure = ~extra
+            for o, w in zip(old[:2] + old[3:5], new[:2] + new[3:5], strict=True):
+                assert np.array_equal(o[sure], w[sure])
+            for o, w in zip(old[5:7] + old[2:3], new[5:7] + new[2:3], strict=True):
+                assert np.allclose(o, w, atol=1e-12)
+
+
+def test_point_hops_equal_the_model_descent():
+    rng = np.random.default_rng(8)
+    for n in (5, 10, 30):
+        part = random_part(rng, n)
+        b = P._Batch(part)
+        for s in (-1.0, 1.0):
+            for forbid in (False, True):
+                xs = rng.uniform(0.0, math.pi, 400)
+                codes = rng.integers(0, 2 * b.m, xs.size)
+                want = P._hop_keys(b, codes, xs, s, forbid)
+                got = P._point_hop_keys(b, codes, xs, s, forbid)
+                assert got == want
+
+
+def test_roots_of_smooth_and_kinked_conditions():
+    """Closed-form roots: sin(x) - c on brackets around asin(c) (smooth, Chandrupatla), and
+    |x - r| - 1e-3 kinked at r (the multisection of slow brackets)."""
+    rng = np.random.default_rng(9)
+    c = rng.uniform(-0.9, 0.9, 50)
+    root = np.arcsin(c)
+    lo, hi = root - rng.uniform(1e-3, 0.02, 50), root + rng.uniform(1e-3, 0.02, 50)
+
+    def smooth(x, idx):
+        return np.sin(x) - c[idx]
+
+    a, z = P._roots(smooth, lo, hi, smooth(lo, np.arange(50)), smooth(hi, np.arange(50)))
+    assert np.all(z - a <= LOCATE_TOL) and np.all((a <= root + 1e-12) & (root - 1e-12 <= z))
+    r = rng.uniform(0.1, 3.0, 20)
+    lo2, hi2 = r - 0.02, r + 1e-3 * (1.0 + rng.uniform(0.0, 1.0, 20))
+
+    def kinked(x, idx):
+        return np.abs(x - r[idx]) * np.where(x > r[idx], 1.0, 40.0) - 1e-3 * (x > r[idx])
+
+    f0, f1 = kinked(lo2, np.arange(20)), kinked(hi2, np.arange(20))
+    ok = (f0 >= 0) != (f1 >= 0)
+    a2, z2 = P._roots(kinked, lo2[ok], hi2[ok], f0[ok], f1[ok])
+    want = r[ok] + 1e-3
+    assert np.all(z2 - a2 <= LOCATE_TOL) and np.allclose(0.5 * (a2 + z2), want, atol=1e-9)
+
+
+@pytest.mark.parametrize("n, seed", [(16, 21), (20, 22)])
+def test_every_run_has_the_scalar_model_outcome(n, seed):
+    """Every run of every stable node of a seeded 16- and 20-gon (both device modes) has the
+    scalar model tilt's outcome at its midpoint: the runs narrower than the hop grid's cells
+    (pi / 128) that the conditions' roots find are the model's too."""
+    rng = np.random.default_rng(seed)
+    part = random_part(rng, n)
+    geo = _Geometry(part)
+    narrow = 0
+    for sliding in (True, False):
+        nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
+        P._CACHE.clear()
+        for (e, p), runs in tilt_partitions(part, nodes, sliding_transfer=sliding).items():
+            for iv in runs:
+                x = 0.5 * (iv.lo + iv.hi)
+                want = _tilt_key(_model_tilt(geo, e, p, x, not sliding), p)
+                assert (iv.to_edge, iv.to_palm, iv.kind) == want
+                narrow += iv.hi - iv.lo < math.pi / P.HOP_GRID
+    assert narrow > 0
