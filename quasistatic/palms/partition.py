@@ -63,6 +63,7 @@ __all__ = [
     "MULTISECTION_POINTS",
     "LOCATE_TOL",
     "SNAP_TOL",
+    "MERGE_TOL",
     "batched_tilt",
     "closed_form_openings",
     "tilt_partition",
@@ -89,6 +90,10 @@ LOCATE_TOL = 1e-10
 SNAP_TOL = 1e-6
 
 _TWO_PI = 2.0 * math.pi
+
+#: Closed-form openings closer than this (rad) are one (the round-off of two formulas for the
+#: same opening, e.g. 2 pi / 3 of the triangle as a Lemma 9 opening and a four-point contact).
+MERGE_TOL = 1e-12
 
 #: Below this many unfinished columns the batched loops hand them to the scalar code (the same
 #: decisions; a handful of columns costs less one by one than as arrays).
@@ -506,17 +511,23 @@ def closed_form_openings(part: Part, palm: str) -> np.ndarray:
       vertex k with the landing palm horizontal: the exit of that node reaches the tilt's end);
     * the four-point contacts :math:`\phi = \alpha_i - \alpha_j - \pi \pmod{2\pi}` (edge i flat
       on the left palm and edge j on the right: support vertices and piece order change).
+
+    Values within :data:`MERGE_TOL` of each other are one opening (the same opening from two
+    formulas, as 2 pi / 3 of the triangle from two edges and as a four-point contact), given by
+    the smallest of them.
     """
     from .tilt import lemma9_openings
 
     p = check_palm(palm)
-    vals: list[float] = []
-    for e in range(len(part.edges)):
-        vals.extend(c.opening for c in lemma9_openings(part, e, p))
+    vals = [c.opening for e in range(len(part.edges)) for c in lemma9_openings(part, e, p)]
     a = _Geometry(part).alpha
     four = np.mod(a[:, None] - a[None, :] - math.pi, _TWO_PI).ravel()
     vals.extend(float(x) for x in four if 0.0 < x < math.pi)
-    return np.unique(np.asarray(vals, dtype=float))
+    v = np.unique(np.asarray(vals, dtype=float))
+    if v.size == 0:
+        return v
+    keep = np.concatenate([[True], np.diff(v) > MERGE_TOL])
+    return v[keep]
 
 
 def tilt_partition(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool = True,
