@@ -308,6 +308,25 @@ def test_planner_never_returns_a_refused_plan(monkeypatch):
     assert not p.found and p.steps == () and "re-execution" in p.reason
 
 
+def test_tilts_through_transient_rests_are_valid(monkeypatch):
+    """A tilt that passes a transient rest on its way and ends in the arc's target (as on
+    nearly round parts) is a valid step: the plan is returned, its path without the rest."""
+    sq = builtin_part("square")
+    step_model = _fake_model(sq)
+
+    def via_rest(part, node, controls, sliding_transfer=True):
+        final, visited = step_model(part, node, controls, sliding_transfer)
+        return final, (visited[0], Node(3, "left"), *visited[1:])
+
+    monkeypatch.setattr(P, "_decompose", lambda part, node, a, b: [P.PlanStep("squeeze", a, b)])
+    monkeypatch.setattr(P, "_execute", step_model)
+    direct = plan(sq, "0:left", "2:left", sliding_transfer=False)
+    monkeypatch.setattr(P, "_execute", via_rest)
+    p = plan(sq, "0:left", "2:left", sliding_transfer=False)
+    assert direct.found and p.found
+    assert p.path == direct.path and p.openings == direct.openings
+
+
 def test_whole_plan_revalidation(monkeypatch):
     """A plan whose tilts follow the path but whose final state is wrong is rejected."""
     sq = builtin_part("square")

@@ -29,9 +29,10 @@ A plan takes the part from a start state ``(edge, palm)`` to a goal ``(edge, pal
    first tilt's opening.
 3. **Validation**: the plan is executed in the frictionless quasistatic model
    (:func:`quasistatic.palms.simulate.execute`: the part descends the potential energy after every
-   small increment of every motion) and the states it visits must be exactly the path, step by
-   step. A tilt that leaves the path makes the planner try that arc's next candidate opening
-   (and execute the whole plan again), then the next path; a plan that fails is never returned
+   small increment of every motion) and every step must end in the path's next state (a tilt of
+   a nearly round part may pass transient rests on its way; the arc is the tilt's outcome). A
+   tilt that ends elsewhere makes the planner try that arc's next candidate opening (and execute
+   the whole plan again), then the next path; a plan that fails is never returned
    (``found=False`` with the reason).
 
 >>> from quasistatic.part import builtin_part
@@ -378,10 +379,11 @@ def _first_deviation(path: Sequence[Node], visited: Sequence[Node]) -> int:
     return len(path) - 2  # the path was followed but the part moved on: blame the last tilt
 
 
-def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings: Sequence[float],
-             k: int, phi: float) -> bool:
-    """Whether arc ``k`` of ``path`` tilted at ``phi`` (after the squeeze from the previous tilt's
-    end) takes the part from ``path[k]`` to ``path[k + 1]`` in the model, alone."""
+def _step_run(part: Part, graph: TransitionGraph, path: Sequence[Node],
+              openings: Sequence[float], k: int, phi: float
+              ) -> tuple[Node | None, tuple[Node, ...]]:
+    """Arc ``k`` of ``path`` tilted at ``phi`` (after the squeeze from the previous tilt's end),
+    executed alone from ``path[k]`` in the model: (final state, visited states)."""
     src, dst = path[k], path[k + 1]
     t0, t1 = _baseline(phi, src.palm), _baseline(phi, dst.palm)
     if k == 0:
@@ -389,8 +391,25 @@ def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings:
     else:
         here = _baseline(openings[k - 1], src.palm)
         controls = [here] + [s.end for s in _decompose(part, src, here, t0)] + [t1]
-    final, visited = _execute(part, src, controls, graph.sliding_transfer)
-    return final == dst and _dedup(visited) == (src, dst)
+    return _execute(part, src, controls, graph.sliding_transfer)
+
+
+def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings: Sequence[float],
+             k: int, phi: float) -> bool:
+    """Whether arc ``k`` of ``path`` tilted at ``phi`` ends in ``path[k + 1]`` in the model, alone
+    (a tilt may pass transient rests on its way: the arc is the tilt's outcome)."""
+    return _step_run(part, graph, path, openings, k, phi)[0] == path[k + 1]
+
+
+def _first_failing_step(part: Part, graph: TransitionGraph, path: Sequence[Node],
+                        openings: Sequence[float]) -> tuple[int, tuple[Node, ...]] | None:
+    """The first step that does not end in its path state when executed alone (with what it
+    visited), None if every step does."""
+    for k, phi in enumerate(openings):
+        final, visited = _step_run(part, graph, path, openings, k, phi)
+        if final != path[k + 1]:
+            return k, visited
+    return None
 
 
 def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
@@ -400,11 +419,12 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
 
     The plan with every arc's first candidate opening is executed as a whole
     (:func:`quasistatic.palms.simulate.execute` re-settles the part after every small increment and
-    reports the visited states). Where the visited states leave the path, that arc's next
-    candidate openings are tried on that step alone (the part rests flat on its palm at the
-    step's start, so the step's outcome depends only on its own controls) until one follows the
-    path; then the whole plan is executed again. Only a plan whose whole execution visits exactly
-    the path is returned. With a squeeze predicate ``accept`` every squeeze between two tilts
+    reports the visited states). A plan whose execution visits exactly the path is returned; else
+    each step is executed alone (the part rests flat on its palm at the step's start, so the
+    step's outcome depends only on its own controls), and a plan whose every step ends in its
+    path state is returned too (its tilts pass transient rests). At the first step that ends
+    elsewhere that arc's next candidate openings are tried until one does; then the whole plan
+    is executed again. With a squeeze predicate ``accept`` every squeeze between two tilts
     must be accepted by it: the openings are the first candidates (in order) whose squeezes it
     accepts (:func:`_accepted_choice`), and a replacement opening must keep them accepted.
     """
@@ -434,9 +454,16 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
         seen = _dedup(visited)
         if final == path[-1] and seen == tuple(path):
             return steps, openings
-        k = _first_deviation(path, seen)
+        # the tilts may pass transient rests: each step must end in its path state
+        bad = _first_failing_step(part, graph, path, openings)
+        if bad is None and final == path[-1]:
+            return steps, openings
+        if bad is None:  # the steps alone end right, the whole plan does not
+            k, step_seen = _first_deviation(path, seen), seen
+        else:
+            k, step_seen = bad
         failure = (f"the tilt {path[k]} -> {path[k + 1]} at opening {openings[k]:.6g} "
-                   f"visited {[str(n) for n in seen]} in the model")
+                   f"visited {[str(n) for n in _dedup(step_seen)]} in the model")
         while True:
             choice[k] += 1
             if choice[k] >= len(cands[k]):
