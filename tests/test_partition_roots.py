@@ -133,3 +133,20 @@ def test_every_run_has_the_scalar_model_outcome(n, seed):
                 assert (iv.to_edge, iv.to_palm, iv.kind) == want
                 narrow += iv.hi - iv.lo < math.pi / P.HOP_GRID
     assert narrow > 0
+
+
+def test_lemma9_values_equal_lemma9_openings_bit_for_bit():
+    """The vectorized Lemma 9 openings are the per-edge ones, to the last bit (the snapped run
+    ends and the README's printed openings depend on them)."""
+    from quasistatic import builtin_part
+    from quasistatic.palms.tilt import lemma9_openings
+
+    rng = np.random.default_rng(12)
+    parts = [builtin_part(n) for n in ("square", "triangle", "hexagon", "rectangle-3x2")]
+    parts += [random_part(rng, n) for n in (5, 9, 20)]
+    for part in parts:
+        for palm in ("left", "right"):
+            got = np.sort(P._lemma9_values(part, palm))
+            want = np.sort([c.opening for e in range(len(part.edges))
+                            for c in lemma9_openings(part, e, palm)])
+            assert np.array_equal(got, want)

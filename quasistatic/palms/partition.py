@@ -504,6 +504,19 @@ def _keys(b: _Batch, code0: np.ndarray, node: np.ndarray, crossed: np.ndarray, o
     return out
 
 
+def _lemma9_values(part: Part, palm: str) -> np.ndarray:
+    r"""Lemma 9's openings :math:`\phi^\star_k` of every edge on ``palm`` in (0, pi), as
+    :func:`quasistatic.palms.tilt.lemma9_openings` gives them, for all edges at once."""
+    r = part.hull_vertices - part.cg
+    a = np.array([math.atan2(float(v[1]), float(v[0]))
+                  for v in (part.edge(e).direction for e in range(len(part.edges)))])
+    gamma = np.arctan2(r[:, 1], r[:, 0])[None, :] - a[:, None]
+    x = (0.5 * math.pi - gamma) if palm == "left" else (gamma - 0.5 * math.pi)
+    x = np.fmod(x, _TWO_PI)
+    x = np.where(x <= 0.0, x + _TWO_PI, x)
+    return x[x < math.pi]
+
+
 def closed_form_openings(part: Part, palm: str) -> np.ndarray:
     r"""The closed-form critical openings of tilts from ``palm``, sorted, in (0, pi).
 
@@ -516,10 +529,8 @@ def closed_form_openings(part: Part, palm: str) -> np.ndarray:
     formulas, as 2 pi / 3 of the triangle from two edges and as a four-point contact), given by
     the smallest of them.
     """
-    from .tilt import lemma9_openings
-
     p = check_palm(palm)
-    vals = [c.opening for e in range(len(part.edges)) for c in lemma9_openings(part, e, p)]
+    vals = _lemma9_values(part, p).tolist()
     a = _Geometry(part).alpha
     four = np.mod(a[:, None] - a[None, :] - math.pi, _TWO_PI).ravel()
     vals.extend(float(x) for x in four if 0.0 < x < math.pi)
@@ -1334,15 +1345,10 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
 def _balance_openings(b: _Batch, s: float) -> np.ndarray:
     """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
     :func:`closed_form_openings`), kept per part."""
-    from .tilt import lemma9_openings
-
     key = ("balance", s)
     hit = b.cache.get(key)
     if hit is None:
-        palm = "left" if s < 0 else "right"
-        hit = b.cache[key] = np.unique(np.array(
-            [c.opening for e in range(b.m) for c in lemma9_openings(b.part, e, palm)],
-            dtype=float))
+        hit = b.cache[key] = np.unique(_lemma9_values(b.part, "left" if s < 0 else "right"))
     return hit
 
 
