@@ -150,3 +150,14 @@ def test_lemma9_values_equal_lemma9_openings_bit_for_bit():
             want = np.sort([c.opening for e in range(len(part.edges))
                             for c in lemma9_openings(part, e, palm)])
             assert np.array_equal(got, want)
+
+
+def test_outcome_keys_of_a_table_equal_the_scalar_rule():
+    rng = np.random.default_rng(13)
+    b = P._Batch(random_part(rng, 9))
+    starts = np.array([0, 3, b.m + 2, b.m + 5])
+    final = rng.integers(-1, 2 * b.m, (4, 50))
+    crossed = rng.random((4, 50)) < 0.5
+    want = [[P._key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
+             for i in range(50)] for j in range(4)]
+    assert P._keys_of(b, starts, final, crossed) == want

@@ -891,6 +891,21 @@ def _key_of(b: _Batch, start: int, final: int, crossed: bool) -> tuple:
             ("sliding-transfer" if crossed else "transfer"))
 
 
+def _keys_of(b: _Batch, starts: np.ndarray, final: np.ndarray, crossed: np.ndarray
+             ) -> list[list[tuple]]:
+    """:func:`_key_of` of every (start row, column) of ``final`` and ``crossed``."""
+    start_left = (starts < b.m)[:, None]
+    land_left = final < b.m
+    kind = np.where(land_left == start_left, 2, np.where(crossed, 1, 0))
+    names = ("transfer", "sliding-transfer", "blocked")
+    out = []
+    for f_row, k_row in zip(final.tolist(), kind.tolist(), strict=True):
+        out.append([(None, None, "balanced") if f < 0 else
+                    (f % b.m, "left" if f < b.m else "right", names[kk])
+                    for f, kk in zip(f_row, k_row, strict=True)])
+    return out
+
+
 #: Openings per palm at which the hops of every node are tabulated (one batch for all nodes).
 HOP_GRID = 128
 
@@ -1563,8 +1578,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             f2, c2, ok2 = _batched(b, starts[jj], xs[ii], forbid)
             final[jj, ii] = np.where(ok2, f2, _NONE)
             crossed[jj, ii] = c2
-        keys = [[_key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
-                 for i in range(k)] for j in range(starts.size)]
+        keys = _keys_of(b, starts, final, crossed)
         moving = _moving(b, table, walk, xs, s, forbid)
         # cells whose outcome may change inside: the keys differ at the ends, or a hop on the
         # chain at either end may change inside
