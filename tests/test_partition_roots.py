@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 
+from quasistatic.palms import hops as H
 from quasistatic.palms import partition as P
 from quasistatic.palms.energy import _Geometry
 from quasistatic.palms.partition import LOCATE_TOL, tilt_partitions
@@ -26,7 +27,7 @@ DATA_TOL = 1e-12
 
 
 def _grid(k=64):
-    return P._clamp((np.arange(k) + 0.5) * (math.pi / k))
+    return H._clamp((np.arange(k) + 0.5) * (math.pi / k))
 
 
 @pytest.mark.parametrize("n", [3, 5, 9, 24])
@@ -61,11 +62,11 @@ def test_tabulated_hops_equal_the_model_descent(sliding):
         m2 = 2 * b.m
         codes = np.repeat(np.arange(m2), ph.size)
         for s in (-1.0, 1.0):
-            old = [a.reshape(m2, ph.size) for a in P._hops(b, codes, np.tile(ph, m2), s,
+            old = [a.reshape(m2, ph.size) for a in H._hops(b, codes, np.tile(ph, m2), s,
                                                               not sliding)]
-            new = P._table_hops(b, ph, s, not sliding)
+            new = H._table_hops(b, ph, s, not sliding)
             # the tables leave only openings with coinciding breakpoints to the model
-            extra = (new[0] == P._UNSURE) & (old[0] != P._UNSURE)
+            extra = (new[0] == H._UNSURE) & (old[0] != H._UNSURE)
             assert not extra[:, ~new[8]].any()
             sure = ~extra
             for o, w in zip(old[:2] + old[3:5], new[:2] + new[3:5], strict=True):
@@ -83,8 +84,8 @@ def test_point_hops_equal_the_model_descent():
             for forbid in (False, True):
                 xs = rng.uniform(0.0, math.pi, 400)
                 codes = rng.integers(0, 2 * b.m, xs.size)
-                want = P._hop_keys(b, codes, xs, s, forbid)
-                got = P._point_hop_keys(b, codes, xs, s, forbid)
+                want = H._hop_keys(b, codes, xs, s, forbid)
+                got = H._point_hop_keys(b, codes, xs, s, forbid)
                 assert got == want
 
 
@@ -99,7 +100,7 @@ def test_roots_of_smooth_and_kinked_conditions():
     def smooth(x, idx):
         return np.sin(x) - c[idx]
 
-    a, z = P._roots(smooth, lo, hi, smooth(lo, np.arange(50)), smooth(hi, np.arange(50)))
+    a, z = H._roots(smooth, lo, hi, smooth(lo, np.arange(50)), smooth(hi, np.arange(50)))
     assert np.all(z - a <= LOCATE_TOL) and np.all((a <= root + 1e-12) & (root - 1e-12 <= z))
     r = rng.uniform(0.1, 3.0, 20)
     lo2, hi2 = r - 0.02, r + 1e-3 * (1.0 + rng.uniform(0.0, 1.0, 20))
@@ -109,7 +110,7 @@ def test_roots_of_smooth_and_kinked_conditions():
 
     f0, f1 = kinked(lo2, np.arange(20)), kinked(hi2, np.arange(20))
     ok = (f0 >= 0) != (f1 >= 0)
-    a2, z2 = P._roots(kinked, lo2[ok], hi2[ok], f0[ok], f1[ok])
+    a2, z2 = H._roots(kinked, lo2[ok], hi2[ok], f0[ok], f1[ok])
     want = r[ok] + 1e-3
     assert np.all(z2 - a2 <= LOCATE_TOL) and np.allclose(0.5 * (a2 + z2), want, atol=1e-9)
 
@@ -131,7 +132,7 @@ def test_every_run_has_the_scalar_model_outcome(n, seed):
                 x = 0.5 * (iv.lo + iv.hi)
                 want = _tilt_key(_model_tilt(geo, e, p, x, not sliding), p)
                 assert (iv.to_edge, iv.to_palm, iv.kind) == want
-                narrow += iv.hi - iv.lo < math.pi / P.HOP_GRID
+                narrow += iv.hi - iv.lo < math.pi / H.HOP_GRID
     assert narrow > 0
 
 
@@ -158,6 +159,6 @@ def test_outcome_keys_of_a_table_equal_the_scalar_rule():
     starts = np.array([0, 3, b.m + 2, b.m + 5])
     final = rng.integers(-1, 2 * b.m, (4, 50))
     crossed = rng.random((4, 50)) < 0.5
-    want = [[P._key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
+    want = [[H._key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
              for i in range(50)] for j in range(4)]
-    assert P._keys_of(b, starts, final, crossed) == want
+    assert H._keys_of(b, starts, final, crossed) == want

@@ -1,0 +1,1108 @@
+r"""The pure tilt as a chain of hops, and where a hop changes: the machinery of the exact partition.
+
+A part resting on node n (any edge, either palm) stays until the exit end of n's region
+interval, then descends the potential energy to the next node: one *hop*. Entered inside its
+interval, a node's hop depends only on (node, opening, direction of the tilt), so the hops of
+all 2m nodes are tabulated on :data:`HOP_GRID` openings per palm (:func:`_table_hops`, walked on
+per-opening breakpoint tables, :func:`_walk_tables`) and every start node's outcome follows by
+composition (:func:`_compose`). Each decision of a hop is the sign of a continuous condition of
+the opening (:func:`_hop_state`, :func:`_slope_conditions`); inside a grid cell a hop changes only
+where one of them changes sign or at a four-point contact, and :func:`_locate_by_roots` finds
+those openings by the conditions' roots (:func:`_roots`). :func:`_hop_partitions` assembles the
+partitions that :func:`quasistatic.palms.partition.tilt_partitions` returns; the derivation is
+in ``notes/cone-manipulator.md``, sec. 10.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..part import Part
+from .energy import ANGLE_TOL, REST_TOL
+from .manipulator import BETA_TOL
+from .partition import (
+    _TWO_PI,
+    LOCATE_TOL,
+    SNAP_TOL,
+    _all_bps,
+    _Batch,
+    _batched,
+    _bp,
+    _bp_data,
+    _Cones,
+    _descend,
+    _keys,
+    _lemma9_values,
+    _multisect,
+    _nonneg,
+    _partitions,
+    _resting,
+    _stay,
+    _stay_from,
+    _stay_terms,
+    _transfer_ahead,
+    _wrap,
+    closed_form_openings,
+)
+
+__all__ = ["HOP_GRID", "FLICKER_WIDTH"]
+
+#: Hop values besides a node code: the part stays on its node to the end of the tilt; the hop
+#: depends on more than (node, opening) (the part was not inside its region interval, or a
+#: re-settling that did not move it): such openings are left to the full batched tilt.
+_TERMINAL, _NONE, _UNSURE = -2, -1, -3
+
+
+def _clamp(phis: np.ndarray) -> np.ndarray:
+    from .tilt import FLAT_PHI_MARGIN, MIN_MODEL_OPENING
+
+    phi = np.where(math.pi - phis <= FLAT_PHI_MARGIN, math.pi - FLAT_PHI_MARGIN, phis)
+    return np.maximum(phi, MIN_MODEL_OPENING)
+
+
+def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float, forbid: bool
+          ) -> tuple[np.ndarray, ...]:
+    """One event of the tilt (direction ``s`` of beta) from node ``codes`` entered inside its
+    region interval, at the (clamped) openings ``phi``: the region interval's exit end in closed
+    form, then the descent of U just past it (the event loop of ``tilt._model_tilt``).
+
+    Returns ``(next, crossed, entry, last, valid, lo, hi)``: the next node code (or
+    ``_TERMINAL`` / ``_NONE`` / ``_UNSURE``), whether the descent slid an edge across the hinge,
+    the tilt at which the next node is entered, whether that was the end of the tilt, and the
+    node's region interval ``[lo, hi]`` (``valid`` False where it is empty).
+    """
+    from .tilt import EVENT_STEP
+
+    d = 0.5 * (math.pi - phi)
+    b_end = s * d
+    valid, lo, hi = _stay(b, codes, phi, forbid)
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(codes.size, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(codes.size, dtype=bool)
+    go = np.flatnonzero(valid & ~stays)
+    if go.size:
+        cg = _Cones(phi[go], nb[go])
+        th, cr, ok = _descend(b, cg, _bp(b, cg, codes[go]), forbid)
+        new = _resting(b, cg, th, codes[go] < b.m)
+        new = np.where(new == codes[go], _UNSURE, new)
+        new = np.where(ok, new, _UNSURE)
+        nxt[go] = new
+        crossed[go] = cr
+    return nxt, crossed, nb, last, valid, lo, hi
+
+
+#: Two breakpoints of one opening closer than this (rad) make the opening degenerate for the
+#: tabulated walk (a four-point contact within reach of ANGLE_TOL, where the model merges
+#: breakpoints and ties support vertices): its hops are left to the model's descent.
+_COINCIDE_TOL = 16.0 * ANGLE_TOL
+
+
+def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarray]:
+    """Per opening (columns), the breakpoints of all 2m nodes and everything the descent of U
+    decides with at them, independent of the tilt: the one-sided support derivatives on both
+    palms, the next breakpoint each way, and whether the piece ahead each way is a sliding
+    transfer (``energy._transfer_ahead``)."""
+    m2, k = 2 * b.m, phi.size
+    codes = np.repeat(np.arange(m2), k)
+    ph = np.tile(phi, m2)
+    th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = (
+        a.reshape(m2, k) for a in _bp_data(b, codes, ph))
+    cols = np.arange(k)[None, :]
+    order = np.argsort(th, axis=0, kind="stable")
+    srt = np.take_along_axis(th, order, axis=0)
+    gap = np.diff(np.vstack([srt, srt[:1] + _TWO_PI]), axis=0)
+    degenerate = (gap <= _COINCIDE_TOL).any(axis=0)
+    nxt_p = np.empty((m2, k), dtype=np.intp)
+    nxt_m = np.empty((m2, k), dtype=np.intp)
+    nxt_p[order, cols] = np.roll(order, -1, axis=0)
+    nxt_m[order, cols] = np.roll(order, 1, axis=0)
+
+    def flat(edge: np.ndarray, at: np.ndarray) -> np.ndarray:
+        t = th[at, cols]
+        return ((np.abs(_wrap(t - th[edge, cols])) <= REST_TOL)
+                | (np.abs(_wrap(t - th[edge + b.m, cols])) <= REST_TOL))
+
+    here = np.arange(m2)[:, None] + 0 * cols
+    ta_p = (kr_r == (kr_l + 1) % b.m) & flat(kr_l, here) & flat(kr_l, nxt_p)
+    ta_m = (kl_r == (kl_l + 1) % b.m) & flat(kl_l, here) & flat(kl_l, nxt_m)
+    return {"th": th, "dl_l": dl_l, "dr_l": dr_l, "dl_r": dl_r, "dr_r": dr_r,
+            "nxt_p": nxt_p, "nxt_m": nxt_m, "ta_p": ta_p, "ta_m": ta_m,
+            "degenerate": degenerate}
+
+
+def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
+                t: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
+    """:func:`_hops` of every node code (rows) at every opening of ``phi`` (columns), the
+    descent walked on :func:`_walk_tables` (one gather per breakpoint passed instead of the
+    support functions at every step). Also returns the codes each hop's descent visits
+    (``visited[code, col, code']``). Openings with coinciding breakpoints are ``_UNSURE``.
+    ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms)."""
+    m2, k = 2 * b.m, phi.size
+    if t is None:
+        t = _walk_tables(b, phi, forbid)
+    d, tol, pa, qa, pb, qb = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
+                                         t["dr_r"], b.size)
+    if forbid:
+        free_minus, free_plus = t["ta_m"], t["ta_p"]
+    else:
+        free_minus = free_plus = np.zeros((m2, k), dtype=bool)
+    shape = (m2, k)
+    valid, lo, hi = (a.reshape(shape) for a in _stay_from(
+        *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
+        free_minus.ravel(), free_plus.ravel()))
+    from .tilt import EVENT_STEP
+
+    dd = np.broadcast_to(d, shape)
+    b_end = s * dd
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(shape, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(shape, dtype=bool)
+    visited = np.zeros((m2, k, m2), dtype=bool)
+    visited[np.arange(m2), :, np.arange(m2)] = True  # the node's own region conditions
+    rows, cols = np.nonzero(valid & ~stays)
+    if rows.size:
+        new, cr = _walk(b, t, rows, cols, phi[cols], nb[rows, cols], forbid, visited)
+        nxt[rows, cols] = new
+        crossed[rows, cols] = cr
+    return nxt, crossed, nb, last, valid, lo, hi, visited, t["degenerate"]
+
+
+def _relabel(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float) -> np.ndarray:
+    """The node reported at the end of the tilt for a part resting on ``codes`` (the horizontal
+    palm wins a four-point contact), as at the end of ``tilt._model_tilt``."""
+    ce = _Cones(phi, s * 0.5 * (math.pi - phi))
+    fin = _resting(b, ce, _bp(b, ce, codes), codes < b.m)
+    return np.where((fin >= 0) & (fin % b.m != codes % b.m), fin, codes)
+
+
+class _HopTable:
+    """Hops of every node code at a set of openings (columns)."""
+
+    def __init__(self, b: _Batch, phi: np.ndarray, s: float, forbid: bool,
+                 tables: dict[str, np.ndarray] | None = None) -> None:
+        n2 = 2 * b.m
+        k = phi.size
+        (self.next, self.crossed, self.entry, self.last, self.valid, self.lo, self.hi,
+         self.visited, degenerate) = _table_hops(b, phi, s, forbid, tables)
+        # the node reported at the end of the tilt is the node itself unless breakpoints
+        # coincide (a four-point contact: the horizontal palm wins), as in _relabel
+        self.final = np.repeat(np.arange(n2)[:, None], k, axis=1)
+        dcols = np.flatnonzero(degenerate)
+        if dcols.size:
+            codes = np.repeat(np.arange(n2), dcols.size)
+            self.final[:, dcols] = _relabel(b, codes, np.tile(phi[dcols], n2), s).reshape(
+                n2, dcols.size)
+        self.phi = phi
+        self._cols: dict[int, tuple[list, list, list, list]] = {}
+
+    def columns(self, col: int) -> tuple[list, list, list, list]:
+        """Column ``col`` as lists: (next, crossed, last, final) per code."""
+        hit = self._cols.get(col)
+        if hit is None:
+            hit = self._cols[col] = (self.next[:, col].tolist(), self.crossed[:, col].tolist(),
+                                     self.last[:, col].tolist(), self.final[:, col].tolist())
+        return hit
+
+    def hop(self, code: int, col: int) -> tuple[int, bool, bool]:
+        return (int(self.next[code, col]), bool(self.crossed[code, col]),
+                bool(self.last[code, col]))
+
+
+def _compose(b: _Batch, table: _HopTable, starts: np.ndarray, s: float
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
+    """Follow the hops from each start code at each column of ``table``: (final code, crossed,
+    unsure, visited codes per event)."""
+    n_s, k = starts.size, table.next.shape[1]
+    cols = np.tile(np.arange(k), n_s)
+    node = np.repeat(starts, k)
+    d = 0.5 * (math.pi - table.phi)
+    beta = (-s * d)[cols]
+    final = np.full(node.size, _NONE)
+    crossed = np.zeros(node.size, dtype=bool)
+    unsure = np.zeros(node.size, dtype=bool)
+    hist = [node.copy()]
+    act = np.arange(node.size)
+    for _ in range(8 * b.m + 8):
+        if act.size == 0:
+            break
+        n, c, bb = node[act], cols[act], beta[act]
+        inside = (table.valid[n, c] & (table.lo[n, c] - BETA_TOL <= bb)
+                  & (bb <= table.hi[n, c] + BETA_TOL))
+        nx = table.next[n, c]
+        bad = ~inside | (nx == _UNSURE)
+        unsure[act[bad]] = True
+        term = ~bad & (nx == _TERMINAL)
+        final[act[term]] = table.final[n[term], c[term]]
+        none = ~bad & (nx == _NONE)
+        move = ~bad & ~term & ~none
+        mi = act[move]
+        crossed[mi] |= table.crossed[n[move], c[move]]
+        node[mi] = nx[move]
+        beta[mi] = table.entry[n[move], c[move]]
+        lastm = table.last[n[move], c[move]]
+        final[mi[lastm]] = table.final[nx[move][lastm], c[move][lastm]]
+        act = mi[~lastm]
+        step = np.full(node.size, -1)
+        step[mi] = node[mi]
+        hist.append(step)
+    unsure[act] = True
+    return (final.reshape(n_s, k), crossed.reshape(n_s, k), unsure.reshape(n_s, k),
+            [h.reshape(n_s, k) for h in hist])
+
+
+def _key_of(b: _Batch, start: int, final: int, crossed: bool) -> tuple:
+    if final < 0:
+        return (None, None, "balanced")
+    q = "left" if final < b.m else "right"
+    p = "left" if start < b.m else "right"
+    return (final % b.m, q, "blocked" if q == p else
+            ("sliding-transfer" if crossed else "transfer"))
+
+
+def _keys_of(b: _Batch, starts: np.ndarray, final: np.ndarray, crossed: np.ndarray
+             ) -> list[list[tuple]]:
+    """:func:`_key_of` of every (start row, column) of ``final`` and ``crossed``."""
+    start_left = (starts < b.m)[:, None]
+    land_left = final < b.m
+    kind = np.where(land_left == start_left, 2, np.where(crossed, 1, 0))
+    names = ("transfer", "sliding-transfer", "blocked")
+    out = []
+    for f_row, k_row in zip(final.tolist(), kind.tolist(), strict=True):
+        out.append([(None, None, "balanced") if f < 0 else
+                    (f % b.m, "left" if f < b.m else "right", names[kk])
+                    for f, kk in zip(f_row, k_row, strict=True)])
+    return out
+
+
+#: Openings per palm at which the hops of every node are tabulated (one batch for all nodes).
+HOP_GRID = 128
+
+
+def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
+              ) -> list[tuple[int, bool, bool]]:
+    nxt, cr, _, last, _, _, _ = _hops(b, codes, _clamp(xs), s, forbid)
+    return list(zip(nxt.tolist(), cr.tolist(), last.tolist(), strict=True))
+
+
+def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: float,
+                 forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+    """Multisection of the hop of node ``code`` on the cell ``[a, z]`` (column ``col``) for each
+    job ``(code, col, a, z, hop at a, hop at z)``: the sorted changes ``[(opening, hop right of
+    it)]`` per ``(code, col)``."""
+    q = _HOP_POINTS
+    t = (np.arange(1, q + 1) / (q + 1))[None, :]
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {(j[0], j[1]): [] for j in jobs}
+    brackets = [j for j in jobs if j[4] != j[5]]
+    while brackets:
+        for br in brackets:
+            if br[3] - br[2] <= LOCATE_TOL:
+                out[(br[0], br[1])].append((0.5 * (br[2] + br[3]), br[5]))
+        brackets = [br for br in brackets if br[3] - br[2] > LOCATE_TOL]
+        if not brackets:
+            break
+        lo = np.array([br[2] for br in brackets])[:, None]
+        hi = np.array([br[3] for br in brackets])[:, None]
+        pts = (lo + t * (hi - lo)).ravel()
+        ks = _hop_keys(b, np.repeat([br[0] for br in brackets], q), pts, s, forbid)
+        nxt = []
+        for j, br in enumerate(brackets):
+            sx = [br[2], *pts[j * q:(j + 1) * q].tolist(), br[3]]
+            sk = [br[4], *ks[j * q:(j + 1) * q], br[5]]
+            sub = [(br[0], br[1], sx[i], sx[i + 1], sk[i], sk[i + 1])
+                   for i in range(q + 1) if sk[i] != sk[i + 1]]
+            if len(sub) > 1 and sub[-1][3] - sub[0][2] <= FLICKER_WIDTH:
+                # the model's tolerances flicker right at the critical opening: one change
+                out[(br[0], br[1])].append((0.5 * (sub[0][2] + sub[-1][3]), sub[-1][5]))
+                continue
+            nxt += sub
+        brackets = nxt
+    for v in out.values():
+        v.sort()
+    return out
+
+
+# ------------------------------------------------ locating a hop's change by its root
+#: Kinds of the continuous conditions a hop decides with (:func:`_conditions`); a hop changes
+#: only where one of them changes sign (or at a four-point contact, where the breakpoints'
+#: order and support vertices change).
+_STAY, _LAST, _GAP, _VALID_A, _VALID_B, _DOWN_PLUS, _DOWN_MINUS = range(7)
+
+
+def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """max of ``p cos x + q sin x`` over ``[-d, d]`` (d <= pi / 2)."""
+    x0 = np.arctan2(q, p)
+    inside = np.abs(x0) <= d
+    ends = np.maximum(p * np.cos(d) - q * np.sin(d), p * np.cos(d) + q * np.sin(d))
+    return np.where(inside, np.hypot(p, q), ends)
+
+
+def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
+               ) -> tuple[np.ndarray, ...]:
+    r"""The region conditions of the hop of node ``n`` at opening ``phi`` and its re-settling
+    tilt: ``(values, nb, c_l, c_r)``, ``values[:, kind]`` for the kinds ``_STAY`` ..
+    ``_VALID_B`` below ``_DOWN_PLUS`` (each decision of :func:`_hops` is the sign of one):
+
+    * ``_STAY``: :math:`(\beta_{exit} - \beta_{end}) s` (>= 0: the part stays to the end);
+    * ``_LAST``: the same plus the re-settling push (>= 0: the hop re-settles at the end);
+    * ``_GAP``, ``_VALID_A``, ``_VALID_B``: the region interval is not empty (>= 0 each).
+
+    ``nb`` is the tilt the hop re-settles at, ``c_l``, ``c_r`` the energy weights there.
+    """
+    from .tilt import EVENT_STEP
+
+    th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
+    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    size = phi.size
+    free_minus = np.zeros(size, dtype=bool)
+    free_plus = np.zeros(size, dtype=bool)
+    if forbid:
+        cz = _Cones(phi, np.zeros_like(phi))
+        bps = _all_bps(b, cz)
+        free_minus = _transfer_ahead(b, cz, bps, th, -np.ones(size), bl_l, bl_r)
+        free_plus = _transfer_ahead(b, cz, bps, th, np.ones(size), ab_l, ab_r)
+    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
+    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
+    b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
+    lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
+    exit_b = np.maximum(lo, hi_raw) if s > 0 else lo
+    b_end = s * d
+    stay = (exit_b - b_end) * s
+    nb = np.where(stay + EVENT_STEP >= 0.0, b_end, exit_b + s * EVENT_STEP)
+    values = np.empty((size, _DOWN_PLUS))
+    values[:, _STAY] = stay
+    values[:, _LAST] = stay + EVENT_STEP
+    values[:, _GAP] = hi_raw - lo + BETA_TOL
+    values[:, _VALID_A] = np.where(free_minus, 1.0, _sinusoid_max(pa, qa, d) + tol)
+    values[:, _VALID_B] = np.where(free_plus, 1.0, _sinusoid_max(pb, qb, d) + tol)
+    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    return values, nb, np.sin(d + nb) / k, np.sin(d - nb) / k
+
+
+def _slope_conditions(b: _Batch, c: np.ndarray, phi: np.ndarray, c_l: np.ndarray,
+                      c_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` at breakpoint ``c`` with the energy weights
+    ``c_l``, ``c_r``: :math:`U'(\theta_c^+) + tol` (< 0: the descent goes on past c) and
+    :math:`U'(\theta_c^-) - tol` (> 0: it goes back)."""
+    _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, c, phi)
+    return c_l * dr_l + c_r * dr_r + b.tol, c_l * dl_l + c_r * dl_r - b.tol
+
+
+def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: np.ndarray,
+                s: float, forbid: bool) -> np.ndarray:
+    """Condition ``kind`` (:func:`_hop_state`, :func:`_slope_conditions` at breakpoint ``c``) of
+    the hop of node ``n`` at opening ``phi``, elementwise."""
+    values, _, c_l, c_r = _hop_state(b, n, phi, s, forbid)
+    region = kind < _DOWN_PLUS
+    out = np.empty(phi.size)
+    out[region] = values[np.flatnonzero(region), kind[region]]
+    i = np.flatnonzero(~region)
+    if i.size:
+        plus, minus = _slope_conditions(b, c[i], phi[i], c_l[i], c_r[i])
+        out[i] = np.where(kind[i] == _DOWN_PLUS, plus, minus)
+    return out
+
+
+#: Iterations of the bracketing root finder (:func:`_roots`): smooth conditions converge in
+#: well under ten; where the steps fall back to bisection, 20 iterations leave a bracket of
+#: about 1e-6 rad of the cell, below MIN_INTERVAL_WIDTH: it becomes a sliver between two cuts,
+#: which the runs give to their neighbours.
+_ROOT_ITERATIONS = 20
+
+#: Chandrupatla steps before the brackets still open are located by multisection of their
+#: condition (:data:`_ROOT_POINTS` points per round, each round shrinks a bracket 17-fold):
+#: smooth conditions converge within these steps; a kink would take ~25 bisections.
+_ROOT_FAST = 6
+_ROOT_POINTS = 16
+
+
+def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
+           ) -> np.ndarray:
+    """Vectorized bracketing root finder (Chandrupatla's method: inverse quadratic steps where
+    they are safe, bisection elsewhere): a sign change of ``fun(x, idx)`` in each
+    ``[lo, hi]`` (``flo``, ``fhi`` of opposite signs), to LOCATE_TOL where it converges within
+    _ROOT_ITERATIONS. Returns the final brackets ``(lo, hi)``."""
+    x1, x2, f1, f2 = hi.copy(), lo.copy(), fhi.copy(), flo.copy()
+    x3, f3 = x2.copy(), f2.copy()
+    t = np.full(lo.size, 0.5)
+    act = np.arange(lo.size)
+    for it in range(_ROOT_ITERATIONS):
+        if act.size == 0:
+            break
+        xt = x1[act] + t[act] * (x2[act] - x1[act])
+        ft = fun(xt, act)
+        same = (ft >= 0.0) == (f1[act] >= 0.0)
+        i_s, i_o = act[same], act[~same]
+        x3[i_s], f3[i_s] = x1[i_s], f1[i_s]
+        x3[i_o], f3[i_o] = x2[i_o], f2[i_o]
+        x2[i_o], f2[i_o] = x1[i_o], f1[i_o]
+        x1[act], f1[act] = xt, ft
+        a1, a2, a3 = x1[act], x2[act], x3[act]
+        g1, g2, g3 = f1[act], f2[act], f3[act]
+        span = np.abs(a2 - a1)
+        tl = np.where(span > 0.0, 0.5 * LOCATE_TOL / np.maximum(span, 1e-300), 1.0)
+        done = (tl > 0.5) | (g1 == 0.0) | (g2 == 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = (a1 - a2) / (a3 - a2)
+            ph = (g1 - g2) / (g3 - g2)
+            quad = (1.0 - np.sqrt(np.clip(1.0 - xi, 0.0, None)) < ph) & (ph < np.sqrt(
+                np.clip(xi, 0.0, None)))
+            tq = (g1 / (g2 - g1) * g3 / (g2 - g3)
+                  + (a3 - a1) / (a2 - a1) * g1 / (g3 - g1) * g2 / (g3 - g2))
+        tn = np.where(quad & np.isfinite(tq), tq, 0.5)
+        t[act] = np.clip(tn, np.minimum(tl, 0.5), np.maximum(1.0 - tl, 0.5))
+        act = act[~done]
+        if it + 1 >= _ROOT_FAST and act.size:
+            break
+    lo_out, hi_out = np.minimum(x1, x2), np.maximum(x1, x2)
+    for x, f in ((x1, f1), (x2, f2)):  # an exact zero is the root
+        z = f == 0.0
+        lo_out[z] = hi_out[z] = x[z]
+    act = act[lo_out[act] < hi_out[act]]
+    if act.size:
+        # brackets still wide after the fast steps (a kink or a steep condition): multisection
+        # on the condition, _ROOT_POINTS per bracket and round
+        q = _ROOT_POINTS
+        frac = np.arange(1, q + 1) / (q + 1)
+        lo_a, hi_a = lo_out[act], hi_out[act]
+        f_lo = np.where(x1[act] < x2[act], f1[act], f2[act])
+        for _ in range(_ROOT_ITERATIONS):
+            wide = hi_a - lo_a > LOCATE_TOL
+            if not wide.any():
+                break
+            w = np.flatnonzero(wide)
+            pts = lo_a[w, None] + frac[None, :] * (hi_a[w] - lo_a[w])[:, None]
+            fv = fun(pts.ravel(), np.repeat(act[w], q)).reshape(w.size, q)
+            same = (fv >= 0.0) == (f_lo[w] >= 0.0)[:, None]
+            first = np.argmin(same, axis=1)  # the first point past a sign change
+            k = np.where(same.all(axis=1), q, first)
+            new_lo = np.where(k > 0, pts[np.arange(w.size), np.maximum(k - 1, 0)], lo_a[w])
+            new_hi = np.where(k < q, pts[np.arange(w.size), np.minimum(k, q - 1)], hi_a[w])
+            f_lo[w] = np.where(k > 0, fv[np.arange(w.size), np.maximum(k - 1, 0)], f_lo[w])
+            lo_a[w], hi_a[w] = new_lo, new_hi
+        lo_out[act], hi_out[act] = lo_a, hi_a
+    return lo_out, hi_out
+
+
+def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""The four-point contacts in (0, pi): openings :math:`\alpha_i - \alpha_j - \pi` and the
+    two node codes (edge i on the left palm, edge j on the right) whose breakpoints meet."""
+    i, j = np.meshgrid(np.arange(b.m), np.arange(b.m), indexing="ij")
+    phi = np.mod(b.alpha[i] - b.alpha[j] - math.pi, _TWO_PI).ravel()
+    keep = (phi > 0.0) & (phi < math.pi)
+    return phi[keep], i.ravel()[keep], j.ravel()[keep] + b.m
+
+
+def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
+            s: float, forbid: bool) -> np.ndarray:
+    """``moving[n, i]``: the hop of node n may change inside the cell ``(xs[i], xs[i + 1])``:
+    it differs at the cell's ends, or one of its conditions (:func:`_hop_state` and
+    :func:`_slope_conditions` at the breakpoints its descent visits at either end) changes
+    sign across the cell, or a four-point contact inside the cell involves one of those
+    breakpoints. A hop that changes and changes back inside one cell is seen by its
+    conditions (each one sign change) unless a single condition changes sign twice there."""
+    m2, k = 2 * b.m, xs.size
+    ph = _clamp(xs)
+    codes = np.repeat(np.arange(m2), k)
+    region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid)
+    region = region.reshape(m2, k, -1) >= 0.0
+    c_l, c_r = c_l.reshape(m2, k, 1), c_r.reshape(m2, k, 1)
+    vis = table.visited
+    near = vis[:, :-1] | vis[:, 1:]
+    out = table.next[:, :-1] != table.next[:, 1:]
+    out |= table.crossed[:, :-1] != table.crossed[:, 1:]
+    out |= table.last[:, :-1] != table.last[:, 1:]
+    out |= (region[:, :-1] != region[:, 1:]).any(axis=2)
+    for name_l, name_r, off in (("dr_l", "dr_r", b.tol), ("dl_l", "dl_r", -b.tol)):
+        val = c_l * walk[name_l].T[None, :, :] + c_r * walk[name_r].T[None, :, :] + off
+        pos = val >= 0.0
+        out |= ((pos[:, :-1] != pos[:, 1:]) & near).any(axis=2)
+    cf, c1, c2 = _four_point_contacts(b)
+    cell = np.searchsorted(xs, cf) - 1
+    ok = (cell >= 0) & (cell < k - 1)
+    for i, a, z in zip(cell[ok].tolist(), c1[ok].tolist(), c2[ok].tolist(), strict=True):
+        out[:, i] |= near[:, i, a] | near[:, i, z]
+    return out
+
+
+def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
+                    visited: np.ndarray | None = None) -> list[tuple[int, bool, bool]]:
+    """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
+    :func:`_hops`): the region interval from the node's breakpoint data, then the descent of U
+    with the support data of each breakpoint it reaches computed there (:func:`_bp_data`) and
+    the next breakpoint found among the 2m closed-form ones. Marks ``visited[i, code]`` for
+    the node and every breakpoint the descent stands on, if given."""
+    from .tilt import EVENT_STEP
+
+    ph = _clamp(xs)
+    n = ph.size
+    if visited is not None:
+        visited[np.arange(n), codes] = True
+    th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = _bp_data(b, codes, ph)
+    psi_l0, psi_r0 = 0.5 * (math.pi + ph), 0.5 * (math.pi - ph)
+    bps = _wrap(np.concatenate([psi_l0[None, :] + math.pi - b.alpha[:, None],
+                                psi_r0[None, :] - b.alpha[:, None]]))
+    cols = np.arange(n)
+
+    def nearest(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray) -> tuple[np.ndarray, ...]:
+        sgn = np.where(plus, 1.0, -1.0)
+        dist = np.mod(sgn * (bps[:, cl] - theta), _TWO_PI)
+        dist = np.where(dist > ANGLE_TOL, dist, np.inf)
+        nx = dist.argmin(axis=0)
+        dm = dist[nx, np.arange(cl.size)]
+        return nx, theta + sgn * dm, dm
+
+    def flat(edge: np.ndarray, theta: np.ndarray, cl: np.ndarray) -> np.ndarray:
+        return ((np.abs(_wrap(theta - bps[edge, cl])) <= REST_TOL)
+                | (np.abs(_wrap(theta - bps[edge + b.m, cl])) <= REST_TOL))
+
+    def ahead(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray, kl: np.ndarray,
+              kr: np.ndarray) -> np.ndarray:
+        _, nxt_th, _ = nearest(theta, cl, plus)
+        return (kr == (kl + 1) % b.m) & flat(kl, theta, cl) & flat(kl, nxt_th, cl)
+
+    if forbid:
+        fm = ahead(th, cols, np.zeros(n, dtype=bool), kl_l, kl_r)
+        fp = ahead(th, cols, np.ones(n, dtype=bool), kr_l, kr_r)
+    else:
+        fm = fp = np.zeros(n, dtype=bool)
+    valid, lo, hi = _stay_from(*_stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size), fm, fp)
+    d = 0.5 * (math.pi - ph)
+    b_end = s * d
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    nb = np.where(last, b_end, nb)
+    nxt = np.full(n, _TERMINAL)
+    nxt[~valid] = _UNSURE
+    crossed = np.zeros(n, dtype=bool)
+    act = np.flatnonzero(valid & ~stays)
+    kk = 2.0 * np.sin(0.5 * ph) * np.sin(d)
+    c_l, c_r = np.sin(d + nb) / kk, np.sin(d - nb) / kk
+    cur = codes.copy()
+    data = (dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r)
+    here = [a[act] for a in data]
+    theta = th[act]
+    for _ in range(8 * b.m + 4):
+        if act.size == 0:
+            break
+        e_dl_l, e_dr_l, e_dl_r, e_dr_r, e_kl_l, e_kr_l, e_kl_r, e_kr_r = here
+        dl = c_l[act] * e_dl_l + c_r[act] * e_dl_r
+        dr = c_l[act] * e_dr_l + c_r[act] * e_dr_r
+        down_plus, down_minus = dr < -b.tol, dl > b.tol
+        done = ~(down_plus | down_minus)
+        plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
+        kl = np.where(plus, e_kr_l, e_kl_l)
+        kr = np.where(plus, e_kr_r, e_kl_r)
+        nx, nxt_th, dm = nearest(theta, act, plus)
+        ta = ((kr == (kl + 1) % b.m) & flat(kl, theta, act) & flat(kl, nxt_th, act)) & ~done
+        if forbid:
+            done |= ta
+        else:
+            crossed[act] |= ta
+        fin = act[done]
+        nxt[fin] = np.where(cur[fin] == codes[fin], _UNSURE, cur[fin])
+        go = ~done
+        # a breakpoint within _COINCIDE_TOL ahead: the model merges them (left to it)
+        close = go & (dm <= _COINCIDE_TOL)
+        nxt[act[close]] = _UNSURE
+        go &= ~close
+        act = act[go]
+        cur[act] = nx[go]
+        if visited is not None:
+            visited[act, cur[act]] = True
+        theta = _wrap(nxt_th[go])
+        res = _bp_data(b, cur[act], ph[act])
+        here = list(res[1:])
+    nxt[act] = _UNSURE
+    return list(zip(nxt.tolist(), crossed.tolist(), last.tolist(), strict=True))
+
+
+def _walk(b: _Batch, t: dict[str, np.ndarray], start: np.ndarray, cols: np.ndarray,
+          phi: np.ndarray, nb: np.ndarray, forbid: bool,
+          visited: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The descent of U from the breakpoint of ``start`` at the cone ``(phi, nb)`` on the walk
+    tables ``t`` (column ``cols``): (node code it stops at or ``_UNSURE``, sliding transfer
+    crossed). Marks ``visited[start, col, code]`` if given."""
+    dg = 0.5 * (math.pi - phi)
+    kk = 2.0 * np.sin(0.5 * phi) * np.sin(dg)
+    c_l, c_r = np.sin(dg + nb) / kk, np.sin(dg - nb) / kk
+    cur = start.copy()
+    cr = np.zeros(start.size, dtype=bool)
+    stop = np.full(start.size, -1)
+    act = np.arange(start.size)
+    tl = b.tol
+    for _ in range(8 * b.m + 4):
+        if act.size == 0:
+            break
+        c, col = cur[act], cols[act]
+        if visited is not None:
+            visited[start[act], col, c] = True
+        dl = c_l[act] * t["dl_l"][c, col] + c_r[act] * t["dl_r"][c, col]
+        dr = c_l[act] * t["dr_l"][c, col] + c_r[act] * t["dr_r"][c, col]
+        down_plus, down_minus = dr < -tl, dl > tl
+        done = ~(down_plus | down_minus)
+        plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
+        ta = np.where(plus, t["ta_p"][c, col], t["ta_m"][c, col]) & ~done
+        if forbid:
+            done |= ta
+        else:
+            cr[act] |= ta
+        stop[act[done]] = c[done]
+        keep = ~done
+        act = act[keep]
+        cur[act] = np.where(plus[keep], t["nxt_p"][c[keep], col[keep]],
+                            t["nxt_m"][c[keep], col[keep]])
+    new = np.where((stop < 0) | (stop == start) | t["degenerate"][cols], _UNSURE, stop)
+    return new, cr
+
+
+def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
+                     xs: np.ndarray, jobs: list[tuple[int, int, float, float, tuple, tuple]],
+                     s: float, forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+    """:func:`_locate_hops` by the roots of the hop's conditions (:func:`_conditions`) instead of
+    multisection.
+
+    A hop changes only where one of its conditions changes sign or at a four-point contact
+    that involves a breakpoint its descent stands on (the breakpoints' order or a support
+    vertex changes there; the conditions at those breakpoints jump). For each cell: the
+    contacts involving the breakpoints visited at either end split the cell into segments; the
+    conditions of the node and at those breakpoints that change sign across a segment are solved
+    for their roots (:func:`_roots`); the roots and contacts cut the cell, and the hop is
+    evaluated in the middle of each piece. Where a piece's descent stands on a breakpoint of a
+    contact not yet used, or on a breakpoint whose conditions were not solved, the cell is done
+    again with it. A cell whose pieces do not end in the hops at its ends is located by
+    multisection (:func:`_locate_hops`)."""
+    if not jobs:
+        return {}
+    cf, c1, c2 = _four_point_contacts(b)
+    cell = np.searchsorted(xs, cf) - 1
+    by_cell: dict[int, list[int]] = {}
+    for t, i in enumerate(cell.tolist()):
+        by_cell.setdefault(i, []).append(t)
+    near = table.visited[:, :-1] | table.visited[:, 1:]
+    # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end)
+    bal = _balance_openings(b, s)
+    bcell = np.searchsorted(xs, bal) - 1
+    balance: dict[int, list[float]] = {}
+    for x, i in zip(bal.tolist(), bcell.tolist(), strict=True):
+        balance.setdefault(i, []).append(x)
+    balance = {i: balance.get(i, []) for i in {job[1] for job in jobs}}
+
+    def touching(j: int, codes: np.ndarray) -> set[int]:
+        i = jobs[j][1]
+        return {t for t in by_cell.get(i, ()) if codes[c1[t]] or codes[c2[t]]}
+
+    use = [touching(j, near[job[0], job[1]]) for j, job in enumerate(jobs)]
+    cand = np.array([near[job[0], job[1]] for job in jobs])
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
+    failed = []
+    todo = list(range(len(jobs)))
+    for _ in range(_CONTACT_PASSES):
+        if not todo:
+            break
+        sub = [jobs[j] for j in todo]
+        res, seen = _locate_pass(b, walk, xs, sub, [sorted(cf[list(use[j])].tolist()
+                                                           + balance[jobs[j][1]])
+                                                    for j in todo], cand[todo], s, forbid)
+        again = []
+        for j, r, v in zip(todo, res, seen, strict=True):
+            extra = touching(j, v) - use[j]
+            new_codes = v & ~cand[j]
+            if extra or new_codes.any():
+                use[j] |= extra
+                cand[j] |= v
+                again.append(j)
+            elif r is None:
+                failed.append(jobs[j])
+            else:
+                out[(jobs[j][0], jobs[j][1])] = r
+        todo = again
+    failed += [jobs[j] for j in todo]
+    if failed:
+        out.update(_locate_hops(b, failed, s, forbid))
+    return out
+
+
+def _balance_openings(b: _Batch, s: float) -> np.ndarray:
+    """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
+    :func:`closed_form_openings`), kept per part."""
+    key = ("balance", s)
+    hit = b.cache.get(key)
+    if hit is None:
+        hit = b.cache[key] = np.unique(_lemma9_values(b.part, "left" if s < 0 else "right"))
+    return hit
+
+
+#: Rounds of :func:`_locate_by_roots` adding the breakpoints and four-point contacts met by the
+#: pieces' descents (a cell still growing after them is located by multisection).
+_CONTACT_PASSES = 6
+
+
+def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
+                 jobs: list[tuple[int, int, float, float, tuple, tuple]],
+                 contacts: list[list[float]], cand: np.ndarray, s: float, forbid: bool
+                 ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
+    """One round of :func:`_locate_by_roots` with the given contacts per cell and the
+    breakpoints whose conditions are solved (``cand[job, code]``): the changes
+    ``[(opening, hop right of it)]`` per job (None if the pieces do not end in the hops at the
+    cell's ends), and the codes the pieces' descents stood on."""
+    m2 = 2 * b.m
+    nodes = np.array([job[0] for job in jobs], dtype=np.intp)
+    cuts: list[list[float]] = [list(c) for c in contacts]
+    # segments of each cell between those contacts (where a condition may jump); every
+    # condition at both ends of each segment
+    seg_lo, seg_hi, seg_job = [], [], []
+    for j, job in enumerate(jobs):
+        bounds = [job[2], *sorted(cuts[j]), job[3]]
+        for p, q in zip(bounds[:-1], bounds[1:], strict=True):
+            p2 = p if p == job[2] else p + FLICKER_WIDTH
+            q2 = q if q == job[3] else q - FLICKER_WIDTH
+            if q2 > p2:
+                seg_lo.append(p2)
+                seg_hi.append(q2)
+                seg_job.append(j)
+    sj = np.array(seg_job, dtype=np.intp)
+    segn = nodes[sj]
+    x_ends = np.concatenate([seg_lo, seg_hi])
+    ph = _clamp(x_ends)
+    region, _, c_l, c_r = _hop_state(b, np.concatenate([segn, segn]), ph, s, forbid)
+    # support data at the candidate breakpoints: from the walk tables at grid openings,
+    # computed at the others
+    ne = x_ends.size
+    want = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
+    gcol = np.searchsorted(xs, x_ends)
+    on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_ends)
+    data = {name: np.zeros((ne, m2)) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
+    ee, cc0 = np.nonzero(want & on_grid[:, None])
+    for name in data:
+        data[name][ee, cc0] = walk[name][cc0, gcol[ee]]
+    ee, cc0 = np.nonzero(want & ~on_grid[:, None])
+    if ee.size:
+        _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, cc0, ph[ee])
+        for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
+            data[name][ee, cc0] = arr
+    cl2, cr2 = c_l[:, None], c_r[:, None]
+    plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
+    minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
+    vals = np.concatenate([region, plus, minus], axis=1)
+    mask = np.concatenate([np.ones((ne, _DOWN_PLUS), dtype=bool), want, want], axis=1)
+    ns = sj.size
+    seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
+    if seg.size:
+        kind = np.where(cc < _DOWN_PLUS, cc,
+                        np.where(cc < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
+        code = np.where(cc < _DOWN_PLUS, 0, (cc - _DOWN_PLUS) % m2)
+        nn = segn[seg]
+
+        def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
+            return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), s, forbid)
+
+        lo_r, hi_r = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, cc],
+                            vals[ns + seg, cc])
+        for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
+            cuts[j].append(0.5 * (x + y))
+            if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
+                cuts[j] += [x, y]
+    # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
+    pts, owner = [], []
+    plan: list[list[tuple[float, float, list[int]]]] = []
+    for j, job in enumerate(jobs):
+        merged: list[float] = []
+        for x in sorted(cuts[j]):
+            if job[2] < x < job[3]:
+                if merged and x - merged[-1] <= FLICKER_WIDTH:
+                    merged[-1] = 0.5 * (merged[-1] + x)
+                else:
+                    merged.append(x)
+        ends = [job[2], *merged, job[3]]
+        subs = []
+        for p, q in zip(ends[:-1], ends[1:], strict=True):
+            probe = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            idx = list(range(len(pts), len(pts) + len(probe)))
+            pts += probe
+            owner += [job[0]] * len(probe)
+            subs.append((p, q, idx))
+        plan.append(subs)
+    seen_pts = np.zeros((len(pts), m2), dtype=bool)
+    ks = _point_hop_keys(b, np.array(owner), np.array(pts), s, forbid, seen_pts)
+    results: list[list[tuple[float, tuple]] | None] = []
+    seen = []
+    for j, job in enumerate(jobs):
+        idx = [t for _, _, ii in plan[j] for t in ii]
+        seen.append(seen_pts[idx].any(axis=0))
+        vals = [ks[ii[0]] for _, _, ii in plan[j]]
+        if vals[0] != job[4] or vals[-1] != job[5]:
+            results.append(None)
+            continue
+        results.append([(plan[j][t][0], vals[t]) for t in range(1, len(vals))
+                        if vals[t] != vals[t - 1]])
+    return results, seen
+
+
+#: Points per sub-cell at which :func:`_locate_by_roots` evaluates the hop: between two
+#: consecutive cuts every condition keeps its sign (up to a condition changing sign twice
+#: there), so the hop is constant and one point, the middle, tells it.
+_SUB_POINTS = 1
+
+
+def _closed_forms(part: Part, palm: str) -> np.ndarray:
+    """:func:`closed_form_openings` of ``part`` (kept for the last part used)."""
+    key = (id(part), palm)
+    hit = _CF_CACHE.get(key)
+    if hit is None or hit[0] is not part:
+        if len(_CF_CACHE) > 4:
+            _CF_CACHE.clear()
+        hit = (part, closed_form_openings(part, palm))
+        _CF_CACHE[key] = hit
+    return hit[1]
+
+
+_CF_CACHE: dict[tuple[int, str], tuple[Part, np.ndarray]] = {}
+
+
+_HOP_POINTS = 16
+
+#: Several changes of one hop within this width (rad) are one critical opening: right at it the
+#: model's own tolerances (SLOPE_TOL on the slopes, the EVENT_STEP push of 1e-8 rad past an exit)
+#: decide, and the decisions may alternate over ~1e-8 rad. Below MIN_INTERVAL_WIDTH (1e-6), so
+#: no run a device could hold is lost.
+FLICKER_WIDTH = 1e-7
+
+
+def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refined: dict,
+               xs: np.ndarray, keys: list[list[Any]], forbid: bool
+               ) -> dict[int, list[tuple[float, Any]]]:
+    """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
+    (a hop that re-settles without moving). Between the located cuts of the cell's hops the
+    outcome is taken from one batched model tilt in the middle and checked at both ends
+    (2 * FLICKER_WIDTH inside); a cell where that check fails is located by multisection."""
+    pieces = []
+    for j, i in bad:
+        cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
+        pts = [float(xs[i]), *cuts, float(xs[i + 1])]
+        pieces += [(j, i, p, q) for p, q in zip(pts[:-1], pts[1:], strict=True) if q > p]
+    eps = 2.0 * FLICKER_WIDTH
+    probe = np.array([[0.5 * (p + q), min(p + eps, 0.5 * (p + q)), max(q - eps, 0.5 * (p + q))]
+                      for _, _, p, q in pieces]).ravel()
+    pc = np.repeat(starts[[p[0] for p in pieces]], 3)
+    pk = _keys(b, pc, *_batched(b, pc, probe, forbid))
+    good: dict[tuple[int, int], bool] = {}
+    found: dict[tuple[int, int], list[tuple[float, Any]]] = {}
+    prev: dict[tuple[int, int], Any] = {}
+    for t, (j, i, p, _) in enumerate(pieces):
+        mid, a, z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
+        cell = (j, i)
+        good[cell] = good.get(cell, True) and mid == a == z
+        left = prev.get(cell, keys[j][i])
+        if mid != left:
+            found.setdefault(cell, []).append((p, mid))
+        prev[cell] = mid
+    for cell, key in prev.items():
+        j, i = cell
+        good[cell] = good[cell] and key == keys[j][i + 1]
+    out: dict[int, list[tuple[float, Any]]] = {}
+    redo = [cell for cell, ok in good.items() if not ok]
+    for cell, ok in good.items():
+        if ok:
+            out.setdefault(cell[0], []).extend(found.get(cell, []))
+    if redo:
+        changes = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
+                                          keys[j][i + 1]) for j, i in redo], starts.size, forbid)
+        for j, ch in enumerate(changes):
+            out.setdefault(j, []).extend((x, right) for x, _, right in ch)
+    return out
+
+
+def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding: bool,
+                    lo_lim: float) -> dict[tuple[int, str], tuple[Any, ...]]:
+    """The partitions of ``nodes`` from the tabulated hops (module docstring), each elementary
+    interval checked by one batched model tilt at its midpoint; a node whose check fails is
+    partitioned by the batched tilt alone (:func:`_partitions`)."""
+    from .tilt import _finish_runs
+
+    forbid = not sliding
+    out: dict[tuple[int, str], tuple[Any, ...]] = {}
+    width = math.pi - lo_lim
+    # the grid with both ends of [phi_min, pi] (evaluated at the model's limits there)
+    xs = np.concatenate([[lo_lim], lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID),
+                         [math.pi]])
+    k = xs.size
+    pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
+    walk = None
+    for palm in ("left", "right"):
+        mine = [n for n in nodes if n[1] == palm]
+        if not mine:
+            continue
+        s = -1.0 if palm == "left" else 1.0
+        if walk is None:
+            walk = _walk_tables(b, _clamp(xs), forbid)
+        table = _HopTable(b, _clamp(xs), s, forbid, walk)
+        starts = np.array([e + (0 if palm == "left" else b.m) for e, _ in mine])
+        final, crossed, unsure, hist = _compose(b, table, starts, s)
+        if unsure.any():
+            jj, ii = np.nonzero(unsure)
+            f2, c2, ok2 = _batched(b, starts[jj], xs[ii], forbid)
+            final[jj, ii] = np.where(ok2, f2, _NONE)
+            crossed[jj, ii] = c2
+        keys = _keys_of(b, starts, final, crossed)
+        moving = _moving(b, table, walk, xs, s, forbid)
+        # cells whose outcome may change inside: the keys differ at the ends, or a hop on the
+        # chain at either end may change inside
+        on_chain = np.zeros((starts.size, k, 2 * b.m), dtype=bool)
+        for h in hist:
+            jj, ii = np.nonzero(h >= 0)
+            on_chain[jj, ii, h[jj, ii]] = True
+        chain_moves = ((on_chain[:, :-1] | on_chain[:, 1:]) & moving.T[None, :, :]).any(axis=2)
+        cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
+                 if keys[j][i] != keys[j][i + 1] or chain_moves[j, i]]
+        refined: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
+
+        def differs(n: int, i: int, moving: np.ndarray = moving) -> bool:
+            return bool(moving[n, i])
+
+        need = {(int(n), i) for j, i in cells
+                for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
+        ends: dict[int, list[tuple[float, tuple]]] = {j: [] for j in range(starts.size)}
+        bad_cells: set[tuple[int, int]] = set()
+        todo = list(cells)
+        for _ in range(4 * b.m + 4):
+            jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
+                    for n, i in need if (n, i) not in refined]
+            if jobs:
+                refined.update(_locate_by_roots(b, table, walk, xs, jobs, s, forbid))
+            need = set()
+            again = []
+            for j, i in todo:
+                ok, found = _subcells(b, table, refined, int(starts[j]), i, float(xs[i]),
+                                      float(xs[i + 1]), differs, need)
+                if not ok:
+                    again.append((j, i))
+                elif found is None:
+                    bad_cells.add((j, i))
+                else:
+                    ends[j] += found
+            todo = again
+            if not todo:
+                break
+        bad_cells |= set(todo)
+        if bad_cells:
+            for j, changes in _bad_cells(b, starts, sorted(bad_cells), refined, xs, keys,
+                                         forbid).items():
+                ends[j] += changes
+        for j, (e, p) in enumerate(mine):
+            runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
+            for c, key_right in sorted(ends[j], key=lambda x: x[0]):
+                runs[-1][1] = c
+                runs.append([c, None, key_right])
+            runs[-1][1] = math.pi
+            pending.append(((e, p), [r for r in runs if r[1] > r[0]] or runs[-1:]))
+    # one model tilt (batched) per elementary interval, at its midpoint
+    mids, owners = [], []
+    for n, runs in pending:
+        for r in runs:
+            mids.append(0.5 * (r[0] + r[1]))
+            owners.append(n)
+    if mids:
+        codes = np.array([e + (0 if p == "left" else b.m) for e, p in owners])
+        kk = _keys(b, codes, *_batched(b, codes, np.array(mids), forbid))
+        pos = 0
+        for n, runs in pending:
+            good = True
+            for r in runs:
+                good &= kk[pos] == r[2]
+                pos += 1
+            if good:
+                out[n] = _finish_runs(_snap(part, runs, n[1]))
+            else:
+                out[n] = ()
+    redo = [n for n in nodes if not out.get(n)]
+    if redo:
+        for n, runs in zip(redo, _partitions(part, b, redo, sliding, lo_lim), strict=True):
+            out[n] = runs
+    return out
+
+
+def _snap(part: Part, runs: list[list[Any]], palm: str) -> list[list[Any]]:
+    """Inner run ends moved to a closed-form critical opening within SNAP_TOL."""
+    cf = _closed_forms(part, palm)
+    for r, nxt in zip(runs[:-1], runs[1:], strict=True):
+        c = r[1]
+        i = int(np.searchsorted(cf, c))
+        near = [float(cf[n]) for n in (i - 1, i) if 0 <= n < cf.size
+                and abs(float(cf[n]) - c) <= SNAP_TOL]
+        if near:
+            r[1] = nxt[0] = min(near, key=lambda x: abs(x - c))
+    return runs
+
+
+def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a: float,
+              z: float, differs: Any, need: set) -> tuple[bool, list | None]:
+    """The outcome changes of the chain from ``start`` inside the cell ``(a, z)`` (column i to
+    i + 1) from the located hop changes; (False, None) when a node whose hop changes in the cell
+    is not located yet (added to ``need``), (True, None) when the chain is not conclusive.
+
+    The chain's outcome changes only where the hop of a node on it changes: the cell is cut at
+    the located changes of the nodes the chains pass, first those at the cell's ends, then any
+    node a piece's chain reaches as well."""
+
+    col = table.columns(i)
+    fin = col[3]
+
+    def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
+        val = col[0][n], col[1][n], col[2][n]
+        for c, right in refined.get((n, i), ()):
+            if c < x:
+                val = right
+        return val
+
+    involved: set[int] = set()
+    frontier = {start}
+    for _ in range(2 * b.m + 2):
+        involved |= frontier
+        cuts = sorted({c for n in involved for c, _ in refined.get((n, i), ())})
+        pts = [a, *cuts, z]
+        keys = []
+        reached: set[int] = set()
+        for lo, hi in zip(pts[:-1], pts[1:], strict=True):
+            x = 0.5 * (lo + hi)
+            node, crossed, final = start, False, None
+            for _ in range(8 * b.m + 8):
+                reached.add(node)
+                if differs(node, i) and (node, i) not in refined:
+                    need.add((node, i))
+                    return False, None
+                nx, cr, last = hop_at(node, x)
+                if nx == _TERMINAL:
+                    final = fin[node]
+                    break
+                if nx < 0:
+                    return True, None
+                crossed |= cr
+                node = nx
+                if last:
+                    reached.add(node)
+                    final = fin[node]
+                    break
+            if final is None:
+                return True, None
+            keys.append(_key_of(b, start, final, crossed))
+        frontier = {n for n in reached - involved if (n, i) in refined}
+        if not frontier:
+            break
+    found = [(pts[n + 1], keys[n + 1]) for n in range(len(keys) - 1) if keys[n] != keys[n + 1]]
+    return True, found
