@@ -27,13 +27,14 @@ from .partition import (
     _TWO_PI,
     LOCATE_TOL,
     SNAP_TOL,
-    _all_bps,
     _Batch,
     _batched,
     _bp,
     _bp_data,
     _Cones,
     _descend,
+    _exit_step,
+    _free_sides,
     _keys,
     _lemma9_values,
     _multisect,
@@ -43,7 +44,6 @@ from .partition import (
     _stay,
     _stay_from,
     _stay_terms,
-    _transfer_ahead,
     _wrap,
     closed_form_openings,
 )
@@ -74,16 +74,8 @@ def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     the tilt at which the next node is entered, whether that was the end of the tilt, and the
     node's region interval ``[lo, hi]`` (``valid`` False where it is empty).
     """
-    from .tilt import EVENT_STEP
-
-    d = 0.5 * (math.pi - phi)
-    b_end = s * d
     valid, lo, hi = _stay(b, codes, phi, forbid)
-    exit_b = hi if s > 0 else lo
-    stays = valid & ((exit_b - b_end) * s >= 0.0)
-    nb = exit_b + s * EVENT_STEP
-    last = (nb - b_end) * s >= 0.0
-    nb = np.where(last, b_end, nb)
+    stays, nb, last = _exit_step(valid, lo, hi, 0.5 * (math.pi - phi), s)
     nxt = np.full(codes.size, _TERMINAL)
     nxt[~valid] = _UNSURE
     crossed = np.zeros(codes.size, dtype=bool)
@@ -158,15 +150,7 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     valid, lo, hi = (a.reshape(shape) for a in _stay_from(
         *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
         free_minus.ravel(), free_plus.ravel()))
-    from .tilt import EVENT_STEP
-
-    dd = np.broadcast_to(d, shape)
-    b_end = s * dd
-    exit_b = hi if s > 0 else lo
-    stays = valid & ((exit_b - b_end) * s >= 0.0)
-    nb = exit_b + s * EVENT_STEP
-    last = (nb - b_end) * s >= 0.0
-    nb = np.where(last, b_end, nb)
+    stays, nb, last = _exit_step(valid, lo, hi, np.broadcast_to(d, shape), s)
     nxt = np.full(shape, _TERMINAL)
     nxt[~valid] = _UNSURE
     crossed = np.zeros(shape, dtype=bool)
@@ -366,13 +350,7 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
     d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
     size = phi.size
-    free_minus = np.zeros(size, dtype=bool)
-    free_plus = np.zeros(size, dtype=bool)
-    if forbid:
-        cz = _Cones(phi, np.zeros_like(phi))
-        bps = _all_bps(b, cz)
-        free_minus = _transfer_ahead(b, cz, bps, th, -np.ones(size), bl_l, bl_r)
-        free_plus = _transfer_ahead(b, cz, bps, th, np.ones(size), ab_l, ab_r)
+    free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
     _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
     _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
     a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
@@ -545,7 +523,6 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
     with the support data of each breakpoint it reaches computed there (:func:`_bp_data`) and
     the next breakpoint found among the 2m closed-form ones. Marks ``visited[i, code]`` for
     the node and every breakpoint the descent stands on, if given."""
-    from .tilt import EVENT_STEP
 
     ph = _clamp(xs)
     n = ph.size
@@ -581,12 +558,7 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         fm = fp = np.zeros(n, dtype=bool)
     valid, lo, hi = _stay_from(*_stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size), fm, fp)
     d = 0.5 * (math.pi - ph)
-    b_end = s * d
-    exit_b = hi if s > 0 else lo
-    stays = valid & ((exit_b - b_end) * s >= 0.0)
-    nb = exit_b + s * EVENT_STEP
-    last = (nb - b_end) * s >= 0.0
-    nb = np.where(last, b_end, nb)
+    stays, nb, last = _exit_step(valid, lo, hi, d, s)
     nxt = np.full(n, _TERMINAL)
     nxt[~valid] = _UNSURE
     crossed = np.zeros(n, dtype=bool)

@@ -396,15 +396,35 @@ def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
     th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, code, phi)
-    n = phi.size
-    free_minus = np.zeros(n, dtype=bool)
-    free_plus = np.zeros(n, dtype=bool)
-    if forbid:
-        c = _Cones(phi, np.zeros_like(phi))
-        bps = _all_bps(b, c)
-        free_minus = _transfer_ahead(b, c, bps, th, -np.ones(n), bl_l, bl_r)
-        free_plus = _transfer_ahead(b, c, bps, th, np.ones(n), ab_l, ab_r)
+    free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
     return _stay_from(*_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size), free_minus, free_plus)
+
+
+def _free_sides(b: _Batch, phi: np.ndarray, th: np.ndarray, below: tuple, above: tuple,
+                forbid: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Whether the piece ahead of the breakpoint ``th`` is a blocked sliding transfer, going
+    down (``below``: the active vertices there) and up (``above``); none without ``forbid``."""
+    n = phi.size
+    if not forbid:
+        return np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    c = _Cones(phi, np.zeros_like(phi))
+    bps = _all_bps(b, c)
+    return (_transfer_ahead(b, c, bps, th, -np.ones(n), *below),
+            _transfer_ahead(b, c, bps, th, np.ones(n), *above))
+
+
+def _exit_step(valid: np.ndarray, lo: np.ndarray, hi: np.ndarray, d: np.ndarray, s: float
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The event of a hop in direction ``s`` from the region interval ``[lo, hi]`` (tilts up to
+    ``s d`` at the end): (stays to the end, re-settling tilt ``nb``, whether that is the end)."""
+    from .tilt import EVENT_STEP
+
+    b_end = s * d
+    exit_b = hi if s > 0 else lo
+    stays = valid & ((exit_b - b_end) * s >= 0.0)
+    nb = exit_b + s * EVENT_STEP
+    last = (nb - b_end) * s >= 0.0
+    return stays, np.where(last, b_end, nb), last
 
 
 def _batched(b: _Batch, code0: np.ndarray, phis: np.ndarray, forbid: bool
