@@ -11,10 +11,6 @@ from __future__ import annotations
 import argparse
 
 from quasistatic.cli import home as qs_home
-from quasistatic.cli.framework import warn_angle
-from quasistatic.cli.plan import _min_opening
-from quasistatic.extras import require
-from quasistatic.part import load_part
 
 from ..device.homing import JamAwareHoming, jam_aware_home
 from .plan import jamming_table
@@ -24,26 +20,14 @@ HELP = "sensorless homing sequence of the two-palm device whose closing squeezes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    qs_home.add_arguments(parser)  # PART, --goal, --mu, device limits, --plot
-    for action in parser._actions:  # the friction coefficient is required here
-        if action.dest == "mu":
-            action.required = True
-            action.help = ("friction coefficient of the palms (>= 0): the squeezes may not jam "
-                           "at MU, and the outcomes include friction rolls up to MU")
+    # PART, --goal, device limits, --plot; the friction coefficient is required here
+    qs_home.add_arguments(parser, mu_required=True, mu_help=(
+        "friction coefficient of the palms (>= 0): the squeezes may not jam at MU, and the "
+        "outcomes include friction rolls up to MU"))
 
 
 def run(args: argparse.Namespace) -> JamAwareHoming:
-    if args.plot:
-        require("matplotlib", "plot", "--plot")
-    warn_angle("--min-opening", args.min_opening)
-    part = load_part(args.part)
-    h = jam_aware_home(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
-                       min_opening=_min_opening(args.min_opening))
-    if args.plot and h.found:
-        from quasistatic.palms.plot import plot_homing
-
-        plot_homing(part, h.homing, args.plot)
-    return h
+    return qs_home.run_homing(args, jam_aware_home, lambda h: h.homing)
 
 
 parameters = qs_home.parameters

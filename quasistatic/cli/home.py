@@ -9,6 +9,8 @@ with a reason (exit status 0).
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+from typing import Any
 
 from ..extras import require
 from ..palms.homing import HomingSequence, home
@@ -20,14 +22,18 @@ NAME = "home"
 HELP = "sensorless homing sequence: palm motions that bring the part from any state to one"
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
+MU_HELP = ("friction bound: outcomes include the rolls of frictionally unstable edges "
+           "(Def. 4.1); the sequence holds for every mu' <= MU")
+
+
+def add_arguments(parser: argparse.ArgumentParser, *, mu_required: bool = False,
+                  mu_help: str = MU_HELP) -> None:
     parser.add_argument("part", metavar="PART", help="built-in part name or JSON file")
     parser.add_argument("--goal", default=None, metavar="J:left|J:right|J:any",
                         help="final state (default: any single state, or orbit of a symmetric "
                              "part)")
-    parser.add_argument("--mu", type=float, default=None, metavar="MU",
-                        help="friction bound: outcomes include the rolls of frictionally "
-                             "unstable edges (Def. 4.1); the sequence holds for every mu' <= MU")
+    parser.add_argument("--mu", type=float, default=None, metavar="MU", required=mu_required,
+                        help=mu_help)
     parser.add_argument("--no-sliding-transfer", dest="sliding_transfer", action="store_false",
                         help="the device cannot slide the part over the hinge")
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
@@ -39,16 +45,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> HomingSequence:
+    return run_homing(args, home)
+
+
+def run_homing(args: argparse.Namespace, search: Callable[..., Any],
+               sequence: Callable[[Any], HomingSequence] = lambda h: h) -> Any:
+    """The homing commands' run: check the extras, load the part, ``search(part, goal, mu=...,
+    sliding_transfer=..., min_opening=...)``, draw ``sequence(result)`` with ``--plot``."""
     if args.plot:
         require("matplotlib", "plot", "--plot")
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
-    h = home(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
-             min_opening=_min_opening(args.min_opening))
+    h = search(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
+               min_opening=_min_opening(args.min_opening))
     if args.plot and h.found:
         from ..palms.plot import plot_homing
 
-        plot_homing(part, h, args.plot)
+        plot_homing(part, sequence(h), args.plot)
     return h
 
 
