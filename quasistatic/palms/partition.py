@@ -185,10 +185,15 @@ def _one_sided(b: _Batch, nx: np.ndarray, ny: np.ndarray, theta: np.ndarray
 
 
 def _slopes(b: _Batch, c: _Cones, theta: np.ndarray) -> tuple[np.ndarray, ...]:
-    s_l, dl_l, dr_l, kl_l, kr_l = _one_sided(b, c.nlx, c.nly, theta)
-    s_r, dl_r, dr_r, kl_r, kr_r = _one_sided(b, c.nrx, c.nry, theta)
-    return (c.c_l * s_l + c.c_r * s_r, c.c_l * dl_l + c.c_r * dl_r, c.c_l * dr_l + c.c_r * dr_r,
-            kl_l, kl_r, kr_l, kr_r)
+    r"""energy._slopes per column without U itself: (U'(theta-), U'(theta+), active vertices
+    below on the left and right palm, above on the left and right palm). In the part frame the
+    direction :math:`-R(\theta)^T n_P` is at the angle :math:`\psi_L + \pi/2 - \theta` for the
+    left palm and :math:`\psi_R - \pi/2 - \theta` for the right one (:func:`_support_at`)."""
+    n = theta.size
+    dl, dr, kl, kr = _support_at(b, np.concatenate([c.psi_l + 0.5 * math.pi - theta,
+                                                    c.psi_r - 0.5 * math.pi - theta]))
+    return (c.c_l * dl[:n] + c.c_r * dl[n:], c.c_l * dr[:n] + c.c_r * dr[n:],
+            kl[:n], kl[n:], kr[:n], kr[n:])
 
 
 def _next_bp(bps: np.ndarray, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
@@ -236,7 +241,7 @@ def _descend(b: _Batch, c: _Cones, theta: np.ndarray, forbid: bool
             idx = idx[:0]
             break
         bps = bps_all[:, idx]
-        u, dl, dr, kl_l, kl_r, kr_l, kr_r = _slopes(b, cc, th)
+        dl, dr, kl_l, kl_r, kr_l, kr_r = _slopes(b, cc, th)
         down_plus, down_minus = dr < -b.tol, dl > b.tol
         done = ~(down_plus | down_minus)
         direction = np.where(down_plus & down_minus, np.where(-dr >= dl, 1.0, -1.0),
