@@ -122,6 +122,8 @@ class _Batch:
         self.n_sorted = normals[self.n_order]
         self.r0, self.r1 = geo.r[:, 0], geo.r[:, 1]
         self.j0, self.j1 = geo.jr[:, 0], geo.jr[:, 1]
+        # the support data of each node's own palm (its edge flat there: a fixed direction)
+        self.own = _support_at(self, self.alpha2 - 0.5 * math.pi)
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -359,14 +361,13 @@ def _bp_data(b: _Batch, code: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, 
     """
     left = code < b.m
     a = b.alpha2[code]
-    own = a - 0.5 * math.pi
     other = np.where(left, a + 0.5 * math.pi - phi, a + 0.5 * math.pi + phi)
-    dl_o, dr_o, kl_o, kr_o = _support_at(b, np.concatenate([own, other]))
-    n = code.size
-    dl_l, dl_r = np.where(left, dl_o[:n], dl_o[n:]), np.where(left, dl_o[n:], dl_o[:n])
-    dr_l, dr_r = np.where(left, dr_o[:n], dr_o[n:]), np.where(left, dr_o[n:], dr_o[:n])
-    kl_l, kl_r = np.where(left, kl_o[:n], kl_o[n:]), np.where(left, kl_o[n:], kl_o[:n])
-    kr_l, kr_r = np.where(left, kr_o[:n], kr_o[n:]), np.where(left, kr_o[n:], kr_o[:n])
+    o_dl, o_dr, o_kl, o_kr = (x[code] for x in b.own)
+    dl, dr, kl, kr = _support_at(b, other)
+    dl_l, dl_r = np.where(left, o_dl, dl), np.where(left, dl, o_dl)
+    dr_l, dr_r = np.where(left, o_dr, dr), np.where(left, dr, o_dr)
+    kl_l, kl_r = np.where(left, o_kl, kl), np.where(left, kl, o_kl)
+    kr_l, kr_r = np.where(left, o_kr, kr), np.where(left, kr, o_kr)
     psi_l0, psi_r0 = 0.5 * (math.pi + phi), 0.5 * (math.pi - phi)
     th = _wrap(np.where(left, psi_l0 + math.pi - a, psi_r0 - a))
     return th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r
