@@ -100,8 +100,9 @@ def _check_against_probe(part, e, palm, sliding, stats):
         for x in xs:
             if x > 1e-3:
                 assert scalar_key(part, e, palm, x, sliding) == key(iv)
+    # the exact partition refines the probe's: it has every end of the probe and maybe more
+    assert len(ex) >= len(pr)
     stats["intervals"] += len(ex)
-    stats["missed_by_probe"] += len(ex) - len(pr)
 
 
 def test_equals_the_probing_route_on_random_polygons():
@@ -110,7 +111,7 @@ def test_equals_the_probing_route_on_random_polygons():
     probe stepped over -- has the scalar model's outcome at its midpoint and 1e-6 from its ends.
     Seeded random parts with unstable edges, every stable node, both device modes."""
     rng = np.random.default_rng(5)
-    stats = {"intervals": 0, "missed_by_probe": 0}
+    stats = {"intervals": 0}
     for n in (4, 5, 7):
         part = random_part(rng, n)
         for e in part.stable_edges:
@@ -118,7 +119,6 @@ def test_equals_the_probing_route_on_random_polygons():
                 for sliding in (True, False):
                     _check_against_probe(part, e, palm, sliding, stats)
     assert stats["intervals"] > 40
-    assert stats["missed_by_probe"] >= 0
 
 
 def test_ends_snap_to_closed_forms_and_degenerate_limits():

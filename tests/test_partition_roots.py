@@ -136,21 +136,29 @@ def test_every_run_has_the_scalar_model_outcome(n, seed):
     assert narrow > 0
 
 
-def test_lemma9_values_equal_lemma9_openings_bit_for_bit():
-    """The vectorized Lemma 9 openings are the per-edge ones, to the last bit (the snapped run
-    ends and the README's printed openings depend on them)."""
+def test_lemma9_values_hand_derived_and_equal_to_lemma9_openings():
+    """The 3 x 2 rectangle, hand-derived: edge i of length L with the other side H has
+    phi* = pi/2 -+ atan(H / L) on either palm (the CG-to-vertex rays at +-atan(H / L) from the
+    edge's direction); and the all-edge values are those of lemma9_openings, to the last bit (the
+    snapped run ends and the README's printed openings depend on them)."""
     from quasistatic import builtin_part
-    from quasistatic.palms.tilt import lemma9_openings
+    from quasistatic.palms.tilt import lemma9_openings, lemma9_values
 
+    rect = builtin_part("rectangle-3x2")
+    a, c = math.atan(2.0 / 3.0), math.atan(3.0 / 2.0)
+    want = sorted([0.5 * math.pi - a, 0.5 * math.pi + a] * 2 + [0.5 * math.pi - c,
+                                                                0.5 * math.pi + c] * 2)
+    for palm in ("left", "right"):
+        assert sorted(lemma9_values(rect, palm)) == pytest.approx(want, abs=1e-12)
     rng = np.random.default_rng(12)
     parts = [builtin_part(n) for n in ("square", "triangle", "hexagon", "rectangle-3x2")]
     parts += [random_part(rng, n) for n in (5, 9, 20)]
     for part in parts:
         for palm in ("left", "right"):
-            got = np.sort(P._lemma9_values(part, palm))
-            want = np.sort([c.opening for e in range(len(part.edges))
-                            for c in lemma9_openings(part, e, palm)])
-            assert np.array_equal(got, want)
+            got = np.sort(lemma9_values(part, palm))
+            want_bits = np.sort([c.opening for e in range(len(part.edges))
+                                 for c in lemma9_openings(part, e, palm)])
+            assert np.array_equal(got, want_bits)
 
 
 def test_outcome_keys_of_a_table_equal_the_scalar_rule():

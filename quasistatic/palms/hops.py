@@ -36,7 +36,6 @@ from .partition import (
     _exit_step,
     _free_sides,
     _keys,
-    _lemma9_values,
     _multisect,
     _nonneg,
     _partitions,
@@ -46,7 +45,9 @@ from .partition import (
     _stay_terms,
     _wrap,
     closed_form_openings,
+    four_point_contacts,
 )
+from .tilt import lemma9_values
 
 __all__ = ["HOP_GRID", "FLICKER_WIDTH"]
 
@@ -476,12 +477,13 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
 
 
 def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    r"""The four-point contacts in (0, pi): openings :math:`\alpha_i - \alpha_j - \pi` and the
-    two node codes (edge i on the left palm, edge j on the right) whose breakpoints meet."""
-    i, j = np.meshgrid(np.arange(b.m), np.arange(b.m), indexing="ij")
-    phi = np.mod(b.alpha[i] - b.alpha[j] - math.pi, _TWO_PI).ravel()
-    keep = (phi > 0.0) & (phi < math.pi)
-    return phi[keep], i.ravel()[keep], j.ravel()[keep] + b.m
+    """:func:`quasistatic.palms.partition.four_point_contacts` of the part with the node codes
+    of the two breakpoints (edge i on the left palm, edge j on the right), kept per part."""
+    hit = b.cache.get("four-point")
+    if hit is None:
+        phi, i, j = four_point_contacts(b.alpha)
+        hit = b.cache["four-point"] = (phi, i, j + b.m)
+    return hit
 
 
 def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
@@ -716,7 +718,7 @@ def _balance_openings(b: _Batch, s: float) -> np.ndarray:
     key = ("balance", s)
     hit = b.cache.get(key)
     if hit is None:
-        hit = b.cache[key] = np.unique(_lemma9_values(b.part, "left" if s < 0 else "right"))
+        hit = b.cache[key] = np.unique(lemma9_values(b.part, "left" if s < 0 else "right"))
     return hit
 
 
@@ -832,19 +834,12 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
 _SUB_POINTS = 1
 
 
-def _closed_forms(part: Part, palm: str) -> np.ndarray:
-    """:func:`closed_form_openings` of ``part`` (kept for the last part used)."""
-    key = (id(part), palm)
-    hit = _CF_CACHE.get(key)
-    if hit is None or hit[0] is not part:
-        if len(_CF_CACHE) > 4:
-            _CF_CACHE.clear()
-        hit = (part, closed_form_openings(part, palm))
-        _CF_CACHE[key] = hit
-    return hit[1]
-
-
-_CF_CACHE: dict[tuple[int, str], tuple[Part, np.ndarray]] = {}
+def _closed_forms(b: _Batch, palm: str) -> np.ndarray:
+    """:func:`closed_form_openings` of the batch's part, kept per part."""
+    hit = b.cache.get(("closed-forms", palm))
+    if hit is None:
+        hit = b.cache[("closed-forms", palm)] = closed_form_openings(b.part, palm)
+    return hit
 
 
 _HOP_POINTS = 16
@@ -999,7 +994,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                 good &= kk[pos] == r[2]
                 pos += 1
             if good:
-                out[n] = _finish_runs(_snap(part, runs, n[1]))
+                out[n] = _finish_runs(_snap(b, runs, n[1]))
             else:
                 out[n] = ()
     redo = [n for n in nodes if not out.get(n)]
@@ -1009,9 +1004,9 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     return out
 
 
-def _snap(part: Part, runs: list[list[Any]], palm: str) -> list[list[Any]]:
+def _snap(b: _Batch, runs: list[list[Any]], palm: str) -> list[list[Any]]:
     """Inner run ends moved to a closed-form critical opening within SNAP_TOL."""
-    cf = _closed_forms(part, palm)
+    cf = _closed_forms(b, palm)
     for r, nxt in zip(runs[:-1], runs[1:], strict=True):
         c = r[1]
         i = int(np.searchsorted(cf, c))

@@ -530,17 +530,14 @@ def _keys(b: _Batch, code0: np.ndarray, node: np.ndarray, crossed: np.ndarray, o
     return out
 
 
-def _lemma9_values(part: Part, palm: str) -> np.ndarray:
-    r"""Lemma 9's openings :math:`\phi^\star_k` of every edge on ``palm`` in (0, pi), as
-    :func:`quasistatic.palms.tilt.lemma9_openings` gives them, for all edges at once."""
-    r = part.hull_vertices - part.cg
-    a = np.array([math.atan2(float(v[1]), float(v[0]))
-                  for v in (part.edge(e).direction for e in range(len(part.edges)))])
-    gamma = np.arctan2(r[:, 1], r[:, 0])[None, :] - a[:, None]
-    x = (0.5 * math.pi - gamma) if palm == "left" else (gamma - 0.5 * math.pi)
-    x = np.fmod(x, _TWO_PI)
-    x = np.where(x <= 0.0, x + _TWO_PI, x)
-    return x[x < math.pi]
+def four_point_contacts(alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""The four-point contacts in (0, pi) of a part with edge angles ``alpha``: the openings
+    :math:`\phi = \alpha_i - \alpha_j - \pi \pmod{2\pi}` and the edges ``i`` (flat on the left
+    palm) and ``j`` (flat on the right) whose breakpoints meet there."""
+    i, j = np.meshgrid(np.arange(alpha.size), np.arange(alpha.size), indexing="ij")
+    phi = np.mod(alpha[i] - alpha[j] - math.pi, _TWO_PI).ravel()
+    keep = (phi > 0.0) & (phi < math.pi)
+    return phi[keep], i.ravel()[keep], j.ravel()[keep]
 
 
 def closed_form_openings(part: Part, palm: str) -> np.ndarray:
@@ -555,12 +552,11 @@ def closed_form_openings(part: Part, palm: str) -> np.ndarray:
     formulas, as 2 pi / 3 of the triangle from two edges and as a four-point contact), given by
     the smallest of them.
     """
+    from .tilt import lemma9_values
+
     p = check_palm(palm)
-    vals = _lemma9_values(part, p).tolist()
-    a = _Geometry(part).alpha
-    four = np.mod(a[:, None] - a[None, :] - math.pi, _TWO_PI).ravel()
-    vals.extend(float(x) for x in four if 0.0 < x < math.pi)
-    v = np.unique(np.asarray(vals, dtype=float))
+    v = np.unique(np.concatenate([lemma9_values(part, p),
+                                  four_point_contacts(_Geometry(part).alpha)[0]]))
     if v.size == 0:
         return v
     keep = np.concatenate([[True], np.diff(v) > MERGE_TOL])

@@ -215,11 +215,20 @@ def _frame_angles(part: Part, edge: int) -> np.ndarray:
     return np.arctan2(r[:, 1], r[:, 0]) - a
 
 
-def _opening_of(gamma: float, palm: str) -> float:
-    """phi*: the opening whose perpendicular ray (to the other palm) points along gamma."""
-    x = (math.pi / 2 - gamma) if palm == "left" else (gamma - math.pi / 2)
-    x = math.fmod(x, 2.0 * math.pi)
-    return x + 2.0 * math.pi if x <= 0.0 else x
+def _openings_of(gamma: np.ndarray, palm: str) -> np.ndarray:
+    """phi*: the openings whose perpendicular ray (to the other palm) points along gamma."""
+    x = (0.5 * math.pi - gamma) if palm == "left" else (gamma - 0.5 * math.pi)
+    x = np.fmod(x, 2.0 * math.pi)
+    return np.where(x <= 0.0, x + 2.0 * math.pi, x)
+
+
+def lemma9_values(part: Part, palm: str) -> np.ndarray:
+    r"""Lemma 9's openings :math:`\phi^\star_k` in (0, pi) of every edge on ``palm`` (the values
+    of :func:`lemma9_openings` over all edges, unsorted)."""
+    check_palm(palm)
+    x = np.concatenate([_openings_of(_frame_angles(part, e), palm)
+                        for e in range(len(part.edges))])
+    return x[x < math.pi]
 
 
 def _ray(palm: str, phi: float) -> float:
@@ -243,9 +252,8 @@ def lemma9_openings(part: Part, edge: int, palm: str) -> tuple[CriticalOpening, 
     Sorted by decreasing opening (k = 1, 2, ... from the left palm).
     """
     check_palm(palm)
-    g = _frame_angles(part, edge)
-    out = [CriticalOpening(_opening_of(float(g[k]), palm), int(k)) for k in range(len(g))]
-    out = [c for c in out if c.opening < math.pi]
+    ph = _openings_of(_frame_angles(part, edge), palm)
+    out = [CriticalOpening(float(x), k) for k, x in enumerate(ph.tolist()) if x < math.pi]
     return tuple(sorted(out, key=lambda c: -c.opening))
 
 
