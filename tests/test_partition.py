@@ -92,7 +92,7 @@ def _check_against_probe(part, e, palm, sliding, stats):
         assert abs(ends_ex[j] - a.hi) <= PROBE_MATCH_TOL
         assert key(ex[j]) == key(a) and key(ex[j + 1]) == key(b)
     # every exact interval has the model's outcome inside and next to both of its ends: where
-    # the routes differ the probe stepped over a run (counted)
+    # the routes differ the probe stepped over a run
     for iv in ex:
         xs = [0.5 * (iv.lo + iv.hi)]
         if iv.hi - iv.lo > 4 * END_PROBE:
