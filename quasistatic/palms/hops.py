@@ -334,8 +334,8 @@ def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
     return np.where(inside, np.hypot(p, q), ends)
 
 
-def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
-               ) -> tuple[np.ndarray, ...]:
+def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool,
+               data: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
     r"""The region conditions of the hop of node ``n`` at opening ``phi`` and its re-settling
     tilt: ``(values, nb, c_l, c_r)``, ``values[:, kind]`` for the kinds ``_STAY`` ..
     ``_VALID_B`` below ``_DOWN_PLUS`` (each decision of :func:`_hops` is the sign of one):
@@ -345,13 +345,18 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     * ``_GAP``, ``_VALID_A``, ``_VALID_B``: the region interval is not empty (>= 0 each).
 
     ``nb`` is the tilt the hop re-settles at, ``c_l``, ``c_r`` the energy weights there.
+    ``data``: the node's support derivatives and free sides ``(dl_l, dr_l, dl_r, dr_r,
+    free_minus, free_plus)`` if known (the walk tables' at grid openings).
     """
     from .tilt import EVENT_STEP
 
-    th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
+    if data is None:
+        th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
+        free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
+    else:
+        dl_l, dr_l, dl_r, dr_r, free_minus, free_plus = data
     d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
     size = phi.size
-    free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
     _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
     _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
     a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
@@ -497,7 +502,10 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     m2, k = 2 * b.m, xs.size
     ph = _clamp(xs)
     codes = np.repeat(np.arange(m2), k)
-    region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid)
+    none = np.zeros(m2 * k, dtype=bool)
+    data = (*(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r")),
+            walk["ta_m"].ravel() if forbid else none, walk["ta_p"].ravel() if forbid else none)
+    region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid, data)
     region = region.reshape(m2, k, -1) >= 0.0
     c_l, c_r = c_l.reshape(m2, k, 1), c_r.reshape(m2, k, 1)
     vis = table.visited
