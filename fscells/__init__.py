@@ -3,66 +3,13 @@
 Builds on :mod:`quasistatic` (its cone/LP module and exception types); never the reverse.
 """
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from quasistatic._lazy import lazy_exports
 from quasistatic.errors import InputError, QuasistaticError, SolverError
 
-# FS-cells and jamming (numeric route)
-from .analysis import FSCellReport, analyze
-from .device import (
-    MU_JAM_MAX,
-    JamAwareHoming,
-    JamAwarePlan,
-    SqueezeGraph,
-    SqueezeResult,
-    SqueezeWalk,
-    annotate_homing,
-    jam_aware_home,
-    jam_aware_plan,
-    mu_jam,
-    squeeze,
-    squeeze_configuration,
-    squeeze_graph,
-    squeeze_predicate,
-    squeeze_system,
-    squeeze_walk,
-)
-from .example import block_finger_system
-from .fscell import adjugate, frictionless_fs_cell
-from .grasp import (
-    AxisBound,
-    AxisymmetricObject,
-    EnvelopingGrasp,
-    ForceFlowDiagram,
-    ForceFlowPoint,
-    GraspModel,
-    Hand,
-    ResultantWrenchSpace,
-    SlidingResult,
-    TransitionResult,
-    VirtualPipe,
-    find_stable_pipe,
-    force_flow,
-    force_flow_model,
-    friction_cone,
-    resultant_wrench_space,
-    revolute_jacobian,
-    sliding_condition,
-    sphere,
-    transition_stability,
-    tsuzumi,
-)
-from .grasp import Contact as GraspContact
-from .jamming import corollary2_no_jam, jamming_lp
-from .kinematics import admissible_selections, solve_velocities, velocity_constraints
-from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, TipContact, planar_system
-from .system import Contact, ContactSystem, Joint
-
-# The symbolic route (sympy derivations, lambdified) is imported on first use through the
-# module ``__getattr__`` below, so that ``import fscells`` (and every CLI call) does not import
-# sympy (~0.5 s); ``from fscells import X`` and ``fscells.X`` work as before for these names.
 if TYPE_CHECKING:
+    from .analysis import FSCellReport, analyze
     from .block_finger_symbolic import (
         block_finger_lambdified,
         block_finger_symbolic_system,
@@ -77,6 +24,53 @@ if TYPE_CHECKING:
         polynomial_sign_form,
         tan_half_angle,
     )
+    from .device import (
+        MU_JAM_MAX,
+        JamAwareHoming,
+        JamAwarePlan,
+        SqueezeGraph,
+        SqueezeResult,
+        SqueezeWalk,
+        annotate_homing,
+        jam_aware_home,
+        jam_aware_plan,
+        mu_jam,
+        squeeze,
+        squeeze_configuration,
+        squeeze_graph,
+        squeeze_predicate,
+        squeeze_system,
+        squeeze_walk,
+    )
+    from .example import block_finger_system
+    from .fscell import adjugate, frictionless_fs_cell
+    from .grasp import (
+        AxisBound,
+        AxisymmetricObject,
+        EnvelopingGrasp,
+        ForceFlowDiagram,
+        ForceFlowPoint,
+        GraspModel,
+        Hand,
+        ResultantWrenchSpace,
+        SlidingResult,
+        TransitionResult,
+        VirtualPipe,
+        find_stable_pipe,
+        force_flow,
+        force_flow_model,
+        friction_cone,
+        resultant_wrench_space,
+        revolute_jacobian,
+        sliding_condition,
+        sphere,
+        transition_stability,
+        tsuzumi,
+    )
+    from .grasp import Contact as GraspContact
+    from .jamming import corollary2_no_jam, jamming_lp
+    from .kinematics import admissible_selections, solve_velocities, velocity_constraints
+    from .planar import LinkEdgeContact, RevoluteChain, SurfaceContact, TipContact, planar_system
     from .symbolic import (
         FSCellClassification,
         LambdifiedFSCell,
@@ -89,46 +83,48 @@ if TYPE_CHECKING:
         with_sliding_from_velocity,
     )
     from .symbolic_planar import PlanarContact, PlanarJoint, planar_symbolic_system
+    from .system import Contact, ContactSystem, Joint
 
-#: name -> submodule of the lazily imported symbolic names
+#: submodule -> the names it re-exports, each imported on first use (PEP 562, see
+#: quasistatic._lazy): ``import fscells`` (every CLI call) imports none of them, and sympy (~0.5 s,
+#: the symbolic route) only when a symbolic name is used
 _LAZY = {
-    "block_finger_lambdified": "block_finger_symbolic",
-    "block_finger_symbolic_system": "block_finger_symbolic",
-    "compare_with_paper": "block_finger_symbolic",
-    "derive_block_finger": "block_finger_symbolic",
-    "PassiveSets": "cfunctions",
-    "PhysicalCFunctions": "cfunctions",
-    "passive_sets": "cfunctions",
-    "physical_cfunctions": "cfunctions",
-    "polynomial_sign_form": "cfunctions",
-    "tan_half_angle": "cfunctions",
-    "FSCellClassification": "symbolic",
-    "LambdifiedFSCell": "symbolic",
-    "SymbolicContact": "symbolic",
-    "SymbolicSystem": "symbolic",
-    "applicable_intensities": "symbolic",
-    "lambdify_fscell": "symbolic",
-    "sliding_velocities": "symbolic",
-    "symbolic_jamming_matrix": "symbolic",
-    "with_sliding_from_velocity": "symbolic",
-    "PlanarContact": "symbolic_planar",
-    "PlanarJoint": "symbolic_planar",
-    "planar_symbolic_system": "symbolic_planar",
+    "analysis": ("FSCellReport", "analyze"),
+    "device": (
+        "MU_JAM_MAX", "JamAwareHoming", "JamAwarePlan", "SqueezeGraph", "SqueezeResult",
+        "SqueezeWalk", "annotate_homing", "jam_aware_home", "jam_aware_plan", "mu_jam", "squeeze",
+        "squeeze_configuration", "squeeze_graph", "squeeze_predicate", "squeeze_system",
+        "squeeze_walk",
+    ),
+    "example": ("block_finger_system",),
+    "fscell": ("adjugate", "frictionless_fs_cell"),
+    "grasp": (
+        "AxisBound", "AxisymmetricObject", "EnvelopingGrasp", "ForceFlowDiagram", "ForceFlowPoint",
+        "GraspModel", "Hand", "ResultantWrenchSpace", "SlidingResult", "TransitionResult",
+        "VirtualPipe", "find_stable_pipe", "force_flow", "force_flow_model", "friction_cone",
+        "resultant_wrench_space", "revolute_jacobian", "sliding_condition", "sphere",
+        "transition_stability", "tsuzumi", "Contact as GraspContact",
+    ),
+    "jamming": ("corollary2_no_jam", "jamming_lp"),
+    "kinematics": ("admissible_selections", "solve_velocities", "velocity_constraints"),
+    "planar": ("LinkEdgeContact", "RevoluteChain", "SurfaceContact", "TipContact", "planar_system"),
+    "system": ("Contact", "ContactSystem", "Joint"),
+    "block_finger_symbolic": (
+        "block_finger_lambdified", "block_finger_symbolic_system", "compare_with_paper",
+        "derive_block_finger",
+    ),
+    "cfunctions": (
+        "PassiveSets", "PhysicalCFunctions", "passive_sets", "physical_cfunctions",
+        "polynomial_sign_form", "tan_half_angle",
+    ),
+    "symbolic": (
+        "FSCellClassification", "LambdifiedFSCell", "SymbolicContact", "SymbolicSystem",
+        "applicable_intensities", "lambdify_fscell", "sliding_velocities",
+        "symbolic_jamming_matrix", "with_sliding_from_velocity",
+    ),
+    "symbolic_planar": ("PlanarContact", "PlanarJoint", "planar_symbolic_system"),
 }
-
-
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = value  # later look-ups bypass __getattr__
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
-
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__ = ["InputError", "QuasistaticError", "SolverError",
     # FS-cells and jamming (numeric route)

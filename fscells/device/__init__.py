@@ -8,33 +8,56 @@ sequences: annotation and jam-aware search), :mod:`~fscells.device.plot` (matplo
 Derivation and mapping to the FS-cell paper's Fig. 4: ``notes/squeeze-jamming.md``.
 """
 
-from .annotate import (
-    BaselineShape,
-    JamAwarePlan,
-    NodeSqueeze,
-    SqueezeGraph,
-    SqueezeWalk,
-    annotate_plan,
-    baseline_shape,
-    jam_aware_plan,
-    jam_openings,
-    node_squeeze,
-    squeeze_graph,
-    squeeze_predicate,
-    squeeze_walk,
-)
-from .homing import JamAwareHoming, annotate_homing, homing_squeezed_states, jam_aware_home
-from .mu_jam import classify, mu_jam, mu_jam_batch, squeeze_derivation
-from .plot import plot_squeeze_graph
-from .squeeze import (
-    MU_JAM_MAX,
-    SqueezeConfiguration,
-    SqueezeContact,
-    SqueezeResult,
-    squeeze,
-    squeeze_configuration,
-    squeeze_system,
-)
+from typing import TYPE_CHECKING
+
+from quasistatic._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .annotate import (
+        BaselineShape,
+        JamAwarePlan,
+        NodeSqueeze,
+        SqueezeGraph,
+        SqueezeWalk,
+        annotate_plan,
+        baseline_shape,
+        jam_aware_plan,
+        jam_openings,
+        node_squeeze,
+        squeeze_graph,
+        squeeze_predicate,
+        squeeze_walk,
+    )
+    from .homing import JamAwareHoming, annotate_homing, homing_squeezed_states, jam_aware_home
+    from .mu_jam import classify, mu_jam, mu_jam_batch, squeeze_derivation
+    from .plot import plot_squeeze_graph
+    from .squeeze import (
+        MU_JAM_MAX,
+        SqueezeConfiguration,
+        SqueezeContact,
+        SqueezeResult,
+        squeeze,
+        squeeze_configuration,
+        squeeze_system,
+    )
+
+#: submodule -> the names it re-exports, each imported on first use (PEP 562, see
+#: quasistatic._lazy): ``import fscells.device`` imports none of them
+_LAZY = {
+    "annotate": (
+        "BaselineShape", "JamAwarePlan", "NodeSqueeze", "SqueezeGraph", "SqueezeWalk",
+        "annotate_plan", "baseline_shape", "jam_aware_plan", "jam_openings", "node_squeeze",
+        "squeeze_graph", "squeeze_predicate", "squeeze_walk",
+    ),
+    "homing": ("JamAwareHoming", "annotate_homing", "homing_squeezed_states", "jam_aware_home"),
+    "mu_jam": ("classify", "mu_jam", "mu_jam_batch", "squeeze_derivation"),
+    "plot": ("plot_squeeze_graph",),
+    "squeeze": (
+        "MU_JAM_MAX", "SqueezeConfiguration", "SqueezeContact", "SqueezeResult", "squeeze",
+        "squeeze_configuration", "squeeze_system",
+    ),
+}
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__ = [
     "MU_JAM_MAX", "SqueezeContact", "SqueezeConfiguration", "SqueezeResult",

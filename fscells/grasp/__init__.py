@@ -6,23 +6,45 @@ objects (sphere, tsuzumi) and force-flow diagrams with their pictures. Builds on
 :mod:`quasistatic`; never imports the FS-cell modules of :mod:`fscells`.
 """
 
-from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi
-from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
-from .grasp import Contact, Hand, friction_cone, revolute_jacobian
-from .sliding import (
-    AxisBound,
-    ResultantWrenchSpace,
-    SlidingResult,
-    resultant_wrench_space,
-    sliding_condition,
-)
-from .transition import (
-    GraspModel,
-    TransitionResult,
-    VirtualPipe,
-    find_stable_pipe,
-    transition_stability,
-)
+from typing import TYPE_CHECKING
+
+from quasistatic._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .envelope import AxisymmetricObject, EnvelopingGrasp, sphere, tsuzumi
+    from .forceflow import ForceFlowDiagram, ForceFlowPoint, force_flow, force_flow_model
+    from .grasp import Contact, Hand, friction_cone, revolute_jacobian
+    from .sliding import (
+        AxisBound,
+        ResultantWrenchSpace,
+        SlidingResult,
+        resultant_wrench_space,
+        sliding_condition,
+    )
+    from .transition import (
+        GraspModel,
+        TransitionResult,
+        VirtualPipe,
+        find_stable_pipe,
+        transition_stability,
+    )
+
+#: submodule -> the names it re-exports, each imported on first use (PEP 562, see
+#: quasistatic._lazy): ``import fscells.grasp`` imports none of them
+_LAZY = {
+    "envelope": ("AxisymmetricObject", "EnvelopingGrasp", "sphere", "tsuzumi"),
+    "forceflow": ("ForceFlowDiagram", "ForceFlowPoint", "force_flow", "force_flow_model"),
+    "grasp": ("Contact", "Hand", "friction_cone", "revolute_jacobian"),
+    "sliding": (
+        "AxisBound", "ResultantWrenchSpace", "SlidingResult", "resultant_wrench_space",
+        "sliding_condition",
+    ),
+    "transition": (
+        "GraspModel", "TransitionResult", "VirtualPipe", "find_stable_pipe",
+        "transition_stability",
+    ),
+}
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__ = [
     "Contact",

@@ -4,47 +4,77 @@ Builds on :mod:`quasistatic.palms` and the core; nothing below imports this pack
 physics engine (mujoco, the ``[sim]`` extra) is imported only when a simulation runs.
 """
 
-from .impact import (
-    EscapeResult,
-    ImpactResult,
-    cspace_normal,
-    escape_test,
-    impact_angle,
-    kinetic_energy_ratio,
-    part_impact,
-    symbolic_impulse,
-    tumble_barrier,
-    vertex_impact,
-)
-from .physics import PhysicsResult, PhysicsStep, simulate_sequence
-from .robustness import (
-    DeviceErrors,
-    RobustnessLevel,
-    RobustnessResult,
-    plot_study,
-    robustness_study,
-    wilson_interval,
-)
-from .rotating_palm import (
-    THESIS_GRAVITY,
-    TRANSFER_MODELS,
-    WORKED_EXAMPLE,
-    HingeTransfer,
-    PalmPhase,
-    RotatingPalmResult,
-    hinge_transfer_speed,
-    rotating_palm,
-    worked_example,
-)
-from .sequence import MotionSequence, load_sequence, sequence_from_dict, sequence_from_plan
-from .speed_limit import (
-    SPEED_TOL,
-    SpeedLimit,
-    StepCheck,
-    max_palm_speed,
-    speed_limit_table,
-    tilt_step_holds,
-)
+from typing import TYPE_CHECKING
+
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .impact import (
+        EscapeResult,
+        ImpactResult,
+        cspace_normal,
+        escape_test,
+        impact_angle,
+        kinetic_energy_ratio,
+        part_impact,
+        symbolic_impulse,
+        tumble_barrier,
+        vertex_impact,
+    )
+    from .physics import PhysicsResult, PhysicsStep, simulate_sequence
+    from .robustness import (
+        DeviceErrors,
+        RobustnessLevel,
+        RobustnessResult,
+        plot_study,
+        robustness_study,
+        wilson_interval,
+    )
+    from .rotating_palm import (
+        THESIS_GRAVITY,
+        TRANSFER_MODELS,
+        WORKED_EXAMPLE,
+        HingeTransfer,
+        PalmPhase,
+        RotatingPalmResult,
+        hinge_transfer_speed,
+        rotating_palm,
+        worked_example,
+    )
+    from .sequence import MotionSequence, load_sequence, sequence_from_dict, sequence_from_plan
+    from .speed_limit import (
+        SPEED_TOL,
+        SpeedLimit,
+        StepCheck,
+        max_palm_speed,
+        speed_limit_table,
+        tilt_step_holds,
+    )
+
+#: submodule -> the names it re-exports, each imported on first use (PEP 562, see
+#: quasistatic._lazy): ``import quasistatic.dynamics`` imports none of them
+_LAZY = {
+    "impact": (
+        "EscapeResult", "ImpactResult", "cspace_normal", "escape_test", "impact_angle",
+        "kinetic_energy_ratio", "part_impact", "symbolic_impulse", "tumble_barrier",
+        "vertex_impact",
+    ),
+    "physics": ("PhysicsResult", "PhysicsStep", "simulate_sequence"),
+    "robustness": (
+        "DeviceErrors", "RobustnessLevel", "RobustnessResult", "plot_study", "robustness_study",
+        "wilson_interval",
+    ),
+    "rotating_palm": (
+        "THESIS_GRAVITY", "TRANSFER_MODELS", "WORKED_EXAMPLE", "HingeTransfer", "PalmPhase",
+        "RotatingPalmResult", "hinge_transfer_speed", "rotating_palm", "worked_example",
+    ),
+    "sequence": ("MotionSequence", "load_sequence", "sequence_from_dict", "sequence_from_plan"),
+    "speed_limit": (
+        "SPEED_TOL", "SpeedLimit", "StepCheck", "max_palm_speed", "speed_limit_table",
+        "tilt_step_holds",
+    ),
+}
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__: list[str] = [
     # impacts (quasistatic.dynamics.impact)
