@@ -17,6 +17,10 @@ filled in, a ``part`` argument replaced by the part's name, source, CG and radiu
 :class:`~quasistatic.errors.QuasistaticError` or :class:`ValueError` becomes one line on stderr
 and exit status 2; argparse's own usage errors are one line with status 2 too. Files are written
 with :func:`quasistatic.files.atomic_write`, so nothing is ever written half-way.
+
+A call that names its command (``quasistatic graph PART``) imports that command's module only;
+``--help``, ``--version``, no command or an unknown one import every command module, so the help
+and the usage errors list them all.
 """
 
 from __future__ import annotations
@@ -198,6 +202,24 @@ def _load_commands(package: str, modules: Sequence[str]) -> list[Any]:
     return found
 
 
+def _commands_for(package: str, modules: Sequence[str], argv: Sequence[str]) -> list[Any]:
+    """The command modules the parser needs for ``argv``: only the named command's module when
+    the first token names one (``graph PART ...``), else all of them (``--help``, ``--version``,
+    no command or an unknown one: the help and the usage errors list every command).
+
+    A command module imports the library modules it runs on, so loading one command instead of
+    all keeps a call's start-up to what that command uses. The module of command ``NAME`` is
+    ``NAME`` with "-" read as "_" (``mu-crit`` -> ``mu_crit``).
+    """
+    if argv and not argv[0].startswith("-"):
+        mod = argv[0].replace("-", "_")
+        if mod in modules:
+            found = _load_commands(package, (mod,))
+            if found and found[0].NAME == argv[0]:
+                return found
+    return _load_commands(package, modules)
+
+
 def run_cli(
     prog: str,
     description: str,
@@ -211,7 +233,8 @@ def run_cli(
                         help="print the version of the installed library and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     commands = {}
-    for module in _load_commands(package, modules):
+    tokens = list(sys.argv[1:] if argv is None else argv)
+    for module in _commands_for(package, modules, tokens):
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.add_arguments(p)
         out = p.add_mutually_exclusive_group()
@@ -221,7 +244,7 @@ def run_cli(
                              help="print the result as a CSV table (header row first)")
         commands[module.NAME] = module
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(tokens)
         if args.command is None:
             raise CliUsageError(f"{prog}: a command is required (one of {', '.join(commands)})")
         module = commands[args.command]
