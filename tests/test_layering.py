@@ -13,7 +13,9 @@ are exempt; so is ``__main__.py``)::
     fscells.cli             imports anything
 
 quasistatic never imports fscells. Every ``import``/``from`` statement is read with :mod:`ast`,
-including those inside functions, and so is every string given to ``importlib.import_module``.
+including those inside functions, and so is every string given to ``importlib.import_module``
+and every submodule of a package's lazy re-export map (``_LAZY = {"submodule": (names...)}``,
+see :mod:`quasistatic._lazy`): a lazily imported module is an import of the package.
 """
 
 from __future__ import annotations
@@ -71,7 +73,13 @@ def imported_modules(path: pathlib.Path, root: pathlib.Path) -> list[tuple[int, 
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found: list[tuple[int, str]] = []
     for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
+        if (
+            isinstance(node, ast.Assign)
+            and any(isinstance(t, ast.Name) and t.id == "_LAZY" for t in node.targets)
+            and isinstance(node.value, ast.Dict)
+        ):
+            found += _lazy_map_imports(node.value, package)
+        elif isinstance(node, ast.Import):
             found += [(node.lineno, alias.name) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
@@ -95,6 +103,30 @@ def imported_modules(path: pathlib.Path, root: pathlib.Path) -> list[tuple[int, 
             if target.startswith(".") and len(node.args) > 1:
                 target = package + target  # import_module(".x", __name__) inside a package
             found.append((node.lineno, target))
+    return found
+
+
+def _relative(package: str, name: str) -> str:
+    """The absolute name of the relative module name ``name`` (``".x"``, ``"..x"``) imported
+    from ``package``, as ``importlib.import_module(name, package)`` reads it."""
+    rest = name.lstrip(".")
+    base = package.split(".")
+    base = base[: len(base) - (len(name) - len(rest) - 1)]
+    return ".".join(base + ([rest] if rest else []))
+
+
+def _lazy_map_imports(node: ast.Dict, package: str) -> list[tuple[int, str]]:
+    """(line, module) of each submodule of a ``_LAZY`` map, and of each name it re-exports
+    (a name may be a submodule, as in ``from .pkg import sub``)."""
+    found: list[tuple[int, str]] = []
+    for key, value in zip(node.keys, node.values, strict=True):
+        if not (isinstance(key, ast.Constant) and isinstance(key.value, str)):
+            continue
+        target = _relative(package, "." + key.value)  # as quasistatic._lazy imports it
+        found.append((key.lineno, target))
+        names = value.elts if isinstance(value, (ast.Tuple, ast.List)) else []
+        found += [(key.lineno, f"{target}.{n.value.split(' as ')[0].strip()}") for n in names
+                  if isinstance(n, ast.Constant) and isinstance(n.value, str)]
     return found
 
 
@@ -136,6 +168,19 @@ def test_every_module_of_the_tree_is_in_a_known_layer():
     assert all(layer_of(m) in ALLOWED for m in modules)
 
 
+def test_the_lazy_re_export_maps_are_read():
+    """The ``_LAZY`` map of a package ``__init__`` counts as its imports (its ``if
+    TYPE_CHECKING:`` imports are read too, but the map is what runs)."""
+    path = ROOT / "quasistatic" / "palms" / "__init__.py"
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    lines = {n.lineno for n in ast.walk(tree) if isinstance(n, ast.Assign)
+             and any(isinstance(t, ast.Name) and t.id == "_LAZY" for t in n.targets)}
+    assert len(lines) == 1
+    (start,) = lines
+    in_map = {target for line, target in imported_modules(path, ROOT) if line > start}
+    assert {"quasistatic.palms.homing", "quasistatic.palms.graph"} <= in_map
+
+
 def _tree(tmp_path: pathlib.Path, files: dict[str, str]) -> pathlib.Path:
     for rel, text in files.items():
         path = tmp_path / rel
@@ -159,6 +204,11 @@ def _tree(tmp_path: pathlib.Path, files: dict[str, str]) -> pathlib.Path:
         ("fscells/system.py", "from .grasp.grasp import Hand\n", "fscells.grasp.grasp"),
         ("fscells/system.py", "import importlib\nimportlib.import_module('fscells.grasp.grasp')\n",
          "fscells.grasp.grasp"),
+        ("quasistatic/palms/__init__.py", "_LAZY = {'.dynamics.impact': ('impact_angle',)}\n",
+         "quasistatic.dynamics.impact"),
+        ("fscells/grasp/__init__.py", "_LAZY = {'.jamming': ('jamming_lp',)}\n",
+         "fscells.jamming"),
+        ("fscells/grasp/__init__.py", "_LAZY = {'.': ('system',)}\n", "fscells.system"),
     ],
 )
 def test_a_deliberate_violation_is_caught(tmp_path, rel, text, expected):
