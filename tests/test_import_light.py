@@ -181,3 +181,28 @@ def test_the_type_checking_imports_are_the_lazy_map(name):
                 module = "." * (imp.level - 1) + (imp.module or "")
                 seen.update({a.asname or a.name: (module, a.name) for a in imp.names})
     assert seen == pkg._lazy_exports
+
+
+#: re-exported functions that share their name with the submodule defining them
+SAME_NAME_AS_MODULE = ("quasistatic.palms.plan", "quasistatic.mu_crit", "fscells.device.squeeze",
+                       "fscells.device.mu_jam", "quasistatic.dynamics.rotating_palm")
+
+
+@pytest.mark.parametrize("dotted", SAME_NAME_AS_MODULE)
+def test_a_function_named_like_its_module_stays_the_function(dotted):
+    """Importing the submodule first (the import system binds it onto the package) leaves the
+    package's name bound to the function, as an eager ``from .plan import plan`` did."""
+    package, _, name = dotted.rpartition(".")
+    code = (f"import importlib, inspect, {package}\n"
+            f"sub = importlib.import_module({dotted!r})\n"
+            f"from {package} import {name} as f\n"
+            f"assert inspect.isfunction(f) and f is sub.{name}, f\n"
+            f"assert {package}.{name} is f\n")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_name_exported_twice_is_refused():
+    from quasistatic._lazy import flatten
+
+    with pytest.raises(ValueError, match="'Hand' is re-exported twice"):
+        flatten({"grasp": ("Hand",), "sliding": ("Contact as Hand",)})
