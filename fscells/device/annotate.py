@@ -74,6 +74,10 @@ FS_GRID = 240
 #: Bisection of an FS-opening boundary stops at this width (rad), far below any device's accuracy.
 BOUNDARY_TOL = 1e-9
 
+#: A touching vertex whose support toward Q is below this fraction of the part's size is on the
+#: hinge (the part touches Q at the hinge: degenerate, no squeeze verdict).
+HINGE_TOL = 1e-9
+
 #: Two openings closer than this (rad) are the same (a zero-length squeeze; ties of the support).
 ANGLE_TOL = 1e-12
 
@@ -110,7 +114,7 @@ class BaselineShape:
         Xk, Yk = self.X[k], self.Y[k]
         scale = self.part.size
         support = -s * Xk + c * Yk
-        hinge = (k == self.near) | (support <= 1e-9 * scale)
+        hinge = (k == self.near) | (support <= HINGE_TOL * scale)
         with np.errstate(divide="ignore", invalid="ignore"):
             a = Yk * c / s - Xk
             r = Yk / s
@@ -346,60 +350,72 @@ class SqueezeGraph:
         return doc
 
 
-def _verdicts_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float, jam: bool
-                   ) -> list[np.ndarray]:
-    """Per opening ``phis[i]`` of ``shapes[i]``, with one classification call for all of them:
-    a closing squeeze FS without jamming (``jam`` False) or one that may jam (``jam`` True);
+def _parameters_many(shapes: list[BaselineShape], own: np.ndarray, p: np.ndarray
+                     ) -> tuple[np.ndarray, ...]:
+    """:meth:`BaselineShape.parameters` of ``shapes[own[i]]`` at the opening ``p[i]``: one
+    vectorized pass when all shapes have the same number of hull vertices (the same operations
+    elementwise, so the same values as shape by shape)."""
+    if len({sh.X.size for sh in shapes}) > 1 or p.size == 0:
+        out = [np.zeros(p.size) for _ in range(6)] + [np.zeros(p.size, dtype=bool)]
+        for i, sh in enumerate(shapes):
+            sel = np.flatnonzero(own == i)
+            for k, v in enumerate(sh.parameters(p[sel])):
+                out[k][sel] = v
+        return tuple(out)
+    X = np.array([sh.X for sh in shapes])[own]
+    Y = np.array([sh.Y for sh in shapes])[own]
+    s, c = np.sin(p), np.cos(p)
+    k = np.argmax(-s[:, None] * X + c[:, None] * Y, axis=-1)
+    rows = np.arange(p.size)
+    Xk, Yk = X[rows, k], Y[rows, k]
+    near = np.array([sh.near for sh in shapes])[own]
+    scale = np.array([sh.part.size for sh in shapes])[own]
+    support = -s * Xk + c * Yk
+    hinge = (k == near) | (support <= HINGE_TOL * scale)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = Yk * c / s - Xk
+        r = Yk / s
+    length = np.array([sh.length for sh in shapes])[own]
+    xg = np.array([sh.xg for sh in shapes])[own]
+    return a, a + length, r, a + xg, s, c, hinge
+
+
+def _verdicts(shapes: list[BaselineShape], own: np.ndarray, p: np.ndarray, mu: float,
+              jam: bool) -> np.ndarray:
+    """At the opening ``p[i]`` of ``shapes[own[i]]``, with one classification call for all: a
+    closing squeeze FS without jamming (``jam`` False) or one that may jam (``jam`` True);
     False where the part is at the hinge."""
     from .mu_jam import classify, slide_sign
 
-    cols: list[list[np.ndarray]] = [[] for _ in range(7)]
-    for sh, ph in zip(shapes, phis, strict=True):
-        for k, v in enumerate(sh.parameters(ph)):
-            cols[k].append(np.asarray(v))
-    a, b, r, g, s, c, hinge = (np.concatenate(x) if x else np.zeros(0) for x in cols)
+    a, b, r, g, s, c, hinge = _parameters_many(shapes, own, p)
     stable, jams = classify(a, b, r, g, s, c, slide_sign(a, b, r, g, s, c), mu)
-    ok = (jams if jam else stable) & ~hinge.astype(bool)
-    return np.split(ok, np.cumsum([len(p) for p in phis])[:-1])
+    return (jams if jam else stable) & ~hinge.astype(bool)
 
 
-def _fs_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
-             ) -> list[np.ndarray]:
-    """FS without jamming of closing squeezes at the openings ``phis[i]`` of ``shapes[i]``."""
-    return _verdicts_many(shapes, phis, mu, jam=False)
-
-
-def _jam_many(shapes: list[BaselineShape], phis: list[np.ndarray], mu: float
-              ) -> list[np.ndarray]:
-    """Jamming possible for closing squeezes at the openings ``phis[i]`` of ``shapes[i]``."""
-    return _verdicts_many(shapes, phis, mu, jam=True)
-
-
-def _opening_runs(shapes: list[BaselineShape], verdict: Callable[..., list[np.ndarray]],
-                  mu: float, lo: float) -> list[tuple[tuple[float, float], ...]]:
-    """Per shape, the intervals of ``[lo, pi]`` where ``verdict`` holds: located on a grid of
-    FS_GRID openings and bisected to BOUNDARY_TOL (all shapes per classification call)."""
+def _opening_runs(shapes: list[BaselineShape], mu: float, lo: float, jam: bool = False
+                  ) -> list[tuple[tuple[float, float], ...]]:
+    """Per shape, the intervals of ``[lo, pi]`` where a closing squeeze is FS without jamming
+    (``jam`` False) or may jam (``jam`` True): located on a grid of FS_GRID openings and
+    bisected to BOUNDARY_TOL (all shapes per classification call)."""
     grid = lo + (math.pi - lo) * (np.arange(FS_GRID) + 0.5) / FS_GRID
-    oks = verdict(shapes, [grid] * len(shapes), mu)
-    lefts, rights, wants = [], [], []
-    for ok in oks:
-        change = np.flatnonzero(ok[1:] != ok[:-1])
-        lefts.append(grid[change].copy())
-        rights.append(grid[change + 1].copy())
-        wants.append(ok[change])  # True: the verdict holds on the left of the boundary
-    while any(x.size and np.max(y - x) > BOUNDARY_TOL for x, y in zip(lefts, rights,
-                                                                       strict=True)):
-        mids = [0.5 * (x + y) for x, y in zip(lefts, rights, strict=True)]
-        m_ok = verdict(shapes, mids, mu)
-        for i, (m, w) in enumerate(zip(m_ok, wants, strict=True)):
-            go_right = m == w
-            lefts[i] = np.where(go_right, mids[i], lefts[i])
-            rights[i] = np.where(go_right, rights[i], mids[i])
+    n = len(shapes)
+    own = np.repeat(np.arange(n), FS_GRID)
+    ok = _verdicts(shapes, own, np.tile(grid, n), mu, jam).reshape(n, FS_GRID)
+    who, change = np.nonzero(ok[:, 1:] != ok[:, :-1])
+    left, right = grid[change].copy(), grid[change + 1].copy()
+    want = ok[who, change]  # True: the verdict holds on the left of the boundary
+    while left.size and np.max(right - left) > BOUNDARY_TOL:
+        mid = 0.5 * (left + right)
+        go_right = _verdicts(shapes, who, mid, mu, jam) == want
+        left = np.where(go_right, mid, left)
+        right = np.where(go_right, right, mid)
+    ends = 0.5 * (left + right)
     out = []
-    for i in range(len(shapes)):
+    for i in range(n):
         runs: list[tuple[float, float]] = []
-        start = lo if oks[i][0] else None
-        for x, w in zip(0.5 * (lefts[i] + rights[i]), wants[i], strict=True):
+        start = lo if ok[i, 0] else None
+        sel = who == i
+        for x, w in zip(ends[sel].tolist(), want[sel].tolist(), strict=True):
             if w and start is not None:
                 runs.append((start, float(x)))
                 start = None
@@ -421,7 +437,7 @@ def jam_openings(shape: BaselineShape, mu: Any, min_opening: float = 0.0
     ...     baseline_shape(builtin_part("rectangle-3x2"), 0, "right"), 0.5)]
     [(0.0, 0.927295)]
     """
-    return _opening_runs([shape], _jam_many, check_mu(mu), max(min_opening, 0.0))[0]
+    return _opening_runs([shape], check_mu(mu), max(min_opening, 0.0), jam=True)[0]
 
 
 def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0.0
@@ -432,13 +448,10 @@ def node_squeezes(shapes: list[BaselineShape], mu: float, min_opening: float = 0
     from .mu_jam import mu_jam_batch, slide_sign
 
     lo = max(min_opening, 0.0)
-    fs_runs = _opening_runs(shapes, _fs_many, mu, lo)
+    fs_runs = _opening_runs(shapes, mu, lo)
     phis = lo + (math.pi - lo) * (np.arange(GRAPH_SAMPLES) + 0.5) / GRAPH_SAMPLES
-    cols: list[list[np.ndarray]] = [[] for _ in range(7)]
-    for sh in shapes:
-        for k, v in enumerate(sh.parameters(phis)):
-            cols[k].append(np.asarray(v))
-    a, b, r, g, s, c, hinge = (np.concatenate(x) for x in cols)
+    a, b, r, g, s, c, hinge = _parameters_many(shapes, np.repeat(np.arange(len(shapes)), phis.size),
+                                                np.tile(phis, len(shapes)))
     mj = np.full(a.shape, np.nan)
     keep = ~hinge.astype(bool)
     if np.any(keep):
