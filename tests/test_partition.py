@@ -135,3 +135,35 @@ def test_ends_snap_to_closed_forms_and_degenerate_limits():
     assert tilt_intervals(sq, 0, "left") == ivs
     assert all(iv.hi - iv.lo >= MIN_INTERVAL_WIDTH for iv in ivs)
     assert LOCATE_TOL < BALANCE_PROBE
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_symmetric_parts_partition_once_per_orbit(monkeypatch, sliding):
+    """A part that a rotation about its CG maps onto itself (edge i to i + shift) has, from node
+    (e + shift, P), the partition of (e, P) with every outcome edge moved by the shift: the
+    partitions computed once per orbit equal the ones computed node by node."""
+    import quasistatic.palms.partition as partition_module
+    from quasistatic import Part
+    from quasistatic.palms.partition import tilt_partitions
+
+    ang = 2 * math.pi * np.arange(12) / 12 + 0.3
+    hexagon2 = np.array([[2.0, 0.0], [1.0, 1.0], [-1.0, 1.2], [-2.0, 0.0], [-1.0, -1.0],
+                         [1.0, -1.2]])  # centrally symmetric only: order 2, shift 3
+    shapes = [(builtin_part(n).vertices, n) for n in ("rectangle-3x2", "square", "hexagon")]
+    shapes += [(np.c_[np.cos(ang), np.sin(ang)], "regular 12-gon"), (hexagon2, "hexagon2")]
+    for vertices, name in shapes:
+        def fresh(vertices=vertices, name=name):
+            return Part.create(vertices, name=name)  # the partitions are cached per part object
+
+        part = fresh()
+        nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
+        by_orbit = tilt_partitions(part, nodes, sliding_transfer=sliding, min_opening=0.2)
+        with monkeypatch.context() as mp:
+            mp.setattr(partition_module, "rotation_symmetry", lambda part: (1, 0))
+            direct = tilt_partitions(fresh(), nodes, sliding_transfer=sliding, min_opening=0.2)
+        for n in nodes:
+            a, b = by_orbit[n], direct[n]
+            assert [key(iv) for iv in a] == [key(iv) for iv in b], (name, n)
+            ends = [x for iv in a for x in (iv.lo, iv.hi)]
+            assert ends == pytest.approx([x for iv in b for x in (iv.lo, iv.hi)],
+                                         abs=LOCATE_TOL), (name, n)

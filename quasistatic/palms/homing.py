@@ -70,10 +70,11 @@ from typing import Any
 
 from ..errors import InputError
 from ..mu_crit import frictionally_unstable
-from ..part import GEOMETRY_TOL, Part
+from ..part import Part
 from .graph import PALMS, Node, check_graph_size, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
 from .plan import VALIDATION_STEP, PlanStep, SqueezePredicate, controls_of, parse_state
+from .symmetry import rotation_symmetry
 from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
 
 __all__ = [
@@ -104,10 +105,6 @@ MAX_ATTEMPTS = 12
 #: of the squeeze, and the whole baseline need not be followed.
 SWEEP_PROBE = VALIDATION_STEP
 
-#: Rotations of the outline about the CG are symmetries when every vertex lands within this
-#: fraction of the part's size of a vertex (the geometry tolerance of :mod:`quasistatic.part`).
-SYMMETRY_TOL = GEOMETRY_TOL
-
 
 # ------------------------------------------------------------------------------ partition
 def partition(part: Part, edge: int, palm: str, *, sliding_transfer: bool = True,
@@ -133,36 +130,6 @@ def _partitions(part: Part, states: Sequence[Node], sliding_transfer: bool,
 
 
 # ------------------------------------------------------------------------------ symmetry
-def rotation_symmetry(part: Part) -> tuple[int, int]:
-    """``(order, shift)`` of the rotation group of the outline and CG (Sec. 8.1.1).
-
-    The group is cyclic; its generator (the smallest rotation about the CG mapping every vertex of
-    the outline onto a vertex) maps hull edge i to hull edge ``i + shift`` (mod m). ``(1, 0)``
-    for an asymmetric part.
-
-    >>> from quasistatic.part import builtin_part
-    >>> rotation_symmetry(builtin_part("rectangle-3x2")), rotation_symmetry(builtin_part("hexagon"))
-    ((2, 2), (6, 1))
-    """
-    v = part.vertices - part.cg
-    hv = part.hull_vertices - part.cg
-    m = len(hv)
-    tol = SYMMETRY_TOL * part.size
-    r0 = math.hypot(float(hv[0, 0]), float(hv[0, 1]))
-    a0 = math.atan2(float(hv[0, 1]), float(hv[0, 0]))
-    for j in range(1, m):
-        rj = math.hypot(float(hv[j, 0]), float(hv[j, 1]))
-        if abs(rj - r0) > tol:
-            continue
-        a = math.atan2(float(hv[j, 1]), float(hv[j, 0])) - a0
-        c, s = math.cos(a), math.sin(a)
-        rot = v @ [[c, s], [-s, c]]
-        if all(min(math.hypot(float(p[0] - q[0]), float(p[1] - q[1])) for q in v) <= tol
-               for p in rot):
-            return m // j if m % j == 0 else 1, j
-    return 1, 0
-
-
 def state_orbits(part: Part) -> dict[Node, frozenset[Node]]:
     """Each stable state's orbit under the rotation group (states of one palm)."""
     order, shift = rotation_symmetry(part)

@@ -26,6 +26,8 @@ composed again between those openings, so runs narrower than a grid cell are fou
 within :data:`SNAP_TOL` of a closed-form critical opening are put at it. Then ONE model tilt per
 elementary interval (at its midpoint, batched) checks its outcome; a node whose check fails is
 partitioned by the batched tilt on :data:`PARTITION_GRID` openings alone.
+Of the nodes of one orbit of the part's rotation group only one is partitioned; the others
+follow by moving every edge index (:func:`tilt_partitions`).
 
 :func:`batched_tilt` is the model's event-driven tilt for many openings at once (the decisions
 of :func:`quasistatic.palms.tilt.tilt_outcome` on numpy arrays; a few stragglers finish in the
@@ -57,6 +59,7 @@ from .energy import (
 )
 from .energy import _descend as _scalar_descend
 from .manipulator import BETA_TOL, check_palm
+from .symmetry import rotation_symmetry
 
 __all__ = [
     "PARTITION_GRID",
@@ -599,7 +602,12 @@ def tilt_partition(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool =
 def tilt_partitions(part: Part, nodes: Any, *, sliding_transfer: bool = True,
                     min_opening: float = 0.0) -> dict[tuple[int, str], tuple[Any, ...]]:
     """:func:`tilt_partition` of several ``(stable edge, palm)`` nodes, computed in one batch
-    (as the transition graph needs them); cached per part."""
+    (as the transition graph needs them); cached per part.
+
+    A part with a non-trivial rotation group (:func:`quasistatic.palms.symmetry.rotation_symmetry`:
+    a rotation about the CG maps edge i onto edge i + shift) looks the same to the device from
+    (e, P) and (e + shift, P): only one node per orbit is partitioned, the others get its runs
+    with every outcome edge moved by the shift."""
     sliding = bool(sliding_transfer)
     lo_lim = float(min_opening)
     b = _batch_of(part)
@@ -609,9 +617,41 @@ def tilt_partitions(part: Part, nodes: Any, *, sliding_transfer: bool = True,
     if todo:
         from .hops import _hop_partitions
 
-        for n, runs in _hop_partitions(part, b, todo, sliding, lo_lim).items():
-            cache[(n, sliding, lo_lim)] = runs
+        # one node per orbit of the rotation group, the others by moving every edge index
+        rep = {n: _representative(b, n) for n in todo}
+        first = [r for r in dict.fromkeys(r for r, _ in rep.values())
+                 if (r, sliding, lo_lim) not in cache]
+        if first:
+            for n, runs in _hop_partitions(part, b, first, sliding, lo_lim).items():
+                cache[(n, sliding, lo_lim)] = runs
+        for n, (r, off) in rep.items():
+            if n != r:
+                cache[(n, sliding, lo_lim)] = _shifted(cache[(r, sliding, lo_lim)], off, b.m)
     return {n: cache[(n, sliding, lo_lim)] for n in want}
+
+
+def _representative(b: _Batch, node: tuple[int, str]) -> tuple[tuple[int, str], int]:
+    """``(representative, offset)``: the node of ``node``'s orbit under the rotation group
+    (:func:`quasistatic.palms.symmetry.rotation_symmetry`) with the smallest edge index, and the
+    edge offset that maps it to ``node``."""
+    hit = b.cache.get("symmetry")
+    if hit is None:
+        hit = b.cache["symmetry"] = rotation_symmetry(b.part)
+    order, shift = hit
+    e, p = node
+    orbit = [((e - k * shift) % b.m, k) for k in range(order)]
+    e0 = min(o for o, _ in orbit)
+    return (e0, p), (e - e0) % b.m
+
+
+def _shifted(runs: tuple[Any, ...], offset: int, m: int) -> tuple[Any, ...]:
+    """The partition ``runs`` of a node mapped by a rotation of the part onto itself that moves
+    every edge index by ``offset``: the same openings, every outcome edge moved by ``offset``."""
+    if offset == 0:
+        return runs
+    return tuple(type(iv)(iv.lo, iv.hi, iv.to_edge if iv.to_edge is None
+                          else (iv.to_edge + offset) % m, iv.to_palm, iv.sliding_transfer,
+                          iv.kind) for iv in runs)
 
 
 _CACHE: list[Any] = []
