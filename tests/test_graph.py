@@ -528,3 +528,52 @@ def test_default_graph_is_the_exact_model_graph():
             assert any(c - 2e-7 <= lo and hi <= d + 2e-7 for c, d in b.openings)
     lem = transition_graph(part, method="lemma9", annotate=False)
     assert g.arc(Node(0, "left"), Node(2, "right")) != lem.arc(Node(0, "left"), Node(2, "right"))
+
+
+# ---------------------------------------------------------------------- components, digraph
+def _random_digraph(rng: np.random.Generator, n: int, p: float) -> tuple[list[int], list]:
+    nodes = [int(i) for i in rng.permutation(n)]
+    arcs = [(u, v) for u in range(n) for v in range(n) if rng.random() < p]
+    return nodes, arcs
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_components_agree_with_networkx_on_random_digraphs(seed):
+    """Two independent routes: the graph's own Tarjan and networkx, on seeded random digraphs
+    (self-loops, isolated nodes, sparse chains and dense tangles)."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 30))
+    nodes, arcs = _random_digraph(rng, n, float(rng.choice([0.02, 0.08, 0.2, 0.5])))
+    ours = G._strongly_connected_components(nodes, arcs)
+    dg = nx.DiGraph()
+    dg.add_nodes_from(nodes)
+    dg.add_edges_from(arcs)
+    theirs = list(nx.strongly_connected_components(dg))
+    assert sorted(map(sorted, ours)) == sorted(map(sorted, theirs))
+    assert sum(map(len, ours)) == n  # a partition of the nodes
+
+
+def test_components_of_degenerate_digraphs():
+    assert G._strongly_connected_components([], []) == []
+    assert G._strongly_connected_components(["a"], [("a", "a")]) == [{"a"}]
+    ring = list(range(500))  # one long cycle: no recursion limit
+    assert G._strongly_connected_components(ring, [(i, (i + 1) % 500) for i in ring]) == [
+        set(ring)]
+    with pytest.raises(InputError, match="arcs"):
+        G._strongly_connected_components([1], [(1, 2)])
+
+
+@pytest.mark.parametrize("name", ["square", "rectangle-3x2", "triangle", "hexagon"])
+def test_digraph_is_the_graph(name):
+    """The networkx view (built on first use) has the states and the arcs, each with its
+    GraphArc; its components are the graph's."""
+    g = transition_graph(builtin_part(name))
+    assert list(g.digraph.nodes) == list(g.states)
+    assert [(u, v, d["arc"]) for u, v, d in g.digraph.edges(data=True)] == [
+        (a.source, a.target, a) for a in g.arcs]
+    assert {frozenset(c) for c in nx.strongly_connected_components(g.digraph)} == {
+        frozenset(c) for c in g.components}
+    assert g.digraph is g.digraph  # built once
+    assert all(g.has_node(s) for s in g.states) and not g.has_node(Node(99, "left"))
+    assert g.arc(Node(99, "left"), g.states[0]) is None
+    assert all(g.arc(a.source, a.target) is a for a in g.arcs)

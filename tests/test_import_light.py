@@ -97,11 +97,12 @@ def _cli_loads(package: str, argv: list[str]) -> set[str]:
 
 def test_fscells_graph_loads_only_what_it_runs():
     """The squeeze graph needs the two-palm device and the FS-cell analysis: not the grasps,
-    the dynamics, an LP solver or the other commands."""
+    the dynamics, an LP solver, networkx (the graph's components are its own) or the other
+    commands."""
     loaded = _cli_loads("fscells", ["graph", "rectangle-3x2", "--mu", "0.5"])
     assert "fscells.device.annotate" in loaded  # the probe saw the command run
     assert _under(loaded, ("fscells.grasp", "quasistatic.dynamics", "cvxpy", "scipy.optimize",
-                           "sympy", "matplotlib")) == []
+                           "sympy", "matplotlib", "networkx")) == []
     assert {m for m in loaded if m.startswith("fscells.cli.")} == {"fscells.cli.graph"}
 
 
@@ -109,7 +110,8 @@ def test_quasistatic_graph_loads_only_what_it_runs():
     loaded = _cli_loads("quasistatic", ["graph", "rectangle-3x2", "--json"])
     assert "quasistatic.palms.graph" in loaded
     assert _under(loaded, ("fscells", "quasistatic.dynamics", "quasistatic.palms.homing",
-                           "quasistatic.cone", "scipy", "cvxpy", "sympy", "matplotlib")) == []
+                           "quasistatic.cone", "scipy", "cvxpy", "sympy", "matplotlib",
+                           "networkx")) == []
     assert {m for m in loaded if m.startswith("quasistatic.cli.")} == {
         "quasistatic.cli.framework", "quasistatic.cli.graph"}
 

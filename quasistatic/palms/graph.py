@@ -52,6 +52,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -188,7 +189,7 @@ class TransitionGraph:
     ``components`` are the strongly connected components (each sorted, largest first, ties by
     their first node); ``orientable`` is True iff all stable states form one component.
     ``digraph`` is the same graph as a :class:`networkx.DiGraph` whose arcs carry the
-    :class:`GraphArc` under the key ``"arc"``.
+    :class:`GraphArc` under the key ``"arc"`` (built on first use: networkx is imported then).
     """
 
     part_name: str
@@ -199,7 +200,6 @@ class TransitionGraph:
     arcs: tuple[GraphArc, ...]
     components: tuple[tuple[Node, ...], ...]
     orientable: bool
-    digraph: Any = field(repr=False, compare=False)
     method: str = "exact"
     lemma9_differences: tuple[Lemma9Difference, ...] | None = None
 
@@ -207,13 +207,31 @@ class TransitionGraph:
     def states(self) -> tuple[Node, ...]:
         return tuple(n.node for n in self.nodes)
 
+    @cached_property
+    def digraph(self) -> Any:
+        """The graph as a :class:`networkx.DiGraph`: the states in order, each arc with its
+        :class:`GraphArc` under ``"arc"``."""
+        import networkx as nx
+
+        dg = nx.DiGraph()
+        dg.add_nodes_from(self.states)
+        for a in self.arcs:
+            dg.add_edge(a.source, a.target, arc=a)
+        return dg
+
+    @cached_property
+    def _arc_of(self) -> dict[tuple[Node, Node], GraphArc]:
+        return {(a.source, a.target): a for a in self.arcs}
+
     def has_node(self, node: Node) -> bool:
-        return node in self.digraph
+        return node in self.states
 
     def arc(self, source: Node, target: Node) -> GraphArc | None:
         """The arc ``source -> target``, or None."""
-        data = self.digraph.get_edge_data(source, target)
-        return None if data is None else data["arc"]
+        try:
+            return self._arc_of.get((source, target))
+        except TypeError:  # an unhashable "node" is no node of the graph
+            return None
 
     def arcs_from(self, source: Node) -> tuple[GraphArc, ...]:
         return tuple(a for a in self.arcs if a.source == source)
@@ -375,8 +393,6 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     >>> [str(n) for n in g.components[0]], g.arcs[0].tilt, g.arcs[0].openings[0][1]
     (['0:left', '1:right'], 'cw', 2.0943951023931953)
     """
-    import networkx as nx
-
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic.Part")
     check_graph_size(part)
@@ -388,12 +404,10 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
 
     states = [Node(i, p) for i in part.stable_edges for p in PALMS]
     state_set = set(states)
-    dg = nx.DiGraph()
     nodes = []
     for s in states:
         crit, flag = _mu_annotation(part, s.edge, s.palm, mu_f) if annotate else (None, None)
         nodes.append(GraphNode(s, crit, flag))
-        dg.add_node(s)
 
     if method == "exact" and phi_min < math.pi:
         from .partition import tilt_partitions
@@ -422,15 +436,72 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
             arc = GraphArc(s, target, "cw" if s.palm == "left" else "ccw", openings,
                            slide_of[target])
             arcs.append(arc)
-            dg.add_edge(s, target, arc=arc)
 
-    comps = [tuple(sorted(c)) for c in nx.strongly_connected_components(dg)]
+    comps = [tuple(sorted(c)) for c in _strongly_connected_components(
+        states, [(a.source, a.target) for a in arcs])]
     comps.sort(key=lambda c: (-len(c), c[0]))
     orientable = len(states) > 0 and len(comps) == 1
     diffs = (lemma9_differences(part, sliding_transfer=sliding, min_opening=phi_min)
              if compare else None)
     return TransitionGraph(part.name, sliding, phi_min, mu_f, tuple(nodes), tuple(arcs),
-                           tuple(comps), orientable, dg, method, diffs)
+                           tuple(comps), orientable, method, diffs)
+
+
+def _strongly_connected_components(
+    nodes: Sequence[Any], arcs: Iterable[tuple[Any, Any]]
+) -> list[set[Any]]:
+    """The strongly connected components of the digraph (``nodes``, ``arcs``), Tarjan's
+    algorithm without recursion (the graph command does not import networkx for it).
+
+    Every node is in exactly one component; arcs between unknown nodes are refused.
+
+    >>> sorted(sorted(c) for c in _strongly_connected_components(
+    ...     [1, 2, 3, 4], [(1, 2), (2, 1), (2, 3), (4, 4)]))
+    [[1, 2], [3], [4]]
+    """
+    succ: dict[Any, list[Any]] = {n: [] for n in nodes}
+    for u, v in arcs:
+        if u not in succ or v not in succ:
+            raise InputError("arcs", (u, v), "arcs between the given nodes")
+        succ[u].append(v)
+    index: dict[Any, int] = {}  # discovery order
+    low: dict[Any, int] = {}  # smallest index reachable through the DFS subtree and one back arc
+    on_stack: set[Any] = set()
+    stack: list[Any] = []
+    out: list[set[Any]] = []
+    for root in succ:
+        if root in index:
+            continue
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        work = [(root, iter(succ[root]))]
+        while work:
+            v, children = work[-1]
+            for w in children:
+                if w not in index:
+                    index[w] = low[w] = len(index)
+                    stack.append(w)
+                    on_stack.add(w)
+                    work.append((w, iter(succ[w])))
+                    break
+                if w in on_stack:
+                    low[v] = min(low[v], index[w])
+            else:
+                work.pop()
+                if work:
+                    parent = work[-1][0]
+                    low[parent] = min(low[parent], low[v])
+                if low[v] == index[v]:
+                    comp = set()
+                    while True:
+                        w = stack.pop()
+                        on_stack.discard(w)
+                        comp.add(w)
+                        if w == v:
+                            break
+                    out.append(comp)
+    return out
 
 
 def _arc_target(iv: Any, start: Node, sliding: bool) -> Node | None:
