@@ -4,7 +4,7 @@ Run:  .venv/bin/python examples/bench_startup.py [--repeat 9] [--quick]
 
 Each command runs in a fresh interpreter ``--repeat`` times; the table gives the minimum (the
 figure least inflated by other load on the machine) and the median wall time, and the ratio of
-the minimum to that of ``import numpy`` (the floor of any command: every one needs numpy).
+the minimum to that of ``import numpy`` (the floor of any command that computes: each needs numpy).
 Targets: ``quasistatic --help`` under 0.5 s, ``quasistatic mu-crit rectangle-3x2`` under 0.8 s.
 The load average is printed with the figures. ``--quick`` runs each command once, without the
 warm-up run (CI: checks that every command starts).
@@ -26,9 +26,14 @@ COMMANDS = {
     "python -c pass": ["-c", "pass"],
     "import numpy": ["-c", "import numpy"],
     "import quasistatic": ["-c", "import quasistatic"],
+    "import fscells": ["-c", "import fscells"],
     "quasistatic --help": ["-m", "quasistatic", "--help"],
     "quasistatic mu-crit rectangle-3x2": ["-m", "quasistatic", "mu-crit", "rectangle-3x2"],
+    "quasistatic graph rectangle-3x2 --json": ["-m", "quasistatic", "graph", "rectangle-3x2",
+                                               "--json"],
     "fscells --help": ["-m", "fscells", "--help"],
+    "fscells graph rectangle-3x2 --mu 0.5 --json": ["-m", "fscells", "graph", "rectangle-3x2",
+                                                    "--mu", "0.5", "--json"],
 }
 
 
@@ -39,7 +44,7 @@ def main() -> None:
     args = ap.parse_args()
     repeat = 1 if args.quick else max(1, args.repeat)
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {repeat} runs each")
-    print(f"{'command':<36}{'min s':>8}{'median s':>10}{'min / numpy':>13}")
+    print(f"{'command':<46}{'min s':>8}{'median s':>10}{'min / numpy':>13}")
     numpy_min = None
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     for name, argv in COMMANDS.items():
@@ -56,7 +61,7 @@ def main() -> None:
         if name == "import numpy":
             numpy_min = best
         ratio = f"{best / numpy_min:.2f}" if numpy_min else "-"
-        print(f"{name:<36}{best:>8.3f}{statistics.median(times):>10.3f}{ratio:>13}")
+        print(f"{name:<46}{best:>8.3f}{statistics.median(times):>10.3f}{ratio:>13}")
 
 
 if __name__ == "__main__":
