@@ -25,6 +25,10 @@ from tests.polygons import random_part
 #: orientation: a few ulps of O(size) products.
 DATA_TOL = 1e-12
 
+#: Distance (rad) from a partition end within which an opening is not compared with the scalar
+#: model: the model's flicker at a critical opening (<= 1e-7) and the root finder's tolerance.
+END_PROBE = 1e-6
+
 
 def _grid(k=64):
     return H._clamp((np.arange(k) + 0.5) * (math.pi / k))
@@ -134,6 +138,74 @@ def test_every_run_has_the_scalar_model_outcome(n, seed):
                 assert (iv.to_edge, iv.to_palm, iv.kind) == want
                 narrow += iv.hi - iv.lo < math.pi / H.HOP_GRID
     assert narrow > 0
+
+
+def test_dips_flag_two_sign_changes_inside_and_not_monotone_or_far_conditions():
+    """_dips on hand-made conditions over [0, 1] (ends and one-sided differences 1e-6 inside):
+    (x - 0.3)(x - 0.4) changes sign twice inside (flagged, either sign); 1 + x and
+    (x - 0.5)^2 + 1 keep their sign far from zero (not flagged); 0.2 - x changes sign once
+    (not a dip: the roots of a sign change are found as such)."""
+    h = 1e-6
+    funcs = [lambda x: (x - 0.3) * (x - 0.4), lambda x: -(x - 0.3) * (x - 0.4),
+             lambda x: 1.0 + x, lambda x: (x - 0.5) ** 2 + 1.0, lambda x: 0.2 - x]
+    def at(x):
+        return np.array([f(x) for f in funcs])
+
+    got, t_min = H._dips(at(0.0), at(h), at(1.0), at(1.0 - h), np.array(1.0), np.array(h),
+                         np.array(h))
+    assert got.tolist() == [True, True, False, False, False]
+    assert t_min[:2] == pytest.approx([0.35, 0.35], abs=1.0 / 32)  # the dip's middle
+
+
+def _ellipse_ngons(seed: int, count: int) -> dict[str, object]:
+    """The random N-gons of ``examples/bench_graph.py`` (``random_ngon``: N points on an
+    ellipse with axes 1 and 1..2, the CG displaced), N drawn in 5..30, by name."""
+    from quasistatic import Part
+
+    rng = np.random.default_rng(seed)
+    out = {}
+    for _ in range(count):
+        n = int(rng.integers(5, 31))
+        while True:
+            ang = np.sort(rng.uniform(0.0, 2 * math.pi, n))
+            if np.min(np.diff(np.r_[ang, ang[0] + 2 * math.pi])) < 0.2 / n:
+                continue
+            pts = np.c_[rng.uniform(1.0, 2.0) * np.cos(ang), np.sin(ang)]
+            try:
+                part = Part.create(pts, cg=rng.uniform(-0.3, 0.3, 2), name=f"{n}-gon")
+            except ValueError:
+                continue
+            break
+        out[part.name] = part
+    return out
+
+
+@pytest.mark.parametrize("name, edge, palm, lo, hi", [
+    # a slope condition at a breakpoint the descent passes dips through zero and back inside
+    # one cell (two sign changes): runs of 23:right and 17:right
+    ("29-gon", 17, "left", 1.38, 1.42),
+    # a piece's middle lies past the end of a run that a four-point contact closes: 18:left
+    ("23-gon", 21, "right", 2.73, 2.77),
+    # runs checked at their middles, slivers of the model's flicker included: 10:right
+    ("24-gon", 5, "left", 1.66, 1.69),
+])
+def test_runs_inside_one_cell_found_on_seeded_ngons(name, edge, palm, lo, hi):
+    """Runs narrower than a cell of the hop grid that dense probing with the scalar model
+    finds on seeded random N-gons (no sliding transfer): the partition has each of them.
+    Checked at 241 openings of ``[lo, hi]``, away from the partition's ends."""
+    part = _ellipse_ngons(11, 12)[name]
+    geo = _Geometry(part)
+    runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=False)[(edge, palm)]
+    ends = np.array([iv.hi for iv in runs])
+    seen = set()
+    for x in np.linspace(lo, hi, 241):
+        iv = runs[min(int(np.searchsorted(ends, x)), len(runs) - 1)]
+        if min(x - iv.lo, iv.hi - x) < END_PROBE:
+            continue
+        want = _tilt_key(_model_tilt(geo, edge, palm, float(x), True), palm)
+        assert (iv.to_edge, iv.to_palm, iv.kind) == want, x
+        seen.add(want)
+    assert len(seen) >= 2  # the window holds a run narrower than a cell and its neighbours
 
 
 def test_lemma9_values_hand_derived_and_equal_to_lemma9_openings():

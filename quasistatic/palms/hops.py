@@ -334,6 +334,65 @@ def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
     return np.where(inside, np.hypot(p, q), ends)
 
 
+#: Step (rad) of the one-sided differences that tell whether a condition's magnitude falls
+#: inward from the ends of a cell or segment: far above the conditions' round-off (~1e-15 of
+#: their O(1) size), far below a cell (~0.025 rad).
+_DIP_STEP = 1e-6
+
+#: A condition with the same sign at both ends of a cell or segment can still change sign twice
+#: inside (a near-tangency: an equilibrium that appears and vanishes again within the cell). When
+#: its magnitude falls inward from both ends, the cubic Hermite interpolant of the ends' values
+#: and one-sided slopes predicts its smallest magnitude inside; below this fraction of the
+#: smaller end magnitude the interval is examined for the two sign changes.
+_DIP_FRACTION = 0.5
+
+#: Points of the Hermite interpolant at which its smallest magnitude is read.
+_HERMITE_T = np.linspace(0.0, 1.0, 33)[1:-1]
+
+
+def _dips(fa: np.ndarray, fa_in: np.ndarray, fb: np.ndarray, fb_in: np.ndarray,
+          width: np.ndarray, step_a: np.ndarray, step_b: np.ndarray) -> np.ndarray:
+    r"""Whether a condition with values ``fa``, ``fb`` at the ends of an interval of ``width``
+    (``fa_in``, ``fb_in`` at ``step_a``, ``step_b`` inside them) may change sign twice inside:
+    the same sign at both ends, the magnitude :math:`g = \pm f` falling inward from both, and
+    the cubic Hermite interpolant of :math:`g` on the interval dipping below
+    :data:`_DIP_FRACTION` of :math:`\min(g_a, g_b)` (elementwise; the arrays broadcast)."""
+    fa, fa_in, fb, fb_in, width, step_a, step_b = np.broadcast_arrays(
+        fa, fa_in, fb, fb_in, width, step_a, step_b)
+    pos = fa >= 0.0
+    sg = np.where(pos, 1.0, -1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ma = sg * (fa_in - fa) / step_a
+        mb = sg * (fb - fb_in) / step_b
+    out = (pos == (fb >= 0.0)) & (ma < 0.0) & (mb > 0.0) & (step_a > 0.0) & (step_b > 0.0)
+    t_min = np.full(out.shape, np.nan)
+    idx = np.nonzero(out)
+    if idx[0].size:
+        t = _HERMITE_T[None, :]
+        ga, gb = (sg * fa)[idx][:, None], (sg * fb)[idx][:, None]
+        w = width[idx][:, None]
+        herm = (ga * (2 * t**3 - 3 * t**2 + 1) + w * ma[idx][:, None] * (t**3 - 2 * t**2 + t)
+                + gb * (-2 * t**3 + 3 * t**2) + w * mb[idx][:, None] * (t**3 - t**2))
+        out[idx] = herm.min(axis=1) < _DIP_FRACTION * np.minimum(ga, gb)[:, 0]
+        t_min[idx] = _HERMITE_T[herm.argmin(axis=1)]
+    return out, t_min
+
+
+def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, x: np.ndarray,
+            fa: np.ndarray, fb: np.ndarray, s: float, forbid: bool
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The conditions (``kinds`` at breakpoint ``codes`` of node ``nodes``' hop) flagged by
+    :func:`_dips`, evaluated at their predicted smallest point ``x``: ``(crosses, near, f)``:
+    the value there has the other sign than at the ends ``fa``, ``fb`` (two sign changes, one
+    on each side of ``x``), or its magnitude is below :data:`_DIP_FRACTION` of the ends' (the
+    interpolant was not accurate enough to tell: the interval is sampled), and the value."""
+    f = _conditions(b, nodes, codes, kinds, _clamp(x), s, forbid)
+    sg = np.where(fa >= 0.0, 1.0, -1.0)
+    crosses = sg * f < 0.0
+    near = ~crosses & (sg * f < _DIP_FRACTION * np.minimum(sg * fa, sg * fb))
+    return crosses, near, f
+
+
 def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool,
                data: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
     r"""The region conditions of the hop of node ``n`` at opening ``phi`` and its re-settling
@@ -491,39 +550,89 @@ def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return hit
 
 
-def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
-            s: float, forbid: bool) -> np.ndarray:
-    """``moving[n, i]``: the hop of node n may change inside the cell ``(xs[i], xs[i + 1])``:
-    it differs at the cell's ends, or one of its conditions (:func:`_hop_state` and
-    :func:`_slope_conditions` at the breakpoints its descent visits at either end) changes
-    sign across the cell, or a four-point contact inside the cell involves one of those
-    breakpoints. A hop that changes and changes back inside one cell is seen by its
-    conditions (each one sign change) unless a single condition changes sign twice there."""
-    m2, k = 2 * b.m, xs.size
-    ph = _clamp(xs)
+def _grid_region(b: _Batch, walk: dict[str, np.ndarray], ph: np.ndarray, s: float,
+                 forbid: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every node's region conditions ``(m2, k, _DOWN_PLUS)`` and its hop's energy weights
+    ``c_l``, ``c_r`` ``(m2, k)`` at the (clamped) openings ``ph`` of the walk tables ``walk``."""
+    m2, k = 2 * b.m, ph.size
     codes = np.repeat(np.arange(m2), k)
     none = np.zeros(m2 * k, dtype=bool)
     data = (*(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r")),
             walk["ta_m"].ravel() if forbid else none, walk["ta_p"].ravel() if forbid else none)
     region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid, data)
-    region = region.reshape(m2, k, -1) >= 0.0
-    c_l, c_r = c_l.reshape(m2, k, 1), c_r.reshape(m2, k, 1)
+    return region.reshape(m2, k, -1), c_l.reshape(m2, k), c_r.reshape(m2, k)
+
+
+#: The slope conditions (:func:`_slope_conditions`): the walk tables' one-sided support
+#: derivatives they weigh, and the offset (+tol for _DOWN_PLUS, -tol for _DOWN_MINUS).
+_SLOPES = (("dr_l", "dr_r", 1.0), ("dl_l", "dl_r", -1.0))
+
+
+def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
+            s: float, forbid: bool, inner: tuple[dict, dict] | None = None
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """``(moving, dipping)``; ``moving[n, i]``: the hop of node n may change inside the cell
+    ``(xs[i], xs[i + 1])``:
+    it differs at the cell's ends, or one of its conditions (:func:`_hop_state` and
+    :func:`_slope_conditions` at the breakpoints its descent visits at either end) changes
+    sign across the cell or may change sign twice inside it (:func:`_dips`, from the walk
+    tables ``inner`` at :data:`_DIP_STEP` inside each cell's ends, confirmed at the dip by
+    :func:`_at_dip`; ``dipping[n, i]`` marks those), or a four-point contact inside the cell
+    involves one of those breakpoints."""
+    k = xs.size
+    ph = _clamp(xs)
+    region, c_l, c_r = _grid_region(b, walk, ph, s, forbid)
+    dipping = np.zeros((2 * b.m, k - 1), dtype=bool)
     vis = table.visited
     near = vis[:, :-1] | vis[:, 1:]
     out = table.next[:, :-1] != table.next[:, 1:]
     out |= table.crossed[:, :-1] != table.crossed[:, 1:]
     out |= table.last[:, :-1] != table.last[:, 1:]
-    out |= (region[:, :-1] != region[:, 1:]).any(axis=2)
-    for name_l, name_r, off in (("dr_l", "dr_r", b.tol), ("dl_l", "dl_r", -b.tol)):
-        val = c_l * walk[name_l].T[None, :, :] + c_r * walk[name_r].T[None, :, :] + off
-        pos = val >= 0.0
-        out |= ((pos[:, :-1] != pos[:, 1:]) & near).any(axis=2)
+    out |= ((region[:, :-1] >= 0.0) != (region[:, 1:] >= 0.0)).any(axis=2)
+    nn, ii, cc = np.nonzero(near)  # (node, cell, breakpoint) of the slope conditions
+    slopes = []
+    for name_l, name_r, sign in _SLOPES:
+        jj = ii + 1
+        fa = c_l[nn, ii] * walk[name_l][cc, ii] + c_r[nn, ii] * walk[name_r][cc, ii] + sign * b.tol
+        fb = c_l[nn, jj] * walk[name_l][cc, jj] + c_r[nn, jj] * walk[name_r][cc, jj] + sign * b.tol
+        slopes.append((fa, fb))
+        flip = (fa >= 0.0) != (fb >= 0.0)
+        out[nn[flip], ii[flip]] = True
+    if inner is not None:
+        ph_a, ph_b = _clamp(xs[:-1] + _DIP_STEP), _clamp(xs[1:] - _DIP_STEP)
+        reg_a, cl_a, cr_a = _grid_region(b, inner[0], ph_a, s, forbid)
+        reg_b, cl_b, cr_b = _grid_region(b, inner[1], ph_b, s, forbid)
+        width = ph[1:] - ph[:-1]
+        step_a, step_b = ph_a - ph[:-1], ph[1:] - ph_b
+        flag, t_min = _dips(region[:, :-1], reg_a, region[:, 1:], reg_b, width[None, :, None],
+                            step_a[None, :, None], step_b[None, :, None])
+        rn, ri, rk = np.nonzero(flag)
+        cand = [(rn, ri, np.zeros(rn.size, dtype=np.intp), rk, t_min[rn, ri, rk],
+                 region[rn, ri, rk], region[rn, ri + 1, rk])]
+        wa, wb = inner
+        for (name_l, name_r, sign), (fa, fb), kind in zip(_SLOPES, slopes,
+                                                           (_DOWN_PLUS, _DOWN_MINUS), strict=True):
+            fa_in = (cl_a[nn, ii] * wa[name_l][cc, ii] + cr_a[nn, ii] * wa[name_r][cc, ii]
+                     + sign * b.tol)
+            fb_in = (cl_b[nn, ii] * wb[name_l][cc, ii] + cr_b[nn, ii] * wb[name_r][cc, ii]
+                     + sign * b.tol)
+            flag, t_min = _dips(fa, fa_in, fb, fb_in, width[ii], step_a[ii], step_b[ii])
+            q = np.flatnonzero(flag)
+            cand.append((nn[q], ii[q], cc[q], np.full(q.size, kind), t_min[q], fa[q], fb[q]))
+        n_d, i_d, c_d, k_d, t_d, fa_d, fb_d = (np.concatenate(col) for col in zip(*cand,
+                                                                                   strict=True))
+        if n_d.size:
+            x_d = xs[i_d] + t_d * (xs[i_d + 1] - xs[i_d])
+            crosses, near_zero, _ = _at_dip(b, n_d, c_d, k_d, x_d, fa_d, fb_d, s, forbid)
+            keep = crosses | near_zero
+            out[n_d[keep], i_d[keep]] = True
+            dipping[n_d[keep], i_d[keep]] = True
     cf, c1, c2 = _four_point_contacts(b)
     cell = np.searchsorted(xs, cf) - 1
     ok = (cell >= 0) & (cell < k - 1)
     for i, a, z in zip(cell[ok].tolist(), c1[ok].tolist(), c2[ok].tolist(), strict=True):
         out[:, i] |= near[:, i, a] | near[:, i, z]
-    return out
+    return out, dipping
 
 
 def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
@@ -655,7 +764,8 @@ def _walk(b: _Batch, t: dict[str, np.ndarray], start: np.ndarray, cols: np.ndarr
 
 def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
                      xs: np.ndarray, jobs: list[tuple[int, int, float, float, tuple, tuple]],
-                     s: float, forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
+                     s: float, forbid: bool, dipping: np.ndarray | None = None
+                     ) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
     """:func:`_locate_hops` by the roots of the hop's conditions (:func:`_conditions`) instead of
     multisection.
 
@@ -700,7 +810,9 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
         sub = [jobs[j] for j in todo]
         res, seen = _locate_pass(b, walk, xs, sub, [sorted(cf[list(use[j])].tolist()
                                                            + balance[jobs[j][1]])
-                                                    for j in todo], cand[todo], s, forbid)
+                                                    for j in todo], cand[todo], s, forbid,
+                                 None if dipping is None else
+                                 np.array([dipping[job[0], job[1]] for job in sub], dtype=bool))
         again = []
         for j, r, v in zip(todo, res, seen, strict=True):
             extra = touching(j, v) - use[j]
@@ -737,7 +849,8 @@ _CONTACT_PASSES = 6
 
 def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
-                 contacts: list[list[float]], cand: np.ndarray, s: float, forbid: bool
+                 contacts: list[list[float]], cand: np.ndarray, s: float, forbid: bool,
+                 dip_jobs: np.ndarray | None = None
                  ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
     """One round of :func:`_locate_by_roots` with the given contacts per cell and the
     breakpoints whose conditions are solved (``cand[job, code]``): the changes
@@ -760,42 +873,91 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                 seg_job.append(j)
     sj = np.array(seg_job, dtype=np.intp)
     segn = nodes[sj]
-    x_ends = np.concatenate([seg_lo, seg_hi])
-    ph = _clamp(x_ends)
-    region, _, c_l, c_r = _hop_state(b, np.concatenate([segn, segn]), ph, s, forbid)
-    # support data at the candidate breakpoints: from the walk tables at grid openings,
-    # computed at the others
-    ne = x_ends.size
-    want = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
-    gcol = np.searchsorted(xs, x_ends)
-    on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_ends)
-    data = {name: np.zeros((ne, m2)) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
-    ee, cc0 = np.nonzero(want & on_grid[:, None])
-    for name in data:
-        data[name][ee, cc0] = walk[name][cc0, gcol[ee]]
-    ee, cc0 = np.nonzero(want & ~on_grid[:, None])
-    if ee.size:
-        _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, cc0, ph[ee])
-        for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
-            data[name][ee, cc0] = arr
-    cl2, cr2 = c_l[:, None], c_r[:, None]
-    plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
-    minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
-    vals = np.concatenate([region, plus, minus], axis=1)
-    mask = np.concatenate([np.ones((ne, _DOWN_PLUS), dtype=bool), want, want], axis=1)
     ns = sj.size
+
+    def end_values(x_pts: np.ndarray, want: np.ndarray, nodes_x: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+        """Every condition of the hops of ``nodes_x`` at ``x_pts`` (one point per row), with
+        the mask of those that count (the region conditions, the slope conditions at the
+        candidate breakpoints ``want``); the support data from the walk tables at grid
+        openings, computed at the others."""
+        ph = _clamp(x_pts)
+        region, _, c_l, c_r = _hop_state(b, nodes_x, ph, s, forbid)
+        ne = x_pts.size
+        gcol = np.searchsorted(xs, x_pts)
+        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts)
+        data = {name: np.zeros((ne, m2)) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
+        ee, cc0 = np.nonzero(want & on_grid[:, None])
+        for name in data:
+            data[name][ee, cc0] = walk[name][cc0, gcol[ee]]
+        ee, cc0 = np.nonzero(want & ~on_grid[:, None])
+        if ee.size:
+            _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, cc0, ph[ee])
+            for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
+                data[name][ee, cc0] = arr
+        cl2, cr2 = c_l[:, None], c_r[:, None]
+        plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
+        minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
+        vals = np.concatenate([region, plus, minus], axis=1)
+        mask = np.concatenate([np.ones((ne, _DOWN_PLUS), dtype=bool), want, want], axis=1)
+        return vals, mask
+
+    x_ends = np.concatenate([seg_lo, seg_hi])
+    want_x = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
+    vals, mask = end_values(x_ends, want_x, np.concatenate([segn, segn]))
     seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
+    r_lo, r_hi = x_ends[seg], x_ends[ns + seg]
+    f_lo, f_hi = vals[seg, cc], vals[ns + seg, cc]
+    # a condition of one sign at both ends that may change sign twice inside (_dips, in the
+    # cells whose dips _moving confirmed): split at the dip when its value there has the other
+    # sign, else sampled for the two sign changes; both are solved like the others
+    dj = np.ones(len(jobs), dtype=bool) if dip_jobs is None else dip_jobs
+    ds = np.flatnonzero(dj[sj])
+    if ds.size:
+        lo_x, hi_x = x_ends[:ns][ds], x_ends[ns:][ds]
+        x_in = np.concatenate([np.minimum(lo_x + _DIP_STEP, hi_x),
+                               np.maximum(hi_x - _DIP_STEP, lo_x)])
+        vals_in, _ = end_values(x_in, np.concatenate([cand[sj][ds], cand[sj][ds]]),
+                                np.concatenate([segn[ds], segn[ds]]))
+        nd = ds.size
+        ph_lo, ph_hi = _clamp(lo_x), _clamp(hi_x)
+        ph_i = _clamp(x_in)
+        flag, t_min = _dips(vals[:ns][ds], vals_in[:nd], vals[ns:][ds], vals_in[nd:],
+                            (ph_hi - ph_lo)[:, None], (ph_i[:nd] - ph_lo)[:, None],
+                            (ph_hi - ph_i[nd:])[:, None])
+        r, d_cc = np.nonzero(flag & mask[:ns][ds])
+        if r.size:
+            d_seg = ds[r]
+            kind_d, code_d = _kind_code(d_cc, m2)
+            fa, fb = vals[d_seg, d_cc], vals[ns + d_seg, d_cc]
+            xa, xb = x_ends[d_seg], x_ends[ns + d_seg]
+            xm = xa + t_min[r, d_cc] * (xb - xa)
+            crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb, s,
+                                             forbid)
+            c = np.flatnonzero(crosses)
+            seg = np.concatenate([seg, d_seg[c], d_seg[c]])
+            cc = np.concatenate([cc, d_cc[c], d_cc[c]])
+            r_lo = np.concatenate([r_lo, xa[c], xm[c]])
+            r_hi = np.concatenate([r_hi, xm[c], xb[c]])
+            f_lo = np.concatenate([f_lo, fa[c], fm[c]])
+            f_hi = np.concatenate([f_hi, fm[c], fb[c]])
+            z = np.flatnonzero(near_zero)
+            if z.size:
+                extra = _dip_brackets(b, segn[d_seg[z]], d_cc[z], xa[z], xb[z], fa[z], fb[z],
+                                      s, forbid)
+                if extra[0].size:
+                    seg = np.concatenate([seg, d_seg[z][extra[0]]])
+                    cc = np.concatenate([cc, d_cc[z][extra[0]]])
+                    r_lo, r_hi = np.concatenate([r_lo, extra[1]]), np.concatenate([r_hi, extra[2]])
+                    f_lo, f_hi = np.concatenate([f_lo, extra[3]]), np.concatenate([f_hi, extra[4]])
     if seg.size:
-        kind = np.where(cc < _DOWN_PLUS, cc,
-                        np.where(cc < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
-        code = np.where(cc < _DOWN_PLUS, 0, (cc - _DOWN_PLUS) % m2)
+        kind, code = _kind_code(cc, m2)
         nn = segn[seg]
 
         def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
             return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), s, forbid)
 
-        lo_r, hi_r = _roots(fun, x_ends[seg], x_ends[ns + seg], vals[seg, cc],
-                            vals[ns + seg, cc])
+        lo_r, hi_r = _roots(fun, r_lo, r_hi, f_lo, f_hi)
         for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
             cuts[j].append(0.5 * (x + y))
             if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
@@ -815,6 +977,9 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
             probe = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            if q - p > 4.0 * _EDGE_PROBE:  # just inside each cut (not the cell's ends)
+                probe += [p + _EDGE_PROBE] if p != job[2] else []
+                probe += [q - _EDGE_PROBE] if q != job[3] else []
             idx = list(range(len(pts), len(pts) + len(probe)))
             pts += probe
             owner += [job[0]] * len(probe)
@@ -828,13 +993,87 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         idx = [t for _, _, ii in plan[j] for t in ii]
         seen.append(seen_pts[idx].any(axis=0))
         vals = [ks[ii[0]] for _, _, ii in plan[j]]
-        if vals[0] != job[4] or vals[-1] != job[5]:
+        if (vals[0] != job[4] or vals[-1] != job[5]
+                or any(ks[t] != ks[ii[0]] for _, _, ii in plan[j] for t in ii)):
+            # the pieces do not end in the hops at the cell's ends, or a piece's hop differs
+            # next to its cut from its middle (a change not located yet: the codes the probes
+            # stood on are added and the cell is done again, else it is multisected)
             results.append(None)
             continue
         results.append([(plan[j][t][0], vals[t]) for t in range(1, len(vals))
                         if vals[t] != vals[t - 1]])
     return results, seen
 
+
+def _kind_code(cc: np.ndarray, m2: int) -> tuple[np.ndarray, np.ndarray]:
+    """Condition kind and breakpoint code of the columns ``cc`` of :func:`_locate_pass`'s value
+    rows (the region kinds, then _DOWN_PLUS and _DOWN_MINUS at each code)."""
+    kind = np.where(cc < _DOWN_PLUS, cc, np.where(cc < _DOWN_PLUS + m2, _DOWN_PLUS, _DOWN_MINUS))
+    code = np.where(cc < _DOWN_PLUS, 0, (cc - _DOWN_PLUS) % m2)
+    return kind, code
+
+
+#: Points per round at which :func:`_dip_brackets` samples a dipping condition, and its rounds
+#: (each narrows the search to two sample spacings around the smallest magnitude): a dip
+#: through zero wider than the cell / 17^3 (~5e-6 rad) is found.
+_DIP_POINTS = 16
+_DIP_ROUNDS = 3
+
+
+def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                  f_lo: np.ndarray, f_hi: np.ndarray, s: float, forbid: bool
+                  ) -> tuple[np.ndarray, ...]:
+    """The two sign changes of conditions (columns ``cc`` of node ``nodes``' hop) that have
+    the same sign (values ``f_lo``, ``f_hi``) at both ends of ``[lo, hi]`` and may dip through
+    zero inside:
+    sampled at _DIP_POINTS points, narrowed around the smallest magnitude while no sample has
+    the other sign. Returns ``(which, lo, hi, f_lo, f_hi)``: two brackets per condition that
+    dips through zero, ``which`` indexing the input rows."""
+    kind, code = _kind_code(cc, 2 * b.m)
+    q = _DIP_POINTS
+    frac = np.arange(1, q + 1) / (q + 1)
+    a, z = lo.astype(float).copy(), hi.astype(float).copy()
+    fa, fz = f_lo.astype(float).copy(), f_hi.astype(float).copy()
+    positive = f_lo >= 0.0
+    act = np.arange(lo.size)
+    found: list[tuple[int, float, float, float, float]] = []
+    for _ in range(_DIP_ROUNDS):
+        if act.size == 0:
+            break
+        pts = a[act, None] + frac[None, :] * (z[act] - a[act])[:, None]
+        rows = np.repeat(act, q)
+        fv = _conditions(b, nodes[rows], code[rows], kind[rows], _clamp(pts.ravel()), s,
+                         forbid).reshape(act.size, q)
+        sg = np.where(positive[act], 1.0, -1.0)[:, None]
+        mag = sg * fv
+        other = mag < 0.0
+        keep = []
+        for r, i in enumerate(act.tolist()):
+            xs_r = [float(a[i]), *pts[r].tolist(), float(z[i])]
+            fs_r = [float(fa[i]), *fv[r].tolist(), float(fz[i])]
+            neg = np.flatnonzero(other[r])
+            if neg.size:
+                i1, i2 = int(neg[0]) + 1, int(neg[-1]) + 1  # positions in xs_r
+                found.append((i, xs_r[i1 - 1], xs_r[i1], fs_r[i1 - 1], fs_r[i1]))
+                found.append((i, xs_r[i2], xs_r[i2 + 1], fs_r[i2], fs_r[i2 + 1]))
+                continue
+            j = int(np.argmin(mag[r])) + 1
+            a[i], z[i] = xs_r[j - 1], xs_r[j + 1]
+            fa[i], fz[i] = fs_r[j - 1], fs_r[j + 1]
+            keep.append(i)
+        act = np.array(keep, dtype=np.intp)
+    if not found:
+        return tuple(np.zeros(0, dtype=t) for t in (np.intp, float, float, float, float))
+    which, b_lo, b_hi, v_lo, v_hi = (np.array(col) for col in zip(*found, strict=True))
+    return which.astype(np.intp), b_lo, b_hi, v_lo, v_hi
+
+
+#: Distance (rad) inside a cut at which :func:`_locate_pass` also evaluates a piece's hop: the
+#: descent just past a root may stand on breakpoints that the piece's middle does not (a run
+#: that ends inside the piece at a four-point contact of those breakpoints). Half of
+#: MIN_INTERVAL_WIDTH: beyond the model's flicker at the cut (<= FLICKER_WIDTH), inside any run a
+#: device can hold.
+_EDGE_PROBE = 5e-7
 
 #: Points per sub-cell at which :func:`_locate_by_roots` evaluates the hop: between two
 #: consecutive cuts every condition keeps its sign (up to a condition changing sign twice
@@ -851,6 +1090,7 @@ def _closed_forms(b: _Batch, palm: str) -> np.ndarray:
 
 
 _HOP_POINTS = 16
+_DEBUG = False
 
 #: Several changes of one hop within this width (rad) are one critical opening: right at it the
 #: model's own tolerances (SLOPE_TOL on the slopes, the EVENT_STEP push of 1e-8 rad past an exit)
@@ -908,7 +1148,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     """The partitions of ``nodes`` from the tabulated hops (module docstring), each elementary
     interval checked by one batched model tilt at its midpoint; a node whose check fails is
     partitioned by the batched tilt alone (:func:`_partitions`)."""
-    from .tilt import _finish_runs
+    from .tilt import MIN_INTERVAL_WIDTH, _finish_runs
 
     forbid = not sliding
     out: dict[tuple[int, str], tuple[Any, ...]] = {}
@@ -919,6 +1159,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
     walk = None
+    inner: tuple[dict, dict] | None = None
     for palm in ("left", "right"):
         mine = [n for n in nodes if n[1] == palm]
         if not mine:
@@ -926,6 +1167,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         s = -1.0 if palm == "left" else 1.0
         if walk is None:
             walk = _walk_tables(b, _clamp(xs), forbid)
+            inner = (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP), forbid),
+                     _walk_tables(b, _clamp(xs[1:] - _DIP_STEP), forbid))
         table = _HopTable(b, _clamp(xs), s, forbid, walk)
         starts = np.array([e + (0 if palm == "left" else b.m) for e, _ in mine])
         final, crossed, unsure, hist = _compose(b, table, starts, s)
@@ -935,7 +1178,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             final[jj, ii] = np.where(ok2, f2, _NONE)
             crossed[jj, ii] = c2
         keys = _keys_of(b, starts, final, crossed)
-        moving = _moving(b, table, walk, xs, s, forbid)
+        moving, dipping = _moving(b, table, walk, xs, s, forbid, inner)
         # cells whose outcome may change inside: the keys differ at the ends, or a hop on the
         # chain at either end may change inside
         on_chain = np.zeros((starts.size, k, 2 * b.m), dtype=bool)
@@ -959,7 +1202,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
                     for n, i in need if (n, i) not in refined]
             if jobs:
-                refined.update(_locate_by_roots(b, table, walk, xs, jobs, s, forbid))
+                refined.update(_locate_by_roots(b, table, walk, xs, jobs, s, forbid,
+                                                dipping))
             need = set()
             again = []
             for j, i in todo:
@@ -999,7 +1243,12 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for n, runs in pending:
             good = True
             for r in runs:
-                good &= kk[pos] == r[2]
+                if kk[pos] != r[2] and _DEBUG:
+                    print("CHECK FAILS", n, r, "model", kk[pos])
+                # a sliver (narrower than MIN_INTERVAL_WIDTH, given to its neighbours by
+                # _finish_runs) lies within the model's flicker at a critical opening: its
+                # midpoint tells nothing
+                good &= kk[pos] == r[2] or r[1] - r[0] < MIN_INTERVAL_WIDTH
                 pos += 1
             if good:
                 out[n] = _finish_runs(_snap(b, runs, n[1]))
