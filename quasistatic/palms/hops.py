@@ -993,11 +993,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         idx = [t for _, _, ii in plan[j] for t in ii]
         seen.append(seen_pts[idx].any(axis=0))
         vals = [ks[ii[0]] for _, _, ii in plan[j]]
-        if (vals[0] != job[4] or vals[-1] != job[5]
-                or any(ks[t] != ks[ii[0]] for _, _, ii in plan[j] for t in ii)):
-            # the pieces do not end in the hops at the cell's ends, or a piece's hop differs
-            # next to its cut from its middle (a change not located yet: the codes the probes
-            # stood on are added and the cell is done again, else it is multisected)
+        if vals[0] != job[4] or vals[-1] != job[5]:
             results.append(None)
             continue
         results.append([(plan[j][t][0], vals[t]) for t in range(1, len(vals))
@@ -1068,7 +1064,8 @@ def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, 
     return which.astype(np.intp), b_lo, b_hi, v_lo, v_hi
 
 
-#: Distance (rad) inside a cut at which :func:`_locate_pass` also evaluates a piece's hop: the
+#: Distance (rad) inside a cut at which :func:`_locate_pass` also evaluates a piece's hop, for
+#: the breakpoints its descent stands on (the cell is done again with those not used yet): the
 #: descent just past a root may stand on breakpoints that the piece's middle does not (a run
 #: that ends inside the piece at a four-point contact of those breakpoints). Half of
 #: MIN_INTERVAL_WIDTH: beyond the model's flicker at the cut (<= FLICKER_WIDTH), inside any run a
