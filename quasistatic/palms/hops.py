@@ -421,7 +421,7 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
-    exit_b = np.maximum(lo, hi_raw) if s > 0 else lo
+    exit_b = np.where(np.asarray(s) > 0, np.maximum(lo, hi_raw), lo)  # s: scalar or per element
     b_end = s * d
     stay = (exit_b - b_end) * s
     nb = np.where(stay + EVENT_STEP >= 0.0, b_end, exit_b + s * EVENT_STEP)
@@ -779,40 +779,56 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
     contact not yet used, or on a breakpoint whose conditions were not solved, the cell is done
     again with it. A cell whose pieces do not end in the hops at its ends is located by
     multisection (:func:`_locate_hops`)."""
-    if not jobs:
-        return {}
+    return _locate_groups(b, walk, xs, [(table, jobs, s, dipping)], forbid)[0]
+
+
+def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
+                   groups: list[tuple[_HopTable, list[tuple[int, int, float, float, tuple, tuple]],
+                                      float, np.ndarray | None]],
+                   forbid: bool) -> list[dict[tuple[int, int], list[tuple[float, tuple]]]]:
+    """:func:`_locate_by_roots` of several groups ``(table, jobs, s, dipping)`` (one per
+    tilting palm) at once: each round of :func:`_locate_pass` takes the jobs of all groups,
+    each with its own tilt direction. Returns the changes per group."""
+    flat = [(g, job) for g, grp in enumerate(groups) for job in grp[1]]
+    outs: list[dict[tuple[int, int], list[tuple[float, tuple]]]] = [{} for _ in groups]
+    if not flat:
+        return outs
+    jobs = [job for _, job in flat]
+    gid = np.array([g for g, _ in flat], dtype=np.intp)
+    s_job = np.array([groups[g][2] for g in gid.tolist()], dtype=float)
     cf, c1, c2 = _four_point_contacts(b)
     cell = np.searchsorted(xs, cf) - 1
     by_cell: dict[int, list[int]] = {}
     for t, i in enumerate(cell.tolist()):
         by_cell.setdefault(i, []).append(t)
-    near = table.visited[:, :-1] | table.visited[:, 1:]
+    nears = [grp[0].visited[:, :-1] | grp[0].visited[:, 1:] for grp in groups]
     # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end)
-    bal = _balance_openings(b, s)
-    bcell = np.searchsorted(xs, bal) - 1
-    balance: dict[int, list[float]] = {}
-    for x, i in zip(bal.tolist(), bcell.tolist(), strict=True):
-        balance.setdefault(i, []).append(x)
-    balance = {i: balance.get(i, []) for i in {job[1] for job in jobs}}
+    balance: list[dict[int, list[float]]] = []
+    for grp in groups:
+        bal = _balance_openings(b, grp[2])
+        by: dict[int, list[float]] = {}
+        for x, i in zip(bal.tolist(), (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
+            by.setdefault(i, []).append(x)
+        balance.append(by)
 
     def touching(j: int, codes: np.ndarray) -> set[int]:
         i = jobs[j][1]
         return {t for t in by_cell.get(i, ()) if codes[c1[t]] or codes[c2[t]]}
 
-    use = [touching(j, near[job[0], job[1]]) for j, job in enumerate(jobs)]
-    cand = np.array([near[job[0], job[1]] for job in jobs])
-    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
-    failed = []
+    cand = np.array([nears[g][job[0], job[1]] for g, job in flat])
+    use = [touching(j, cand[j]) for j in range(len(jobs))]
+    dip = np.array([True if groups[g][3] is None else bool(groups[g][3][job[0], job[1]])
+                    for g, job in flat], dtype=bool)
+    failed: list[list[tuple[int, int, float, float, tuple, tuple]]] = [[] for _ in groups]
     todo = list(range(len(jobs)))
     for _ in range(_CONTACT_PASSES):
         if not todo:
             break
         sub = [jobs[j] for j in todo]
-        res, seen = _locate_pass(b, walk, xs, sub, [sorted(cf[list(use[j])].tolist()
-                                                           + balance[jobs[j][1]])
-                                                    for j in todo], cand[todo], s, forbid,
-                                 None if dipping is None else
-                                 np.array([dipping[job[0], job[1]] for job in sub], dtype=bool))
+        contacts = [sorted(cf[list(use[j])].tolist() + balance[gid[j]].get(jobs[j][1], []))
+                    for j in todo]
+        res, seen = _locate_pass(b, walk, xs, sub, contacts, cand[todo], s_job[todo], forbid,
+                                 dip[todo])
         again = []
         for j, r, v in zip(todo, res, seen, strict=True):
             extra = touching(j, v) - use[j]
@@ -822,14 +838,16 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
                 cand[j] |= v
                 again.append(j)
             elif r is None:
-                failed.append(jobs[j])
+                failed[gid[j]].append(jobs[j])
             else:
-                out[(jobs[j][0], jobs[j][1])] = r
+                outs[gid[j]][(jobs[j][0], jobs[j][1])] = r
         todo = again
-    failed += [jobs[j] for j in todo]
-    if failed:
-        out.update(_locate_hops(b, failed, s, forbid))
-    return out
+    for j in todo:
+        failed[gid[j]].append(jobs[j])
+    for g, grp in enumerate(groups):
+        if failed[g]:
+            outs[g].update(_locate_hops(b, failed[g], grp[2], forbid))
+    return outs
 
 
 def _balance_openings(b: _Batch, s: float) -> np.ndarray:
@@ -849,14 +867,16 @@ _CONTACT_PASSES = 6
 
 def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
-                 contacts: list[list[float]], cand: np.ndarray, s: float, forbid: bool,
+                 contacts: list[list[float]], cand: np.ndarray, s: Any, forbid: bool,
                  dip_jobs: np.ndarray | None = None
                  ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
     """One round of :func:`_locate_by_roots` with the given contacts per cell and the
     breakpoints whose conditions are solved (``cand[job, code]``): the changes
     ``[(opening, hop right of it)]`` per job (None if the pieces do not end in the hops at the
-    cell's ends), and the codes the pieces' descents stood on."""
+    cell's ends), and the codes the pieces' descents stood on. ``s``: the tilt direction, one
+    for all jobs or one per job."""
     m2 = 2 * b.m
+    s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     nodes = np.array([job[0] for job in jobs], dtype=np.intp)
     cuts: list[list[float]] = [list(c) for c in contacts]
     # segments of each cell between those contacts (where a condition may jump); every
@@ -873,16 +893,17 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                 seg_job.append(j)
     sj = np.array(seg_job, dtype=np.intp)
     segn = nodes[sj]
+    s_seg = s_job[sj]
     ns = sj.size
 
-    def end_values(x_pts: np.ndarray, want: np.ndarray, nodes_x: np.ndarray
+    def end_values(x_pts: np.ndarray, want: np.ndarray, nodes_x: np.ndarray, s_x: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray]:
         """Every condition of the hops of ``nodes_x`` at ``x_pts`` (one point per row), with
         the mask of those that count (the region conditions, the slope conditions at the
         candidate breakpoints ``want``); the support data from the walk tables at grid
         openings, computed at the others."""
         ph = _clamp(x_pts)
-        region, _, c_l, c_r = _hop_state(b, nodes_x, ph, s, forbid)
+        region, _, c_l, c_r = _hop_state(b, nodes_x, ph, s_x, forbid)
         ne = x_pts.size
         gcol = np.searchsorted(xs, x_pts)
         on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts)
@@ -904,7 +925,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
 
     x_ends = np.concatenate([seg_lo, seg_hi])
     want_x = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
-    vals, mask = end_values(x_ends, want_x, np.concatenate([segn, segn]))
+    vals, mask = end_values(x_ends, want_x, np.concatenate([segn, segn]),
+                            np.concatenate([s_seg, s_seg]))
     seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
     r_lo, r_hi = x_ends[seg], x_ends[ns + seg]
     f_lo, f_hi = vals[seg, cc], vals[ns + seg, cc]
@@ -918,7 +940,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         x_in = np.concatenate([np.minimum(lo_x + _DIP_STEP, hi_x),
                                np.maximum(hi_x - _DIP_STEP, lo_x)])
         vals_in, _ = end_values(x_in, np.concatenate([cand[sj][ds], cand[sj][ds]]),
-                                np.concatenate([segn[ds], segn[ds]]))
+                                np.concatenate([segn[ds], segn[ds]]),
+                                np.concatenate([s_seg[ds], s_seg[ds]]))
         nd = ds.size
         ph_lo, ph_hi = _clamp(lo_x), _clamp(hi_x)
         ph_i = _clamp(x_in)
@@ -932,8 +955,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             fa, fb = vals[d_seg, d_cc], vals[ns + d_seg, d_cc]
             xa, xb = x_ends[d_seg], x_ends[ns + d_seg]
             xm = xa + t_min[r, d_cc] * (xb - xa)
-            crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb, s,
-                                             forbid)
+            crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb,
+                                             s_seg[d_seg], forbid)
             c = np.flatnonzero(crosses)
             seg = np.concatenate([seg, d_seg[c], d_seg[c]])
             cc = np.concatenate([cc, d_cc[c], d_cc[c]])
@@ -944,7 +967,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             z = np.flatnonzero(near_zero)
             if z.size:
                 extra = _dip_brackets(b, segn[d_seg[z]], d_cc[z], xa[z], xb[z], fa[z], fb[z],
-                                      s, forbid)
+                                      s_seg[d_seg[z]], forbid)
                 if extra[0].size:
                     seg = np.concatenate([seg, d_seg[z][extra[0]]])
                     cc = np.concatenate([cc, d_cc[z][extra[0]]])
@@ -952,10 +975,10 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                     f_lo, f_hi = np.concatenate([f_lo, extra[3]]), np.concatenate([f_hi, extra[4]])
     if seg.size:
         kind, code = _kind_code(cc, m2)
-        nn = segn[seg]
+        nn, ss = segn[seg], s_seg[seg]
 
         def fun(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
-            return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), s, forbid)
+            return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), ss[idx], forbid)
 
         lo_r, hi_r = _roots(fun, r_lo, r_hi, f_lo, f_hi)
         for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
@@ -963,7 +986,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
                 cuts[j] += [x, y]
     # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
-    pts, owner = [], []
+    pts, owner, owner_s = [], [], []
     plan: list[list[tuple[float, float, list[int]]]] = []
     for j, job in enumerate(jobs):
         merged: list[float] = []
@@ -983,10 +1006,11 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             idx = list(range(len(pts), len(pts) + len(probe)))
             pts += probe
             owner += [job[0]] * len(probe)
+            owner_s += [float(s_job[j])] * len(probe)
             subs.append((p, q, idx))
         plan.append(subs)
     seen_pts = np.zeros((len(pts), m2), dtype=bool)
-    ks = _point_hop_keys(b, np.array(owner), np.array(pts), s, forbid, seen_pts)
+    ks = _point_hop_keys(b, np.array(owner), np.array(pts), np.array(owner_s), forbid, seen_pts)
     results: list[list[tuple[float, tuple]] | None] = []
     seen = []
     for j, job in enumerate(jobs):
@@ -1017,7 +1041,7 @@ _DIP_ROUNDS = 3
 
 
 def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-                  f_lo: np.ndarray, f_hi: np.ndarray, s: float, forbid: bool
+                  f_lo: np.ndarray, f_hi: np.ndarray, s: Any, forbid: bool
                   ) -> tuple[np.ndarray, ...]:
     """The two sign changes of conditions (columns ``cc`` of node ``nodes``' hop) that have
     the same sign (values ``f_lo``, ``f_hi``) at both ends of ``[lo, hi]`` and may dip through
@@ -1026,6 +1050,7 @@ def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, 
     the other sign. Returns ``(which, lo, hi, f_lo, f_hi)``: two brackets per condition that
     dips through zero, ``which`` indexing the input rows."""
     kind, code = _kind_code(cc, 2 * b.m)
+    s_row = np.broadcast_to(np.asarray(s, dtype=float), lo.shape)
     q = _DIP_POINTS
     frac = np.arange(1, q + 1) / (q + 1)
     a, z = lo.astype(float).copy(), hi.astype(float).copy()
@@ -1038,8 +1063,8 @@ def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, 
             break
         pts = a[act, None] + frac[None, :] * (z[act] - a[act])[:, None]
         rows = np.repeat(act, q)
-        fv = _conditions(b, nodes[rows], code[rows], kind[rows], _clamp(pts.ravel()), s,
-                         forbid).reshape(act.size, q)
+        fv = _conditions(b, nodes[rows], code[rows], kind[rows], _clamp(pts.ravel()),
+                         s_row[rows], forbid).reshape(act.size, q)
         sg = np.where(positive[act], 1.0, -1.0)[:, None]
         mag = sg * fv
         other = mag < 0.0
@@ -1155,17 +1180,15 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                          [math.pi]])
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
-    walk = None
-    inner: tuple[dict, dict] | None = None
+    walk = _walk_tables(b, _clamp(xs), forbid)
+    inner = (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP), forbid),
+             _walk_tables(b, _clamp(xs[1:] - _DIP_STEP), forbid))
+    palms: list[dict[str, Any]] = []
     for palm in ("left", "right"):
         mine = [n for n in nodes if n[1] == palm]
         if not mine:
             continue
         s = -1.0 if palm == "left" else 1.0
-        if walk is None:
-            walk = _walk_tables(b, _clamp(xs), forbid)
-            inner = (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP), forbid),
-                     _walk_tables(b, _clamp(xs[1:] - _DIP_STEP), forbid))
         table = _HopTable(b, _clamp(xs), s, forbid, walk)
         starts = np.array([e + (0 if palm == "left" else b.m) for e, _ in mine])
         final, crossed, unsure, hist = _compose(b, table, starts, s)
@@ -1185,42 +1208,51 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         chain_moves = ((on_chain[:, :-1] | on_chain[:, 1:]) & moving.T[None, :, :]).any(axis=2)
         cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
                  if keys[j][i] != keys[j][i + 1] or chain_moves[j, i]]
-        refined: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
-
-        def differs(n: int, i: int, moving: np.ndarray = moving) -> bool:
-            return bool(moving[n, i])
-
         need = {(int(n), i) for j, i in cells
                 for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
-        ends: dict[int, list[tuple[float, tuple]]] = {j: [] for j in range(starts.size)}
-        bad_cells: set[tuple[int, int]] = set()
-        todo = list(cells)
-        for _ in range(4 * b.m + 4):
+        palms.append({"mine": mine, "s": s, "table": table, "starts": starts, "keys": keys,
+                      "moving": moving, "dipping": dipping, "need": need, "todo": list(cells),
+                      "refined": {}, "ends": {j: [] for j in range(starts.size)},
+                      "bad": set()})
+    # both palms' hops located together, round by round (each round's passes take the jobs of
+    # both: fewer, larger batches)
+    for _ in range(4 * b.m + 4):
+        groups = []
+        for pm in palms:
+            table = pm["table"]
             jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
-                    for n, i in need if (n, i) not in refined]
-            if jobs:
-                refined.update(_locate_by_roots(b, table, walk, xs, jobs, s, forbid,
-                                                dipping))
-            need = set()
+                    for n, i in pm["need"] if (n, i) not in pm["refined"]]
+            groups.append((table, jobs, pm["s"], pm["dipping"]))
+        for pm, got in zip(palms, _locate_groups(b, walk, xs, groups, forbid), strict=True):
+            pm["refined"].update(got)
+        for pm in palms:
+            moving = pm["moving"]
+
+            def differs(n: int, i: int, moving: np.ndarray = moving) -> bool:
+                return bool(moving[n, i])
+
+            pm["need"] = set()
             again = []
-            for j, i in todo:
-                ok, found = _subcells(b, table, refined, int(starts[j]), i, float(xs[i]),
-                                      float(xs[i + 1]), differs, need)
+            for j, i in pm["todo"]:
+                ok, found = _subcells(b, pm["table"], pm["refined"], int(pm["starts"][j]), i,
+                                      float(xs[i]), float(xs[i + 1]), differs, pm["need"])
                 if not ok:
                     again.append((j, i))
                 elif found is None:
-                    bad_cells.add((j, i))
+                    pm["bad"].add((j, i))
                 else:
-                    ends[j] += found
-            todo = again
-            if not todo:
-                break
-        bad_cells |= set(todo)
+                    pm["ends"][j] += found
+            pm["todo"] = again
+        if not any(pm["todo"] for pm in palms):
+            break
+    for pm in palms:
+        bad_cells = pm["bad"] | set(pm["todo"])
+        keys, ends = pm["keys"], pm["ends"]
         if bad_cells:
-            for j, changes in _bad_cells(b, starts, sorted(bad_cells), refined, xs, keys,
-                                         forbid).items():
+            for j, changes in _bad_cells(b, pm["starts"], sorted(bad_cells), pm["refined"], xs,
+                                         keys, forbid).items():
                 ends[j] += changes
-        for j, (e, p) in enumerate(mine):
+        for j, (e, p) in enumerate(pm["mine"]):
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
             for c, key_right in sorted(ends[j], key=lambda x: x[0]):
                 runs[-1][1] = c

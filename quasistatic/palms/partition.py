@@ -429,7 +429,7 @@ def _exit_step(valid: np.ndarray, lo: np.ndarray, hi: np.ndarray, d: np.ndarray,
     from .tilt import EVENT_STEP
 
     b_end = s * d
-    exit_b = hi if s > 0 else lo
+    exit_b = np.where(np.asarray(s) > 0, hi, lo)  # s: a scalar or one direction per element
     stays = valid & ((exit_b - b_end) * s >= 0.0)
     nb = exit_b + s * EVENT_STEP
     last = (nb - b_end) * s >= 0.0
