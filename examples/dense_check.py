@@ -1,12 +1,14 @@
 """Dense check of the exact partition against the model tilt.
 
-Run:  .venv/bin/python examples/dense_check.py [--seed 11] [--parts 12] [--openings 4096] [--quick]
+Run:  .venv/bin/python examples/dense_check.py [--seed 11] [--parts 12] [--openings 4096]
+      [--min-opening 0] [--quick]
 
 For ``--parts`` random N-gons (N drawn in 5..30; the ``random_ngon`` of
 ``examples/bench_graph.py``), every stable node and both device modes: the batched model tilt
 (``partition.batched_tilt``'s decisions, equal to the scalar model tilt) at ``--openings``
-evenly spaced openings in (0, pi), compared with the exact partition's outcome there. Openings
-within 1e-6 rad of a partition end (the model's flicker at a critical opening) are skipped.
+evenly spaced openings in (``--min-opening``, pi), compared with the exact partition's outcome
+there. Openings within 1e-6 rad of a partition end (the model's flicker at a critical opening)
+are skipped.
 Prints each disagreement and the totals; exit status 1 if there is any.
 """
 
@@ -31,17 +33,19 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=11)
     ap.add_argument("--parts", type=int, default=12)
     ap.add_argument("--openings", type=int, default=4096)
+    ap.add_argument("--min-opening", type=float, default=0.0, help="device limit (rad)")
     ap.add_argument("--quick", action="store_true", help="3 parts, 512 openings")
     args = ap.parse_args()
     parts, k = (3, 512) if args.quick else (args.parts, args.openings)
     rng = np.random.default_rng(args.seed)
-    xs = (np.arange(k) + 0.5) * (math.pi / k)
+    lo = args.min_opening
+    xs = lo + (np.arange(k) + 0.5) * ((math.pi - lo) / k)
     total = bad = 0
     for _ in range(parts):
         part = random_ngon(rng, int(rng.integers(5, 31)))
         for sliding in (True, False):
             nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
-            parts_of = P.tilt_partitions(part, nodes, sliding_transfer=sliding)
+            parts_of = P.tilt_partitions(part, nodes, sliding_transfer=sliding, min_opening=lo)
             b = P._batch_of(part)
             for (e, p), runs in parts_of.items():
                 code = np.full(k, e + (0 if p == "left" else b.m))

@@ -157,13 +157,14 @@ def test_dips_flag_two_sign_changes_inside_and_not_monotone_or_far_conditions():
     assert t_min[:2] == pytest.approx([0.35, 0.35], abs=1.0 / 32)  # the dip's middle
 
 
-def _ellipse_ngons(seed: int, count: int) -> dict[str, object]:
-    """The random N-gons of ``examples/bench_graph.py`` (``random_ngon``: N points on an
-    ellipse with axes 1 and 1..2, the CG displaced), N drawn in 5..30, by name."""
+def _ellipse_ngons(seed: int, count: int) -> list:
+    """The random N-gons of ``examples/dense_check.py`` (``random_ngon`` of
+    ``examples/bench_graph.py``: N points on an ellipse with axes 1 and 1..2, the CG displaced),
+    N drawn in 5..30."""
     from quasistatic import Part
 
     rng = np.random.default_rng(seed)
-    out = {}
+    out = []
     for _ in range(count):
         n = int(rng.integers(5, 31))
         while True:
@@ -176,24 +177,29 @@ def _ellipse_ngons(seed: int, count: int) -> dict[str, object]:
             except ValueError:
                 continue
             break
-        out[part.name] = part
+        out.append(part)
     return out
 
 
-@pytest.mark.parametrize("name, edge, palm, lo, hi", [
+@pytest.mark.parametrize("seed, index, edge, palm, lo, hi", [
     # a slope condition at a breakpoint the descent passes dips through zero and back inside
-    # one cell (two sign changes): runs of 23:right and 17:right
-    ("29-gon", 17, "left", 1.38, 1.42),
+    # one cell (two sign changes): runs of 23:right and 17:right (a 29-gon)
+    (11, 8, 17, "left", 1.38, 1.42),
     # a piece's middle lies past the end of a run that a four-point contact closes: 18:left
-    ("23-gon", 21, "right", 2.73, 2.77),
-    # runs checked at their middles, slivers of the model's flicker included: 10:right
-    ("24-gon", 5, "left", 1.66, 1.69),
+    # (a 23-gon)
+    (11, 6, 21, "right", 2.73, 2.77),
+    # runs checked at their middles, slivers of the model's flicker included: 10:right (a
+    # 24-gon)
+    (11, 9, 5, "left", 1.66, 1.69),
+    # a dip inside a segment that a four-point contact ends (the condition jumps there, so the
+    # cell's ends show no dip): 1:left on (2.6846, 2.6863) (a 12-gon)
+    (21, 6, 3, "left", 2.68, 2.69),
 ])
-def test_runs_inside_one_cell_found_on_seeded_ngons(name, edge, palm, lo, hi):
+def test_runs_inside_one_cell_found_on_seeded_ngons(seed, index, edge, palm, lo, hi):
     """Runs narrower than a cell of the hop grid that dense probing with the scalar model
     finds on seeded random N-gons (no sliding transfer): the partition has each of them.
     Checked at 241 openings of ``[lo, hi]``, away from the partition's ends."""
-    part = _ellipse_ngons(11, 12)[name]
+    part = _ellipse_ngons(seed, index + 1)[index]
     geo = _Geometry(part)
     runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=False)[(edge, palm)]
     ends = np.array([iv.hi for iv in runs])

@@ -930,10 +930,16 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
     r_lo, r_hi = x_ends[seg], x_ends[ns + seg]
     f_lo, f_hi = vals[seg, cc], vals[ns + seg, cc]
-    # a condition of one sign at both ends that may change sign twice inside (_dips, in the
-    # cells whose dips _moving confirmed): split at the dip when its value there has the other
-    # sign, else sampled for the two sign changes; both are solved like the others
-    dj = np.ones(len(jobs), dtype=bool) if dip_jobs is None else dip_jobs
+    # a condition of one sign at both ends of a segment that may change sign twice inside
+    # (_dips): split at the dip when its value there has the other sign, else sampled for the
+    # two sign changes; both are solved like the others
+    # in the jobs whose cell _moving found a dip, and in those whose cell the contacts split
+    # (a condition jumps there, so the cell's ends do not tell a dip inside a segment)
+    dj = np.bincount(sj, minlength=len(jobs)) > 1
+    if dip_jobs is not None:
+        dj |= dip_jobs
+    else:
+        dj[:] = True
     ds = np.flatnonzero(dj[sj])
     if ds.size:
         lo_x, hi_x = x_ends[:ns][ds], x_ends[ns:][ds]
