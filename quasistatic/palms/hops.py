@@ -655,7 +655,10 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
 
     def nearest(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray) -> tuple[np.ndarray, ...]:
         sgn = np.where(plus, 1.0, -1.0)
-        dist = np.mod(sgn * (bps[:, cl] - theta), _TWO_PI)
+        # theta and the breakpoints lie in (-pi, pi], so the difference lies in (-2 pi, 2 pi):
+        # mod 2 pi is one addition there (the same values as np.mod)
+        dist = sgn * (bps[:, cl] - theta)
+        dist = np.where(dist < 0.0, dist + _TWO_PI, dist)
         dist = np.where(dist > ANGLE_TOL, dist, np.inf)
         nx = dist.argmin(axis=0)
         dm = dist[nx, np.arange(cl.size)]
@@ -994,7 +997,9 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
     pts, owner, owner_s = [], [], []
     plan: list[list[tuple[float, float, list[int]]]] = []
+    first = []  # each job's first point (its points are contiguous)
     for j, job in enumerate(jobs):
+        first.append(len(pts))
         merged: list[float] = []
         for x in sorted(cuts[j]):
             if job[2] < x < job[3]:
@@ -1018,10 +1023,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     seen_pts = np.zeros((len(pts), m2), dtype=bool)
     ks = _point_hop_keys(b, np.array(owner), np.array(pts), np.array(owner_s), forbid, seen_pts)
     results: list[list[tuple[float, tuple]] | None] = []
-    seen = []
+    seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
     for j, job in enumerate(jobs):
-        idx = [t for _, _, ii in plan[j] for t in ii]
-        seen.append(seen_pts[idx].any(axis=0))
         vals = [ks[ii[0]] for _, _, ii in plan[j]]
         if vals[0] != job[4] or vals[-1] != job[5]:
             results.append(None)
