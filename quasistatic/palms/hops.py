@@ -996,7 +996,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                 cuts[j] += [x, y]
     # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
     pts, owner, owner_s = [], [], []
-    plan: list[list[tuple[float, float, list[int]]]] = []
+    plan: list[list[tuple[float, float, list[int], int | None, int | None]]] = []
     first = []  # each job's first point (its points are contiguous)
     for j, job in enumerate(jobs):
         first.append(len(pts))
@@ -1011,26 +1011,54 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
             probe = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            ia = iz = None
             if q - p > 4.0 * _EDGE_PROBE:  # just inside each cut (not the cell's ends)
-                probe += [p + _EDGE_PROBE] if p != job[2] else []
-                probe += [q - _EDGE_PROBE] if q != job[3] else []
+                if p != job[2]:
+                    ia = len(pts) + len(probe)
+                    probe.append(p + _EDGE_PROBE)
+                if q != job[3]:
+                    iz = len(pts) + len(probe)
+                    probe.append(q - _EDGE_PROBE)
             idx = list(range(len(pts), len(pts) + len(probe)))
             pts += probe
             owner += [job[0]] * len(probe)
             owner_s += [float(s_job[j])] * len(probe)
-            subs.append((p, q, idx))
+            subs.append((p, q, idx, ia, iz))
         plan.append(subs)
     seen_pts = np.zeros((len(pts), m2), dtype=bool)
     ks = _point_hop_keys(b, np.array(owner), np.array(pts), np.array(owner_s), forbid, seen_pts)
     results: list[list[tuple[float, tuple]] | None] = []
     seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
+    # a piece whose hop just inside a cut differs from its middle holds a change that no cut
+    # marks: located by multisection between the two probes (by tilt direction)
+    inside: dict[float, list[tuple[int, int, float, float, tuple, tuple]]] = {}
+    owner_job: dict[tuple[float, int, int], int] = {}
     for j, job in enumerate(jobs):
-        vals = [ks[ii[0]] for _, _, ii in plan[j]]
+        vals = [ks[sub[2][0]] for sub in plan[j]]
         if vals[0] != job[4] or vals[-1] != job[5]:
             results.append(None)
             continue
-        results.append([(plan[j][t][0], vals[t]) for t in range(1, len(vals))
-                        if vals[t] != vals[t - 1]])
+        changes = []
+        prev = None
+        for t, (p, q, ii, ia, iz) in enumerate(plan[j]):
+            mid = ks[ii[0]]
+            ka = mid if ia is None else ks[ia]
+            kz = mid if iz is None else ks[iz]
+            if t > 0 and ka != prev:
+                changes.append((p, ka))
+            xm = pts[ii[0]]
+            for a, z, k0, k1 in ((p + _EDGE_PROBE, xm, ka, mid), (xm, q - _EDGE_PROBE, mid, kz)):
+                if k0 != k1:
+                    sj_ = float(s_job[j])
+                    inside.setdefault(sj_, []).append((job[0], job[1], a, z, k0, k1))
+                    owner_job[(sj_, job[0], job[1])] = j
+            prev = kz
+        results.append(changes)
+    for sv, brackets in inside.items():
+        for (code, col), found in _locate_hops(b, brackets, sv, forbid).items():
+            j = owner_job[(sv, code, col)]
+            if results[j] is not None:
+                results[j] = sorted(results[j] + found, key=lambda c: c[0])
     return results, seen
 
 
