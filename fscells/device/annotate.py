@@ -109,16 +109,8 @@ class BaselineShape:
     def parameters(self, phi: Any) -> tuple[np.ndarray, ...]:
         """``(a, b, r, g, s, c, hinge)`` at each opening (hinge: the part is at the hinge)."""
         p = np.asarray(phi, dtype=float)
-        k = self.touching(p)
-        s, c = np.sin(p), np.cos(p)
-        Xk, Yk = self.X[k], self.Y[k]
-        scale = self.part.size
-        support = -s * Xk + c * Yk
-        hinge = (k == self.near) | (support <= HINGE_TOL * scale)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            a = Yk * c / s - Xk
-            r = Yk / s
-        return a, a + self.length, r, a + self.xg, s, c, hinge
+        flat = _parameters_many([self], np.zeros(p.size, dtype=np.intp), p.ravel())
+        return tuple(v.reshape(p.shape) for v in flat)
 
 
 def baseline_shape(part: Part, edge: Any, palm: Any) -> BaselineShape:
@@ -355,7 +347,9 @@ def _parameters_many(shapes: list[BaselineShape], own: np.ndarray, p: np.ndarray
     """:meth:`BaselineShape.parameters` of ``shapes[own[i]]`` at the opening ``p[i]``: one
     vectorized pass when all shapes have the same number of hull vertices (the same operations
     elementwise, so the same values as shape by shape)."""
-    if len({sh.X.size for sh in shapes}) > 1 or p.size == 0:
+    if p.size == 0:
+        return tuple(np.zeros(0) for _ in range(6)) + (np.zeros(0, dtype=bool),)
+    if len({sh.X.size for sh in shapes}) > 1:  # shape by shape (each one vectorized)
         out = [np.zeros(p.size) for _ in range(6)] + [np.zeros(p.size, dtype=bool)]
         for i, sh in enumerate(shapes):
             sel = np.flatnonzero(own == i)
