@@ -899,40 +899,60 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     s_seg = s_job[sj]
     ns = sj.size
 
-    def end_values(x_pts: np.ndarray, want: np.ndarray, nodes_x: np.ndarray, s_x: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
-        """Every condition of the hops of ``nodes_x`` at ``x_pts`` (one point per row), with
-        the mask of those that count (the region conditions, the slope conditions at the
-        candidate breakpoints ``want``); the support data from the walk tables at grid
-        openings, computed at the others."""
+    # the conditions that count in each segment: the region conditions of its job's hop, and
+    # the slope conditions at its candidate breakpoints (``cand``), one (segment, breakpoint)
+    # pair each
+    p_seg, p_code = np.nonzero(cand[sj])
+    n_p = p_seg.size
+
+    def values_at(x_pts: np.ndarray, rows: np.ndarray, pairs: np.ndarray, at: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The conditions of the hops of the segments ``rows`` at ``x_pts`` (one point per
+        row): the region conditions ``(len(x_pts), _DOWN_PLUS)``, and _DOWN_PLUS and
+        _DOWN_MINUS of the pairs ``pairs`` at the points ``at``; the support data from the
+        walk tables at grid openings, computed at the others."""
         ph = _clamp(x_pts)
-        region, _, c_l, c_r = _hop_state(b, nodes_x, ph, s_x, forbid)
-        ne = x_pts.size
-        gcol = np.searchsorted(xs, x_pts)
-        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts)
-        data = {name: np.zeros((ne, m2)) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
-        ee, cc0 = np.nonzero(want & on_grid[:, None])
+        region, _, c_l, c_r = _hop_state(b, segn[rows], ph, s_seg[rows], forbid)
+        code = p_code[pairs]
+        gcol = np.searchsorted(xs, x_pts[at])
+        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts[at])
+        data = {name: np.empty(at.size) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
+        g = np.flatnonzero(on_grid)
         for name in data:
-            data[name][ee, cc0] = walk[name][cc0, gcol[ee]]
-        ee, cc0 = np.nonzero(want & ~on_grid[:, None])
-        if ee.size:
-            _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, cc0, ph[ee])
+            data[name][g] = walk[name][code[g], gcol[g]]
+        o = np.flatnonzero(~on_grid)
+        if o.size:
+            _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, code[o], ph[at[o]])
             for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
-                data[name][ee, cc0] = arr
-        cl2, cr2 = c_l[:, None], c_r[:, None]
+                data[name][o] = arr
+        cl2, cr2 = c_l[at], c_r[at]
         plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
         minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
-        vals = np.concatenate([region, plus, minus], axis=1)
-        mask = np.concatenate([np.ones((ne, _DOWN_PLUS), dtype=bool), want, want], axis=1)
-        return vals, mask
+        return region, plus, minus
+
+    def ordered(*parts: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+        """Columns ``(segment, column, ...)`` of several condition lists joined, ordered by
+        segment, then column (the region kinds, then _DOWN_PLUS, then _DOWN_MINUS at each
+        breakpoint)."""
+        cols = [np.concatenate(c) for c in zip(*parts, strict=True)]
+        order = np.lexsort((cols[1], cols[0]))
+        return tuple(c[order] for c in cols)
 
     x_ends = np.concatenate([seg_lo, seg_hi])
-    want_x = np.concatenate([cand[sj], cand[sj]])  # (segment end, code)
-    vals, mask = end_values(x_ends, want_x, np.concatenate([segn, segn]),
-                            np.concatenate([s_seg, s_seg]))
-    seg, cc = np.nonzero(((vals[:ns] >= 0.0) != (vals[ns:] >= 0.0)) & mask[:ns])
+    both = np.arange(n_p)
+    reg, plus, minus = values_at(x_ends, np.concatenate([np.arange(ns), np.arange(ns)]),
+                                 np.concatenate([both, both]), np.concatenate([p_seg, ns + p_seg]))
+    reg_lo, reg_hi = reg[:ns], reg[ns:]
+    # (first column, values at the lower ends, at the upper ends) of the slope conditions
+    slopes = ((_DOWN_PLUS, plus[:n_p], plus[n_p:]),
+              (_DOWN_PLUS + m2, minus[:n_p], minus[n_p:]))
+    rs, rk = np.nonzero((reg_lo >= 0.0) != (reg_hi >= 0.0))
+    found = [(rs, rk, reg_lo[rs, rk], reg_hi[rs, rk])]
+    for first, f_a, f_b in slopes:
+        q = np.flatnonzero((f_a >= 0.0) != (f_b >= 0.0))
+        found.append((p_seg[q], first + p_code[q], f_a[q], f_b[q]))
+    seg, cc, f_lo, f_hi = ordered(*found)
     r_lo, r_hi = x_ends[seg], x_ends[ns + seg]
-    f_lo, f_hi = vals[seg, cc], vals[ns + seg, cc]
     # a condition of one sign at both ends of a segment that may change sign twice inside
     # (_dips): split at the dip when its value there has the other sign, else sampled for the
     # two sign changes; both are solved like the others
@@ -945,25 +965,36 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         dj[:] = True
     ds = np.flatnonzero(dj[sj])
     if ds.size:
+        nd = ds.size
         lo_x, hi_x = x_ends[:ns][ds], x_ends[ns:][ds]
         x_in = np.concatenate([np.minimum(lo_x + _DIP_STEP, hi_x),
                                np.maximum(hi_x - _DIP_STEP, lo_x)])
-        vals_in, _ = end_values(x_in, np.concatenate([cand[sj][ds], cand[sj][ds]]),
-                                np.concatenate([segn[ds], segn[ds]]),
-                                np.concatenate([s_seg[ds], s_seg[ds]]))
-        nd = ds.size
+        pos = np.full(ns, -1, dtype=np.intp)
+        pos[ds] = np.arange(nd)
+        sel = np.flatnonzero(pos[p_seg] >= 0)
+        n_sel = sel.size
+        reg_in, plus_in, minus_in = values_at(
+            x_in, np.concatenate([ds, ds]), np.concatenate([sel, sel]),
+            np.concatenate([pos[p_seg[sel]], nd + pos[p_seg[sel]]]))
         ph_lo, ph_hi = _clamp(lo_x), _clamp(hi_x)
         ph_i = _clamp(x_in)
-        flag, t_min = _dips(vals[:ns][ds], vals_in[:nd], vals[ns:][ds], vals_in[nd:],
-                            (ph_hi - ph_lo)[:, None], (ph_i[:nd] - ph_lo)[:, None],
-                            (ph_hi - ph_i[nd:])[:, None])
-        r, d_cc = np.nonzero(flag & mask[:ns][ds])
-        if r.size:
-            d_seg = ds[r]
+        width, step_a, step_b = ph_hi - ph_lo, ph_i[:nd] - ph_lo, ph_hi - ph_i[nd:]
+        flag, t_min = _dips(reg_lo[ds], reg_in[:nd], reg_hi[ds], reg_in[nd:], width[:, None],
+                            step_a[:, None], step_b[:, None])
+        r, k = np.nonzero(flag)
+        dipped = [(ds[r], k, reg_lo[ds][r, k], reg_hi[ds][r, k], t_min[r, k])]
+        for (first, f_a, f_b), f_in in zip(slopes, (plus_in, minus_in), strict=True):
+            at = pos[p_seg[sel]]
+            flag, t_min = _dips(f_a[sel], f_in[:n_sel], f_b[sel], f_in[n_sel:], width[at],
+                                step_a[at], step_b[at])
+            q = np.flatnonzero(flag)
+            dipped.append((p_seg[sel][q], first + p_code[sel][q], f_a[sel][q], f_b[sel][q],
+                           t_min[q]))
+        d_seg, d_cc, fa, fb, t_d = ordered(*dipped)
+        if d_seg.size:
             kind_d, code_d = _kind_code(d_cc, m2)
-            fa, fb = vals[d_seg, d_cc], vals[ns + d_seg, d_cc]
             xa, xb = x_ends[d_seg], x_ends[ns + d_seg]
-            xm = xa + t_min[r, d_cc] * (xb - xa)
+            xm = xa + t_d * (xb - xa)
             crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb,
                                              s_seg[d_seg], forbid)
             c = np.flatnonzero(crosses)
