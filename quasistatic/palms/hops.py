@@ -635,6 +635,17 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     return out, dipping
 
 
+def _alpha_order(b: _Batch) -> tuple[np.ndarray, np.ndarray]:
+    """The edges in the order of their directions mod 2 pi, and those directions (cached per
+    part)."""
+    hit = b.cache.get("alpha_order")
+    if hit is None:
+        a = np.mod(b.alpha, _TWO_PI)
+        order = np.argsort(a, kind="stable")
+        hit = b.cache["alpha_order"] = (order, a[order])
+    return hit
+
+
 def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
                     visited: np.ndarray | None = None) -> list[tuple[int, bool, bool]]:
     """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
@@ -648,25 +659,44 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
     if visited is not None:
         visited[np.arange(n), codes] = True
     th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = _bp_data(b, codes, ph)
-    psi_l0, psi_r0 = 0.5 * (math.pi + ph), 0.5 * (math.pi - ph)
-    bps = _wrap(np.concatenate([psi_l0[None, :] + math.pi - b.alpha[:, None],
-                                psi_r0[None, :] - b.alpha[:, None]]))
+    off_l, psi_r0 = 0.5 * (math.pi + ph) + math.pi, 0.5 * (math.pi - ph)
+    alpha = b.alpha
+    order, a_sorted = _alpha_order(b)
     cols = np.arange(n)
 
+    def bp_at(code: np.ndarray, cl: np.ndarray) -> np.ndarray:
+        """The breakpoint of ``code`` at the openings of the points ``cl`` (as in
+        :func:`_walk_tables`: a left code's edge flat on the left palm, a right code's on the
+        right)."""
+        left = code < b.m
+        return _wrap(np.where(left, off_l[cl], psi_r0[cl]) - alpha[np.where(left, code,
+                                                                             code - b.m)])
+
     def nearest(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The next breakpoint beyond ANGLE_TOL from ``theta`` in direction ``plus``: (code,
+        its angle, distance). On each palm the breakpoints lie in the cyclic order of the
+        edge directions, so the next one follows by bisection of the sorted directions; it
+        and its two neighbours are compared by the exact distances (mod 2 pi, the lowest
+        code wins a tie), which makes the result that of the minimum over all 2m codes."""
         sgn = np.where(plus, 1.0, -1.0)
+        cand = []
+        for first, off in ((0, off_l[cl]), (b.m, psi_r0[cl])):
+            t = np.mod(np.mod(off - theta, _TWO_PI) - sgn * ANGLE_TOL, _TWO_PI)
+            k = np.searchsorted(a_sorted, t, side="right") - plus.astype(np.intp)
+            cand += [first + order[(k + dk) % b.m] for dk in (-1, 0, 1)]
+        codes_c = np.stack(cand)
         # theta and the breakpoints lie in (-pi, pi], so the difference lies in (-2 pi, 2 pi):
         # mod 2 pi is one addition there (the same values as np.mod)
-        dist = sgn * (bps[:, cl] - theta)
+        dist = sgn * (bp_at(codes_c, cl[None, :]) - theta)
         dist = np.where(dist < 0.0, dist + _TWO_PI, dist)
         dist = np.where(dist > ANGLE_TOL, dist, np.inf)
-        nx = dist.argmin(axis=0)
-        dm = dist[nx, np.arange(cl.size)]
+        dm = dist.min(axis=0)
+        nx = np.where(dist == dm, codes_c, 2 * b.m).min(axis=0)
         return nx, theta + sgn * dm, dm
 
     def flat(edge: np.ndarray, theta: np.ndarray, cl: np.ndarray) -> np.ndarray:
-        return ((np.abs(_wrap(theta - bps[edge, cl])) <= REST_TOL)
-                | (np.abs(_wrap(theta - bps[edge + b.m, cl])) <= REST_TOL))
+        return ((np.abs(_wrap(theta - bp_at(edge, cl))) <= REST_TOL)
+                | (np.abs(_wrap(theta - bp_at(edge + b.m, cl))) <= REST_TOL))
 
     def ahead(theta: np.ndarray, cl: np.ndarray, plus: np.ndarray, kl: np.ndarray,
               kr: np.ndarray) -> np.ndarray:
