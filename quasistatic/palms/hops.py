@@ -64,7 +64,7 @@ def _clamp(phis: np.ndarray) -> np.ndarray:
     return np.maximum(phi, MIN_MODEL_OPENING)
 
 
-def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: float, forbid: bool
+def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: Any, forbid: bool
           ) -> tuple[np.ndarray, ...]:
     """One event of the tilt (direction ``s`` of beta) from node ``codes`` entered inside its
     region interval, at the (clamped) openings ``phi``: the region interval's exit end in closed
@@ -276,41 +276,52 @@ def _keys_of(b: _Batch, starts: np.ndarray, final: np.ndarray, crossed: np.ndarr
 HOP_GRID = 128
 
 
-def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool
+def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: Any, forbid: bool
               ) -> list[tuple[int, bool, bool]]:
     nxt, cr, _, last, _, _, _ = _hops(b, codes, _clamp(xs), s, forbid)
     return list(zip(nxt.tolist(), cr.tolist(), last.tolist(), strict=True))
 
 
-def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: float,
+def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: Any,
                  forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
     """Multisection of the hop of node ``code`` on the cell ``[a, z]`` (column ``col``) for each
     job ``(code, col, a, z, hop at a, hop at z)``: the sorted changes ``[(opening, hop right of
-    it)]`` per ``(code, col)``."""
+    it)]`` per ``(code, col)``. ``s``: the tilt direction, one for all jobs or one per job."""
+    return _multisect_hops(b, jobs, s, forbid, [(j[0], j[1]) for j in jobs])
+
+
+def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: Any,
+                    forbid: bool, keys: list) -> dict[Any, list[tuple[float, tuple]]]:
+    """:func:`_locate_hops` with the changes gathered per ``keys[job]`` (every job's brackets
+    multisected in one batch per round, each with its own tilt direction)."""
     q = _HOP_POINTS
     t = (np.arange(1, q + 1) / (q + 1))[None, :]
-    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {(j[0], j[1]): [] for j in jobs}
-    brackets = [j for j in jobs if j[4] != j[5]]
+    s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
+    out: dict[Any, list[tuple[float, tuple]]] = {k: [] for k in keys}
+    # (job index, lo, hi, hop at lo, hop at hi)
+    brackets = [(n, j[2], j[3], j[4], j[5]) for n, j in enumerate(jobs) if j[4] != j[5]]
     while brackets:
         for br in brackets:
-            if br[3] - br[2] <= LOCATE_TOL:
-                out[(br[0], br[1])].append((0.5 * (br[2] + br[3]), br[5]))
-        brackets = [br for br in brackets if br[3] - br[2] > LOCATE_TOL]
+            if br[2] - br[1] <= LOCATE_TOL:
+                out[keys[br[0]]].append((0.5 * (br[1] + br[2]), br[4]))
+        brackets = [br for br in brackets if br[2] - br[1] > LOCATE_TOL]
         if not brackets:
             break
-        lo = np.array([br[2] for br in brackets])[:, None]
-        hi = np.array([br[3] for br in brackets])[:, None]
+        lo = np.array([br[1] for br in brackets])[:, None]
+        hi = np.array([br[2] for br in brackets])[:, None]
         pts = (lo + t * (hi - lo)).ravel()
-        ks = _hop_keys(b, np.repeat([br[0] for br in brackets], q), pts, s, forbid)
+        owner = np.repeat([br[0] for br in brackets], q)
+        ks = _hop_keys(b, np.array([jobs[n][0] for n in owner.tolist()], dtype=np.intp), pts,
+                       s_job[owner], forbid)
         nxt = []
         for j, br in enumerate(brackets):
-            sx = [br[2], *pts[j * q:(j + 1) * q].tolist(), br[3]]
-            sk = [br[4], *ks[j * q:(j + 1) * q], br[5]]
-            sub = [(br[0], br[1], sx[i], sx[i + 1], sk[i], sk[i + 1])
+            sx = [br[1], *pts[j * q:(j + 1) * q].tolist(), br[2]]
+            sk = [br[3], *ks[j * q:(j + 1) * q], br[4]]
+            sub = [(br[0], sx[i], sx[i + 1], sk[i], sk[i + 1])
                    for i in range(q + 1) if sk[i] != sk[i + 1]]
-            if len(sub) > 1 and sub[-1][3] - sub[0][2] <= FLICKER_WIDTH:
+            if len(sub) > 1 and sub[-1][2] - sub[0][1] <= FLICKER_WIDTH:
                 # the model's tolerances flicker right at the critical opening: one change
-                out[(br[0], br[1])].append((0.5 * (sub[0][2] + sub[-1][3]), sub[-1][5]))
+                out[keys[br[0]]].append((0.5 * (sub[0][1] + sub[-1][2]), sub[-1][4]))
                 continue
             nxt += sub
         brackets = nxt
@@ -852,7 +863,8 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     use = [touching(j, cand[j]) for j in range(len(jobs))]
     dip = np.array([True if groups[g][3] is None else bool(groups[g][3][job[0], job[1]])
                     for g, job in flat], dtype=bool)
-    failed: list[list[tuple[int, int, float, float, tuple, tuple]]] = [[] for _ in groups]
+    failed: list[int] = []  # jobs the roots did not locate
+    brackets: list[tuple[int, tuple]] = []  # (job, bracket of a change no cut marks)
     todo = list(range(len(jobs)))
     for _ in range(_CONTACT_PASSES):
         if not todo:
@@ -860,10 +872,10 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         sub = [jobs[j] for j in todo]
         contacts = [sorted(cf[list(use[j])].tolist() + balance[gid[j]].get(jobs[j][1], []))
                     for j in todo]
-        res, seen = _locate_pass(b, walk, xs, sub, contacts, cand[todo], s_job[todo], forbid,
-                                 dip[todo])
+        res, seen, inside = _locate_pass(b, walk, xs, sub, contacts, cand[todo], s_job[todo],
+                                         forbid, dip[todo])
         again = []
-        for j, r, v in zip(todo, res, seen, strict=True):
+        for j, r, v, ins in zip(todo, res, seen, inside, strict=True):
             extra = touching(j, v) - use[j]
             new_codes = v & ~cand[j]
             if extra or new_codes.any():
@@ -871,15 +883,23 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                 cand[j] |= v
                 again.append(j)
             elif r is None:
-                failed[gid[j]].append(jobs[j])
+                failed.append(j)
             else:
                 outs[gid[j]][(jobs[j][0], jobs[j][1])] = r
+                brackets += [(j, br) for br in ins]
         todo = again
-    for j in todo:
-        failed[gid[j]].append(jobs[j])
-    for g, grp in enumerate(groups):
-        if failed[g]:
-            outs[g].update(_locate_hops(b, failed[g], grp[2], forbid))
+    failed += todo
+    # one multisection for the jobs of every group: the brackets of changes no cut marks
+    # (merged into their job's changes), and the jobs the roots did not locate
+    work = [jobs[j] for j in failed] + [br for _, br in brackets]
+    owner = failed + [j for j, _ in brackets]
+    if work:
+        found = _multisect_hops(b, work, s_job[np.array(owner, dtype=np.intp)], forbid, owner)
+        for j in failed:
+            outs[gid[j]][(jobs[j][0], jobs[j][1])] = found[j]
+        for j in dict.fromkeys(j for j, _ in brackets):
+            key = (jobs[j][0], jobs[j][1])
+            outs[gid[j]][key] = sorted(outs[gid[j]][key] + found[j], key=lambda c: c[0])
     return outs
 
 
@@ -902,12 +922,14 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
                  contacts: list[list[float]], cand: np.ndarray, s: Any, forbid: bool,
                  dip_jobs: np.ndarray | None = None
-                 ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray]]:
+                 ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray], list[list]]:
     """One round of :func:`_locate_by_roots` with the given contacts per cell and the
     breakpoints whose conditions are solved (``cand[job, code]``): the changes
-    ``[(opening, hop right of it)]`` per job (None if the pieces do not end in the hops at the
-    cell's ends), and the codes the pieces' descents stood on. ``s``: the tilt direction, one
-    for all jobs or one per job."""
+    ``[(opening, hop right of it)]`` per job that the cuts mark (None if the pieces do not end
+    in the hops at the cell's ends), the codes the pieces' descents stood on, and per job the
+    brackets ``(code, col, a, z, hop at a, hop at z)`` of changes that no cut marks (a piece
+    whose hop just inside a cut differs from its middle; for :func:`_locate_hops`). ``s``: the
+    tilt direction, one for all jobs or one per job."""
     m2 = 2 * b.m
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     nodes = np.array([job[0] for job in jobs], dtype=np.intp)
@@ -1091,11 +1113,11 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     results: list[list[tuple[float, tuple]] | None] = []
     seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
     # a piece whose hop just inside a cut differs from its middle holds a change that no cut
-    # marks: located by multisection between the two probes (by tilt direction)
-    inside: dict[float, list[tuple[int, int, float, float, tuple, tuple]]] = {}
-    owner_job: dict[tuple[float, int, int], int] = {}
+    # marks: its brackets between the two probes, for multisection (:func:`_locate_groups`)
+    inside: list[list[tuple[int, int, float, float, tuple, tuple]]] = []
     for j, job in enumerate(jobs):
         vals = [ks[sub[2][0]] for sub in plan[j]]
+        inside.append([])
         if vals[0] != job[4] or vals[-1] != job[5]:
             results.append(None)
             continue
@@ -1110,17 +1132,10 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             xm = pts[ii[0]]
             for a, z, k0, k1 in ((p + _EDGE_PROBE, xm, ka, mid), (xm, q - _EDGE_PROBE, mid, kz)):
                 if k0 != k1:
-                    sj_ = float(s_job[j])
-                    inside.setdefault(sj_, []).append((job[0], job[1], a, z, k0, k1))
-                    owner_job[(sj_, job[0], job[1])] = j
+                    inside[j].append((job[0], job[1], a, z, k0, k1))
             prev = kz
         results.append(changes)
-    for sv, brackets in inside.items():
-        for (code, col), found in _locate_hops(b, brackets, sv, forbid).items():
-            j = owner_job[(sv, code, col)]
-            if results[j] is not None:
-                results[j] = sorted(results[j] + found, key=lambda c: c[0])
-    return results, seen
+    return results, seen, inside
 
 
 def _kind_code(cc: np.ndarray, m2: int) -> tuple[np.ndarray, np.ndarray]:
