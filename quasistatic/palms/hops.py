@@ -37,6 +37,7 @@ from .partition import (
     _free_sides,
     _keys,
     _multisect,
+    _multisection,
     _nonneg,
     _partitions,
     _resting,
@@ -294,37 +295,16 @@ def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, t
                     forbid: bool, keys: list) -> dict[Any, list[tuple[float, tuple]]]:
     """:func:`_locate_hops` with the changes gathered per ``keys[job]`` (every job's brackets
     multisected in one batch per round, each with its own tilt direction)."""
-    q = _HOP_POINTS
-    t = (np.arange(1, q + 1) / (q + 1))[None, :]
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
+    codes = np.array([j[0] for j in jobs], dtype=np.intp)
+
+    def evaluate(owners: np.ndarray, pts: np.ndarray) -> list:
+        return _hop_keys(b, codes[owners], pts, s_job[owners], forbid)
+
     out: dict[Any, list[tuple[float, tuple]]] = {k: [] for k in keys}
-    # (job index, lo, hi, hop at lo, hop at hi)
     brackets = [(n, j[2], j[3], j[4], j[5]) for n, j in enumerate(jobs) if j[4] != j[5]]
-    while brackets:
-        for br in brackets:
-            if br[2] - br[1] <= LOCATE_TOL:
-                out[keys[br[0]]].append((0.5 * (br[1] + br[2]), br[4]))
-        brackets = [br for br in brackets if br[2] - br[1] > LOCATE_TOL]
-        if not brackets:
-            break
-        lo = np.array([br[1] for br in brackets])[:, None]
-        hi = np.array([br[2] for br in brackets])[:, None]
-        pts = (lo + t * (hi - lo)).ravel()
-        owner = np.repeat([br[0] for br in brackets], q)
-        ks = _hop_keys(b, np.array([jobs[n][0] for n in owner.tolist()], dtype=np.intp), pts,
-                       s_job[owner], forbid)
-        nxt = []
-        for j, br in enumerate(brackets):
-            sx = [br[1], *pts[j * q:(j + 1) * q].tolist(), br[2]]
-            sk = [br[3], *ks[j * q:(j + 1) * q], br[4]]
-            sub = [(br[0], sx[i], sx[i + 1], sk[i], sk[i + 1])
-                   for i in range(q + 1) if sk[i] != sk[i + 1]]
-            if len(sub) > 1 and sub[-1][2] - sub[0][1] <= FLICKER_WIDTH:
-                # the model's tolerances flicker right at the critical opening: one change
-                out[keys[br[0]]].append((0.5 * (sub[0][1] + sub[-1][2]), sub[-1][4]))
-                continue
-            nxt += sub
-        brackets = nxt
+    for n, x, _, right in _multisection(brackets, evaluate, _HOP_POINTS, FLICKER_WIDTH):
+        out[keys[n]].append((x, right))
     for v in out.values():
         v.sort()
     return out

@@ -665,33 +665,54 @@ def _batch_of(part: Part) -> _Batch:
     return _CACHE[1]
 
 
-def _multisect(b: _Batch, codes: np.ndarray, brackets: list[tuple[int, float, float, Any, Any]],
-               count: int, forbid: bool) -> list[list[tuple[float, Any, Any]]]:
-    """Changes of the model's outcome inside ``brackets`` ``(j, a, z, key at a, key at z)`` of
-    start node ``codes[j]``, by batched multisection to LOCATE_TOL: ``[(opening, key left,
-    key right)]`` per j (unsorted)."""
-    changes: list[list[tuple[float, Any, Any]]] = [[] for _ in range(count)]
-    q = MULTISECTION_POINTS
+def _multisection(brackets: list[tuple[int, float, float, Any, Any]], evaluate: Any, q: int,
+                  flicker: float | None = None) -> list[tuple[int, float, Any, Any]]:
+    """Where a piecewise-constant key changes inside ``brackets`` ``(owner, a, z, key at a, key
+    at z)``, by batched multisection to LOCATE_TOL: ``[(owner, opening, key left, key right)]``
+    in the order found. Each round evaluates ``evaluate(owners, openings)`` (a list of keys) at
+    ``q`` evenly spaced inner points of every bracket and keeps the sub-brackets where the key
+    changes. ``flicker``: several changes of one bracket within this width are one change, at
+    their middle (a model's tolerances deciding right at a critical opening)."""
+    out: list[tuple[int, float, Any, Any]] = []
     t = (np.arange(1, q + 1) / (q + 1))[None, :]
     while brackets:
         for br in brackets:
             if br[2] - br[1] <= LOCATE_TOL:
-                changes[br[0]].append((0.5 * (br[1] + br[2]), br[3], br[4]))
+                out.append((br[0], 0.5 * (br[1] + br[2]), br[3], br[4]))
         brackets = [br for br in brackets if br[2] - br[1] > LOCATE_TOL]
         if not brackets:
             break
         lo = np.array([br[1] for br in brackets])[:, None]
         hi = np.array([br[2] for br in brackets])[:, None]
         pts = (lo + t * (hi - lo)).ravel()
-        cp = np.repeat(codes[[br[0] for br in brackets]], q)
-        ks = _keys(b, cp, *_batched(b, cp, pts, forbid))
-        nxt = []
+        ks = evaluate(np.repeat(np.array([br[0] for br in brackets], dtype=np.intp), q), pts)
+        nxt: list[tuple[int, float, float, Any, Any]] = []
         for j, br in enumerate(brackets):
             seq_x = [br[1], *pts[j * q:(j + 1) * q].tolist(), br[2]]
             seq_k = [br[3], *ks[j * q:(j + 1) * q], br[4]]
-            nxt += [(br[0], seq_x[i], seq_x[i + 1], seq_k[i], seq_k[i + 1])
-                    for i in range(q + 1) if seq_k[i] != seq_k[i + 1]]
+            sub = [(br[0], seq_x[i], seq_x[i + 1], seq_k[i], seq_k[i + 1])
+                   for i in range(q + 1) if seq_k[i] != seq_k[i + 1]]
+            if flicker is not None and len(sub) > 1 and sub[-1][2] - sub[0][1] <= flicker:
+                out.append((br[0], 0.5 * (sub[0][1] + sub[-1][2]), sub[0][3], sub[-1][4]))
+                continue
+            nxt += sub
         brackets = nxt
+    return out
+
+
+def _multisect(b: _Batch, codes: np.ndarray, brackets: list[tuple[int, float, float, Any, Any]],
+               count: int, forbid: bool) -> list[list[tuple[float, Any, Any]]]:
+    """Changes of the model's outcome inside ``brackets`` ``(j, a, z, key at a, key at z)`` of
+    start node ``codes[j]``, by batched multisection to LOCATE_TOL (:func:`_multisection`):
+    ``[(opening, key left, key right)]`` per j (unsorted)."""
+
+    def evaluate(owners: np.ndarray, pts: np.ndarray) -> list:
+        cp = codes[owners]
+        return _keys(b, cp, *_batched(b, cp, pts, forbid))
+
+    changes: list[list[tuple[float, Any, Any]]] = [[] for _ in range(count)]
+    for j, x, left, right in _multisection(brackets, evaluate, MULTISECTION_POINTS):
+        changes[j].append((x, left, right))
     return changes
 
 
