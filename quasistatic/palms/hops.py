@@ -384,8 +384,32 @@ def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, 
     return crosses, near, f
 
 
-def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool,
-               data: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
+def _region_terms(b: _Batch, n: np.ndarray, phi: np.ndarray, forbid: bool,
+                  data: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
+    """The parts of :func:`_hop_state` that do not depend on the tilt direction: ``(d, lo,
+    hi_raw, gap, valid_a, valid_b, k)``: the half-opening, the region interval's ends, the
+    conditions ``_GAP``, ``_VALID_A``, ``_VALID_B``, and the energy weights' denominator."""
+    if data is None:
+        th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
+        free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
+    else:
+        dl_l, dr_l, dl_r, dr_r, free_minus, free_plus = data
+    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
+    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
+    b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
+    lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
+    gap = hi_raw - lo + BETA_TOL
+    valid_a = np.where(free_minus, 1.0, _sinusoid_max(pa, qa, d) + tol)
+    valid_b = np.where(free_plus, 1.0, _sinusoid_max(pb, qb, d) + tol)
+    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    return d, lo, hi_raw, gap, valid_a, valid_b, k
+
+
+def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: Any, forbid: bool,
+               data: tuple[np.ndarray, ...] | None = None,
+               terms: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
     r"""The region conditions of the hop of node ``n`` at opening ``phi`` and its re-settling
     tilt: ``(values, nb, c_l, c_r)``, ``values[:, kind]`` for the kinds ``_STAY`` ..
     ``_VALID_B`` below ``_DOWN_PLUS`` (each decision of :func:`_hops` is the sign of one):
@@ -396,22 +420,15 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
 
     ``nb`` is the tilt the hop re-settles at, ``c_l``, ``c_r`` the energy weights there.
     ``data``: the node's support derivatives and free sides ``(dl_l, dr_l, dl_r, dr_r,
-    free_minus, free_plus)`` if known (the walk tables' at grid openings).
+    free_minus, free_plus)`` if known (the walk tables' at grid openings); ``terms``: its
+    :func:`_region_terms` if known (they serve both tilt directions).
     """
     from .tilt import EVENT_STEP
 
-    if data is None:
-        th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
-        free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
-    else:
-        dl_l, dr_l, dl_r, dr_r, free_minus, free_plus = data
-    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    if terms is None:
+        terms = _region_terms(b, n, phi, forbid, data)
+    d, lo, hi_raw, gap, valid_a, valid_b, k = terms
     size = phi.size
-    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
-    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
-    a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
-    b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
-    lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
     exit_b = np.where(np.asarray(s) > 0, np.maximum(lo, hi_raw), lo)  # s: scalar or per element
     b_end = s * d
     stay = (exit_b - b_end) * s
@@ -419,10 +436,9 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: float, forbid: bool
     values = np.empty((size, _DOWN_PLUS))
     values[:, _STAY] = stay
     values[:, _LAST] = stay + EVENT_STEP
-    values[:, _GAP] = hi_raw - lo + BETA_TOL
-    values[:, _VALID_A] = np.where(free_minus, 1.0, _sinusoid_max(pa, qa, d) + tol)
-    values[:, _VALID_B] = np.where(free_plus, 1.0, _sinusoid_max(pb, qb, d) + tol)
-    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    values[:, _GAP] = gap
+    values[:, _VALID_A] = valid_a
+    values[:, _VALID_B] = valid_b
     return values, nb, np.sin(d + nb) / k, np.sin(d - nb) / k
 
 
@@ -541,16 +557,24 @@ def _four_point_contacts(b: _Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return hit
 
 
-def _grid_region(b: _Batch, walk: dict[str, np.ndarray], ph: np.ndarray, s: float,
+def _grid_region(b: _Batch, walk: dict[str, Any], ph: np.ndarray, s: float,
                  forbid: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every node's region conditions ``(m2, k, _DOWN_PLUS)`` and its hop's energy weights
-    ``c_l``, ``c_r`` ``(m2, k)`` at the (clamped) openings ``ph`` of the walk tables ``walk``."""
+    ``c_l``, ``c_r`` ``(m2, k)`` at the (clamped) openings ``ph`` of the walk tables ``walk``
+    (the direction-free :func:`_region_terms` are kept in ``walk``)."""
     m2, k = 2 * b.m, ph.size
     codes = np.repeat(np.arange(m2), k)
-    none = np.zeros(m2 * k, dtype=bool)
-    data = (*(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r")),
-            walk["ta_m"].ravel() if forbid else none, walk["ta_p"].ravel() if forbid else none)
-    region, _, c_l, c_r = _hop_state(b, codes, np.tile(ph, m2), s, forbid, data)
+    phis = np.tile(ph, m2)
+    # the terms that do not depend on the tilt direction, kept with the tables for both palms
+    key = "region_terms_forbid" if forbid else "region_terms"
+    terms = walk.get(key)
+    if terms is None:
+        none = np.zeros(m2 * k, dtype=bool)
+        data = (*(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r")),
+                walk["ta_m"].ravel() if forbid else none,
+                walk["ta_p"].ravel() if forbid else none)
+        terms = walk[key] = _region_terms(b, codes, phis, forbid, data)
+    region, _, c_l, c_r = _hop_state(b, codes, phis, s, forbid, terms=terms)
     return region.reshape(m2, k, -1), c_l.reshape(m2, k), c_r.reshape(m2, k)
 
 
