@@ -133,7 +133,7 @@ def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarr
 
 
 def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
-                t: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
+                t: dict[str, Any] | None = None) -> tuple[np.ndarray, ...]:
     """:func:`_hops` of every node code (rows) at every opening of ``phi`` (columns), the
     descent walked on :func:`_walk_tables` (one gather per breakpoint passed instead of the
     support functions at every step). Also returns the codes each hop's descent visits
@@ -144,14 +144,18 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
         t = _walk_tables(b, phi, forbid)
     d, tol, pa, qa, pb, qb = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
                                          t["dr_r"], b.size)
-    if forbid:
-        free_minus, free_plus = t["ta_m"], t["ta_p"]
-    else:
-        free_minus = free_plus = np.zeros((m2, k), dtype=bool)
     shape = (m2, k)
-    valid, lo, hi = (a.reshape(shape) for a in _stay_from(
-        *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
-        free_minus.ravel(), free_plus.ravel()))
+    # the region intervals do not depend on the tilt direction: kept with the tables
+    key = "stay_forbid" if forbid else "stay"
+    if key not in t:
+        if forbid:
+            free_minus, free_plus = t["ta_m"], t["ta_p"]
+        else:
+            free_minus = free_plus = np.zeros((m2, k), dtype=bool)
+        t[key] = tuple(a.reshape(shape) for a in _stay_from(
+            *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
+            free_minus.ravel(), free_plus.ravel()))
+    valid, lo, hi = t[key]
     stays, nb, last = _exit_step(valid, lo, hi, np.broadcast_to(d, shape), s)
     nxt = np.full(shape, _TERMINAL)
     nxt[~valid] = _UNSURE
