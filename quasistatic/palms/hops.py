@@ -48,7 +48,6 @@ from .partition import (
     closed_form_openings,
     four_point_contacts,
 )
-from .tilt import lemma9_values
 
 __all__ = ["HOP_GRID", "FLICKER_WIDTH"]
 
@@ -854,13 +853,15 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     for t, i in enumerate(cell.tolist()):
         by_cell.setdefault(i, []).append(t)
     nears = [grp[0].visited[:, :-1] | grp[0].visited[:, 1:] for grp in groups]
-    # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end)
-    balance: list[dict[int, list[float]]] = []
+    # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end), with
+    # the node whose exit it is
+    balance: list[dict[int, list[tuple[float, int]]]] = []
     for grp in groups:
-        bal = _balance_openings(b, grp[2])
-        by: dict[int, list[float]] = {}
-        for x, i in zip(bal.tolist(), (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
-            by.setdefault(i, []).append(x)
+        bal, bal_code = _balance_openings(b, grp[2])
+        by: dict[int, list[tuple[float, int]]] = {}
+        for x, c, i in zip(bal.tolist(), bal_code.tolist(),
+                           (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
+            by.setdefault(i, []).append((x, c))
         balance.append(by)
 
     def touching(j: int, codes: np.ndarray) -> set[int]:
@@ -878,7 +879,8 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         if not todo:
             break
         sub = [jobs[j] for j in todo]
-        contacts = [sorted(cf[list(use[j])].tolist() + balance[gid[j]].get(jobs[j][1], []))
+        contacts = [sorted([(float(cf[t]), int(c1[t]), int(c2[t])) for t in use[j]]
+                           + [(x, c, c) for x, c in balance[gid[j]].get(jobs[j][1], [])])
                     for j in todo]
         res, seen, inside = _locate_pass(b, walk, xs, sub, contacts, cand[todo], s_job[todo],
                                          forbid, dip[todo])
@@ -911,13 +913,25 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     return outs
 
 
-def _balance_openings(b: _Batch, s: float) -> np.ndarray:
+def _balance_openings(b: _Batch, s: float) -> tuple[np.ndarray, np.ndarray]:
     """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
-    :func:`closed_form_openings`), kept per part."""
+    :func:`closed_form_openings`) and the node code of each (the edge flat on that palm whose
+    exit reaches the end of the tilt there), sorted by opening; kept per part."""
+    from .tilt import _frame_angles, _openings_of
+
     key = ("balance", s)
     hit = b.cache.get(key)
     if hit is None:
-        hit = b.cache[key] = np.unique(lemma9_values(b.part, "left" if s < 0 else "right"))
+        palm = "left" if s < 0 else "right"
+        xs, codes = [], []
+        for e in range(b.m):
+            x = _openings_of(_frame_angles(b.part, e), palm)
+            x = x[x < math.pi]
+            xs.append(x)
+            codes.append(np.full(x.size, e + (0 if palm == "left" else b.m), dtype=np.intp))
+        x_all, c_all = np.concatenate(xs), np.concatenate(codes)
+        order = np.lexsort((c_all, x_all))
+        hit = b.cache[key] = (x_all[order], c_all[order])
     return hit
 
 
@@ -928,7 +942,8 @@ _CONTACT_PASSES = 6
 
 def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
-                 contacts: list[list[float]], cand: np.ndarray, s: Any, forbid: bool,
+                 contacts: list[list[tuple[float, int, int]]], cand: np.ndarray, s: Any,
+                 forbid: bool,
                  dip_jobs: np.ndarray | None = None
                  ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray], list[list]]:
     """One round of :func:`_locate_by_roots` with the given contacts per cell and the
@@ -941,54 +956,88 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     m2 = 2 * b.m
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     nodes = np.array([job[0] for job in jobs], dtype=np.intp)
-    cuts: list[list[float]] = [list(c) for c in contacts]
-    # segments of each cell between those contacts (where a condition may jump); every
-    # condition at both ends of each segment
-    seg_lo, seg_hi, seg_job = [], [], []
+    cuts: list[list[float]] = [[x for x, c1, c2 in cj if c1 != c2 or c1 == job[0]]
+                               for job, cj in zip(jobs, contacts, strict=True)]
+    # Each condition is split at the contacts where it may jump: the region conditions of the
+    # job's node n at the four-point contacts of n (its support vertex on the other palm
+    # changes there) and at its balance openings (its exit reaches the end: the re-settling
+    # tilt switches to the end), the slope conditions at breakpoint c at those of n and of c
+    # (c's support vertex, and the energy weights of n's hop). A contact ``(x, c1, c2)`` with
+    # c1 < 0 splits every condition. All contacts cut the pieces (the breakpoints' order, or
+    # another node's exit, changes there).
+    # Points (job, opening) at which the conditions are evaluated, without repeats
+    pindex: dict[tuple[int, float], int] = {}
+    pt_x: list[float] = []
+    pt_j: list[int] = []
+
+    def point(j: int, x: float) -> int:
+        i = pindex.get((j, x))
+        if i is None:
+            i = pindex[(j, x)] = len(pt_x)
+            pt_x.append(x)
+            pt_j.append(j)
+        return i
+
+    # condition segments: job, breakpoint (-1: the region conditions), end points
+    cs_j: list[int] = []
+    cs_c: list[int] = []
+    cs_a: list[int] = []
+    cs_z: list[int] = []
     for j, job in enumerate(jobs):
-        bounds = [job[2], *sorted(cuts[j]), job[3]]
-        for p, q in zip(bounds[:-1], bounds[1:], strict=True):
-            p2 = p if p == job[2] else p + FLICKER_WIDTH
-            q2 = q if q == job[3] else q - FLICKER_WIDTH
-            if q2 > p2:
-                seg_lo.append(p2)
-                seg_hi.append(q2)
-                seg_job.append(j)
-    sj = np.array(seg_job, dtype=np.intp)
+        n, a, z = job[0], job[2], job[3]
+        base: list[float] = []
+        by_code: dict[int, list[float]] = {}
+        for x, c1, c2 in contacts[j]:
+            if c1 < 0 or c1 == n or c2 == n:
+                base.append(x)
+            else:
+                by_code.setdefault(c1, []).append(x)
+                by_code.setdefault(c2, []).append(x)
+        for c in (-1, *np.flatnonzero(cand[j]).tolist()):
+            own = sorted(base + by_code[c]) if c in by_code else base
+            bounds = [a, *own, z]
+            for p, q in zip(bounds[:-1], bounds[1:], strict=True):
+                p2 = p if p == a else p + FLICKER_WIDTH
+                q2 = q if q == z else q - FLICKER_WIDTH
+                if q2 > p2:
+                    cs_j.append(j)
+                    cs_c.append(c)
+                    cs_a.append(point(j, p2))
+                    cs_z.append(point(j, q2))
+    sj = np.array(cs_j, dtype=np.intp)
+    seg_code = np.array(cs_c, dtype=np.intp)
+    seg_a, seg_z = np.array(cs_a, dtype=np.intp), np.array(cs_z, dtype=np.intp)
     segn = nodes[sj]
     s_seg = s_job[sj]
     ns = sj.size
+    reg_seg = np.flatnonzero(seg_code < 0)
+    slo_seg = np.flatnonzero(seg_code >= 0)
 
-    # the conditions that count in each segment: the region conditions of its job's hop, and
-    # the slope conditions at its candidate breakpoints (``cand``), one (segment, breakpoint)
-    # pair each
-    p_seg, p_code = np.nonzero(cand[sj])
-    n_p = p_seg.size
-
-    def values_at(x_pts: np.ndarray, rows: np.ndarray, pairs: np.ndarray, at: np.ndarray
+    def values_at(x_pts: np.ndarray, jobs_x: np.ndarray, reg_at: np.ndarray,
+                  slope_at: np.ndarray, slope_code: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The conditions of the hops of the segments ``rows`` at ``x_pts`` (one point per
-        row): the region conditions ``(len(x_pts), _DOWN_PLUS)``, and _DOWN_PLUS and
-        _DOWN_MINUS of the pairs ``pairs`` at the points ``at``; the support data from the
-        walk tables at grid openings, computed at the others."""
+        """The conditions of the hops of the jobs ``jobs_x`` at ``x_pts`` (one point per job):
+        the region conditions ``(len(reg_at), _DOWN_PLUS)`` at the points ``reg_at``, and
+        _DOWN_PLUS and _DOWN_MINUS at the breakpoints ``slope_code`` at the points
+        ``slope_at``; the support data from the walk tables at grid openings, computed at the
+        others."""
         ph = _clamp(x_pts)
-        region, _, c_l, c_r = _hop_state(b, segn[rows], ph, s_seg[rows], forbid)
-        code = p_code[pairs]
-        gcol = np.searchsorted(xs, x_pts[at])
-        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts[at])
-        data = {name: np.empty(at.size) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
+        region, _, c_l, c_r = _hop_state(b, nodes[jobs_x], ph, s_job[jobs_x], forbid)
+        gcol = np.searchsorted(xs, x_pts[slope_at])
+        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts[slope_at])
+        data = {name: np.empty(slope_at.size) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
         g = np.flatnonzero(on_grid)
         for name in data:
-            data[name][g] = walk[name][code[g], gcol[g]]
+            data[name][g] = walk[name][slope_code[g], gcol[g]]
         o = np.flatnonzero(~on_grid)
         if o.size:
-            _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, code[o], ph[at[o]])
+            _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, slope_code[o], ph[slope_at[o]])
             for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
                 data[name][o] = arr
-        cl2, cr2 = c_l[at], c_r[at]
+        cl2, cr2 = c_l[slope_at], c_r[slope_at]
         plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
         minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
-        return region, plus, minus
+        return region[reg_at], plus, minus
 
     def ordered(*parts: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
         """Columns ``(segment, column, ...)`` of several condition lists joined, ordered by
@@ -998,62 +1047,89 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         order = np.lexsort((cols[1], cols[0]))
         return tuple(c[order] for c in cols)
 
-    x_ends = np.concatenate([seg_lo, seg_hi])
-    both = np.arange(n_p)
-    reg, plus, minus = values_at(x_ends, np.concatenate([np.arange(ns), np.arange(ns)]),
-                                 np.concatenate([both, both]), np.concatenate([p_seg, ns + p_seg]))
-    reg_lo, reg_hi = reg[:ns], reg[ns:]
+    px = np.array(pt_x, dtype=float)
+    pj = np.array(pt_j, dtype=np.intp)
+    x_a, x_z = px[seg_a], px[seg_z]
+    sl_code = seg_code[slo_seg]
+    reg, plus, minus = values_at(px, pj, np.concatenate([seg_a[reg_seg], seg_z[reg_seg]]),
+                                 np.concatenate([seg_a[slo_seg], seg_z[slo_seg]]),
+                                 np.concatenate([sl_code, sl_code]))
+    n_r, n_s = reg_seg.size, slo_seg.size
+    reg_lo, reg_hi = reg[:n_r], reg[n_r:]
     # (first column, values at the lower ends, at the upper ends) of the slope conditions
-    slopes = ((_DOWN_PLUS, plus[:n_p], plus[n_p:]),
-              (_DOWN_PLUS + m2, minus[:n_p], minus[n_p:]))
+    slopes = ((_DOWN_PLUS, plus[:n_s], plus[n_s:]),
+              (_DOWN_PLUS + m2, minus[:n_s], minus[n_s:]))
     rs, rk = np.nonzero((reg_lo >= 0.0) != (reg_hi >= 0.0))
-    found = [(rs, rk, reg_lo[rs, rk], reg_hi[rs, rk])]
+    found = [(reg_seg[rs], rk, reg_lo[rs, rk], reg_hi[rs, rk])]
     for first, f_a, f_b in slopes:
         q = np.flatnonzero((f_a >= 0.0) != (f_b >= 0.0))
-        found.append((p_seg[q], first + p_code[q], f_a[q], f_b[q]))
+        found.append((slo_seg[q], first + sl_code[q], f_a[q], f_b[q]))
     seg, cc, f_lo, f_hi = ordered(*found)
-    r_lo, r_hi = x_ends[seg], x_ends[ns + seg]
+    r_lo, r_hi = x_a[seg], x_z[seg]
     # a condition of one sign at both ends of a segment that may change sign twice inside
     # (_dips): split at the dip when its value there has the other sign, else sampled for the
     # two sign changes; both are solved like the others
-    # in the jobs whose cell _moving found a dip, and in those whose cell the contacts split
+    # in the jobs whose cell _moving found a dip, and in those with a contact inside the cell
     # (a condition jumps there, so the cell's ends do not tell a dip inside a segment)
-    dj = np.bincount(sj, minlength=len(jobs)) > 1
+    dj = np.array([any(job[2] < c[0] < job[3] for c in cj)
+                   for job, cj in zip(jobs, contacts, strict=True)], dtype=bool)
     if dip_jobs is not None:
         dj |= dip_jobs
     else:
         dj[:] = True
     ds = np.flatnonzero(dj[sj])
     if ds.size:
-        nd = ds.size
-        lo_x, hi_x = x_ends[:ns][ds], x_ends[ns:][ds]
-        x_in = np.concatenate([np.minimum(lo_x + _DIP_STEP, hi_x),
-                               np.maximum(hi_x - _DIP_STEP, lo_x)])
-        pos = np.full(ns, -1, dtype=np.intp)
-        pos[ds] = np.arange(nd)
-        sel = np.flatnonzero(pos[p_seg] >= 0)
-        n_sel = sel.size
+        lo_x, hi_x = x_a[ds], x_z[ds]
+        in_a = np.minimum(lo_x + _DIP_STEP, hi_x)
+        in_z = np.maximum(hi_x - _DIP_STEP, lo_x)
+        # the inner points, without repeats (the segments of one job share most of them)
+        iindex: dict[tuple[int, float], int] = {}
+        ip_x: list[float] = []
+        ip_j: list[int] = []
+
+        def inner(j: int, x: float) -> int:
+            i = iindex.get((j, x))
+            if i is None:
+                i = iindex[(j, x)] = len(ip_x)
+                ip_x.append(x)
+                ip_j.append(j)
+            return i
+
+        ia = np.array([inner(j, x) for j, x in zip(sj[ds].tolist(), in_a.tolist(), strict=True)],
+                      dtype=np.intp)
+        iz = np.array([inner(j, x) for j, x in zip(sj[ds].tolist(), in_z.tolist(), strict=True)],
+                      dtype=np.intp)
+        d_reg = np.flatnonzero(seg_code[ds] < 0)
+        d_slo = np.flatnonzero(seg_code[ds] >= 0)
+        code_ds = seg_code[ds][d_slo]
         reg_in, plus_in, minus_in = values_at(
-            x_in, np.concatenate([ds, ds]), np.concatenate([sel, sel]),
-            np.concatenate([pos[p_seg[sel]], nd + pos[p_seg[sel]]]))
+            np.array(ip_x, dtype=float), np.array(ip_j, dtype=np.intp),
+            np.concatenate([ia[d_reg], iz[d_reg]]), np.concatenate([ia[d_slo], iz[d_slo]]),
+            np.concatenate([code_ds, code_ds]))
+        nr, nsl = d_reg.size, d_slo.size
         ph_lo, ph_hi = _clamp(lo_x), _clamp(hi_x)
-        ph_i = _clamp(x_in)
-        width, step_a, step_b = ph_hi - ph_lo, ph_i[:nd] - ph_lo, ph_hi - ph_i[nd:]
-        flag, t_min = _dips(reg_lo[ds], reg_in[:nd], reg_hi[ds], reg_in[nd:], width[:, None],
-                            step_a[:, None], step_b[:, None])
+        ph_a, ph_z = _clamp(in_a), _clamp(in_z)
+        width, step_a, step_b = ph_hi - ph_lo, ph_a - ph_lo, ph_hi - ph_z
+        pos_r = np.full(ns, -1, dtype=np.intp)
+        pos_r[reg_seg] = np.arange(n_r)
+        pos_s = np.full(ns, -1, dtype=np.intp)
+        pos_s[slo_seg] = np.arange(n_s)
+        rr = pos_r[ds[d_reg]]
+        flag, t_min = _dips(reg_lo[rr], reg_in[:nr], reg_hi[rr], reg_in[nr:],
+                            width[d_reg][:, None], step_a[d_reg][:, None],
+                            step_b[d_reg][:, None])
         r, k = np.nonzero(flag)
-        dipped = [(ds[r], k, reg_lo[ds][r, k], reg_hi[ds][r, k], t_min[r, k])]
+        dipped = [(ds[d_reg][r], k, reg_lo[rr][r, k], reg_hi[rr][r, k], t_min[r, k])]
+        ss = pos_s[ds[d_slo]]
         for (first, f_a, f_b), f_in in zip(slopes, (plus_in, minus_in), strict=True):
-            at = pos[p_seg[sel]]
-            flag, t_min = _dips(f_a[sel], f_in[:n_sel], f_b[sel], f_in[n_sel:], width[at],
-                                step_a[at], step_b[at])
+            flag, t_min = _dips(f_a[ss], f_in[:nsl], f_b[ss], f_in[nsl:], width[d_slo],
+                                step_a[d_slo], step_b[d_slo])
             q = np.flatnonzero(flag)
-            dipped.append((p_seg[sel][q], first + p_code[sel][q], f_a[sel][q], f_b[sel][q],
-                           t_min[q]))
+            dipped.append((ds[d_slo][q], first + code_ds[q], f_a[ss][q], f_b[ss][q], t_min[q]))
         d_seg, d_cc, fa, fb, t_d = ordered(*dipped)
         if d_seg.size:
             kind_d, code_d = _kind_code(d_cc, m2)
-            xa, xb = x_ends[d_seg], x_ends[ns + d_seg]
+            xa, xb = x_a[d_seg], x_z[d_seg]
             xm = xa + t_d * (xb - xa)
             crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb,
                                              s_seg[d_seg], forbid)
