@@ -27,6 +27,7 @@ from .partition import (
     _TWO_PI,
     LOCATE_TOL,
     SNAP_TOL,
+    _alpha_order,
     _Batch,
     _batched,
     _bp,
@@ -651,17 +652,6 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     for i, a, z in zip(cell[ok].tolist(), c1[ok].tolist(), c2[ok].tolist(), strict=True):
         out[:, i] |= near[:, i, a] | near[:, i, z]
     return out, dipping
-
-
-def _alpha_order(b: _Batch) -> tuple[np.ndarray, np.ndarray]:
-    """The edges in the order of their directions mod 2 pi, and those directions (cached per
-    part)."""
-    hit = b.cache.get("alpha_order")
-    if hit is None:
-        a = np.mod(b.alpha, _TWO_PI)
-        order = np.argsort(a, kind="stable")
-        hit = b.cache["alpha_order"] = (order, a[order])
-    return hit
 
 
 def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,

@@ -201,11 +201,34 @@ def _slopes(b: _Batch, c: _Cones, theta: np.ndarray) -> tuple[np.ndarray, ...]:
             kl[:n], kl[n:], kr[:n], kr[n:])
 
 
-def _next_bp(bps: np.ndarray, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    d = np.mod(direction * (bps - theta), _TWO_PI)
-    d = np.where(d > ANGLE_TOL, d, np.inf)
-    dm = d.min(axis=0)
-    return np.where(np.isfinite(dm), theta + direction * dm, theta + direction * _TWO_PI)
+def _alpha_order(b: _Batch) -> tuple[np.ndarray, np.ndarray]:
+    """The edges in the order of their directions mod 2 pi, and those directions (cached per
+    part)."""
+    hit = b.cache.get("alpha_order")
+    if hit is None:
+        a = np.mod(b.alpha, _TWO_PI)
+        order = np.argsort(a, kind="stable")
+        hit = b.cache["alpha_order"] = (order, a[order])
+    return hit
+
+
+def _next_bp_of(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """The next breakpoint of the cones (:func:`_all_bps`) beyond ANGLE_TOL from ``theta`` in
+    ``direction`` (a full turn if none), without all 2m of them: on
+    each palm the breakpoints lie in the cyclic order of the edge directions, so the next one
+    follows by bisection of the sorted directions; it and its two neighbours are compared by the
+    exact distances, which makes the result that of the minimum over all 2m."""
+    order, a_sorted = _alpha_order(b)
+    best = np.full(theta.size, np.inf)
+    plus = (direction > 0).astype(np.intp)
+    for off in (c.psi_l + math.pi, c.psi_r):
+        t = np.mod(np.mod(off - theta, _TWO_PI) - direction * ANGLE_TOL, _TWO_PI)
+        k = np.searchsorted(a_sorted, t, side="right") - plus
+        for dk in (-1, 0, 1):
+            bp = np.mod(off - b.alpha[order[(k + dk) % b.m]] + math.pi, _TWO_PI) - math.pi
+            d = np.mod(direction * (bp - theta), _TWO_PI)
+            best = np.minimum(best, np.where(d > ANGLE_TOL, d, np.inf))
+    return np.where(np.isfinite(best), theta + direction * best, theta + direction * _TWO_PI)
 
 
 def _edge_flat(b: _Batch, c: _Cones, edge: np.ndarray, theta: np.ndarray) -> np.ndarray:
@@ -215,13 +238,13 @@ def _edge_flat(b: _Batch, c: _Cones, edge: np.ndarray, theta: np.ndarray) -> np.
     return (np.abs(_wrap(theta - bl)) <= REST_TOL) | (np.abs(_wrap(theta - br)) <= REST_TOL)
 
 
-def _transfer_ahead(b: _Batch, c: _Cones, bps: np.ndarray, theta: np.ndarray,
-                    direction: np.ndarray, kl: np.ndarray, kr: np.ndarray) -> np.ndarray:
+def _transfer_ahead(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray,
+                    kl: np.ndarray, kr: np.ndarray) -> np.ndarray:
     out = (kr == (kl + 1) % b.m) & _edge_flat(b, c, kl, theta)
     if out.any():
         i = np.flatnonzero(out)
         ci = c.take(i)
-        nxt = _next_bp(bps[:, i], theta[i], direction[i])
+        nxt = _next_bp_of(b, ci, theta[i], direction[i])
         out[i] = _edge_flat(b, ci, kl[i], nxt)
     return out
 
@@ -236,7 +259,6 @@ def _descend(b: _Batch, c: _Cones, theta: np.ndarray, forbid: bool
     idx = np.arange(n)
     th = theta.copy()
     cc = c
-    bps_all = _all_bps(b, c)
     for _ in range(4 * 2 * b.m + 4):
         if idx.size <= _SCALAR_TAIL:
             for j, t in zip(idx.tolist(), th.tolist(), strict=True):  # the scalar descent
@@ -245,7 +267,6 @@ def _descend(b: _Batch, c: _Cones, theta: np.ndarray, forbid: bool
                 crossed[j] |= cr
             idx = idx[:0]
             break
-        bps = bps_all[:, idx]
         dl, dr, kl_l, kl_r, kr_l, kr_r = _slopes(b, cc, th)
         down_plus, down_minus = dr < -b.tol, dl > b.tol
         done = ~(down_plus | down_minus)
@@ -257,17 +278,17 @@ def _descend(b: _Batch, c: _Cones, theta: np.ndarray, forbid: bool
         go = ~done
         if go.any():
             g = np.flatnonzero(go)
-            ta[g] = _transfer_ahead(b, cc.take(g), bps[:, g], th[g], direction[g], kl[g], kr[g])
+            ta[g] = _transfer_ahead(b, cc.take(g), th[g], direction[g], kl[g], kr[g])
         if forbid:
             done = done | ta
         else:
             crossed[idx] |= ta & go
         final[idx[done]] = _wrap(th[done])
         keep = ~done
-        nxt = _next_bp(bps[:, keep], th[keep], direction[keep])
+        kept = cc.take(np.flatnonzero(keep))
+        th = _next_bp_of(b, kept, th[keep], direction[keep])
         idx = idx[keep]
-        th = nxt
-        cc = cc.take(np.flatnonzero(keep))
+        cc = kept
     if idx.size:
         ok[idx] = False  # pragma: no cover - the scalar descent raises here
     return final, crossed, ok
@@ -417,9 +438,8 @@ def _free_sides(b: _Batch, phi: np.ndarray, th: np.ndarray, below: tuple, above:
     if not forbid:
         return np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
     c = _Cones(phi, np.zeros_like(phi))
-    bps = _all_bps(b, c)
-    return (_transfer_ahead(b, c, bps, th, -np.ones(n), *below),
-            _transfer_ahead(b, c, bps, th, np.ones(n), *above))
+    return (_transfer_ahead(b, c, th, -np.ones(n), *below),
+            _transfer_ahead(b, c, th, np.ones(n), *above))
 
 
 def _exit_step(valid: np.ndarray, lo: np.ndarray, hi: np.ndarray, d: np.ndarray, s: float
