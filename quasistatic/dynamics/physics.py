@@ -115,6 +115,16 @@ REST_SPEED = 1e-3
 REST_OMEGA = 1e-2
 REST_HOLD = 0.05
 
+#: ... or when, over ``REST_WINDOW`` seconds, its orientation stays within ``REST_DRIFT_ANGLE``
+#: (rad) and its CG within ``REST_DRIFT`` (part sizes) of where they were at the window's start.
+#: The soft contacts of a part resting on two palms can chatter: its speeds flicker around the
+#: thresholds above (0.1 rad/s seen) while its pose moves by ~1e-4 rad and ~1e-4 sizes, with
+#: no net motion. A part still creeping at REST_SPEED or turning at REST_OMEGA leaves these
+#: bounds within the window (it moves 4e-3 sizes or 2e-3 rad), so it is not taken for resting.
+REST_WINDOW = 0.2
+REST_DRIFT_ANGLE = 1e-3
+REST_DRIFT = 1e-3
+
 #: An edge is flat on a palm when the part's orientation is within this (rad) of the edge's
 #: breakpoint on that palm. Soft contacts penetrate ~1e-5 m (2e-4 of the part's size), which
 #: tilts a resting edge by < 1e-3 rad; a part balanced on a vertex is never this close to flat.
@@ -442,11 +452,16 @@ def _drive(w: _World, a: tuple[float, float], b: tuple[float, float], speed: flo
 
 
 def _settle(w: _World, cone: tuple[float, float]) -> bool:
-    """Hold the palms at ``cone`` until the part rests (True) or ``SETTLE_TIME`` passes."""
+    """Hold the palms at ``cone`` until the part rests (True) or ``SETTLE_TIME`` passes: its
+    speeds below REST_SPEED and REST_OMEGA for REST_HOLD, or its pose within REST_DRIFT_ANGLE
+    and REST_DRIFT of the same place for REST_WINDOW."""
     psi_l, psi_r = _actual(cone)
     hold = max(1, round(REST_HOLD / TIMESTEP))
+    window = max(1, round(REST_WINDOW / TIMESTEP))
+    drift = REST_DRIFT * w.part.size
     still = 0
     t = 0.0
+    anchor, since = w.pose(), 0
     while t < SETTLE_TIME:
         w.set_palms(psi_l, psi_r)
         w.step(_HOLD_EVERY)
@@ -458,6 +473,14 @@ def _settle(w: _World, cone: tuple[float, float]) -> bool:
                 return True
         else:
             still = 0
+        th, cg = w.pose()
+        if (abs(th - anchor[0]) <= REST_DRIFT_ANGLE
+                and math.hypot(cg[0] - anchor[1][0], cg[1] - anchor[1][1]) <= drift):
+            since += _HOLD_EVERY
+            if since >= window:
+                return True
+        else:
+            anchor, since = (th, cg), 0
         if w.far():
             return False
     return False
