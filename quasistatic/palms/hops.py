@@ -24,6 +24,7 @@ from ..part import Part
 from .energy import ANGLE_TOL, REST_TOL
 from .manipulator import BETA_TOL
 from .partition import (
+    _NEIGHBOURS,
     _TWO_PI,
     LOCATE_TOL,
     SNAP_TOL,
@@ -654,6 +655,10 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     return out, dipping
 
 
+#: 0 for the left palm's breakpoints, 1 for the right's (their codes start at m).
+_PALM_FIRST = np.array([0, 1])
+
+
 def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
                     visited: np.ndarray | None = None) -> list[tuple[int, bool, bool]]:
     """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
@@ -687,19 +692,19 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         and its two neighbours are compared by the exact distances (mod 2 pi, the lowest
         code wins a tie), which makes the result that of the minimum over all 2m codes."""
         sgn = np.where(plus, 1.0, -1.0)
-        cand = []
-        for first, off in ((0, off_l[cl]), (b.m, psi_r0[cl])):
-            t = np.mod(np.mod(off - theta, _TWO_PI) - sgn * ANGLE_TOL, _TWO_PI)
-            k = np.searchsorted(a_sorted, t, side="right") - plus.astype(np.intp)
-            cand += [first + order[(k + dk) % b.m] for dk in (-1, 0, 1)]
-        codes_c = np.stack(cand)
+        offs = np.stack([off_l[cl], psi_r0[cl]])  # (palm, point)
+        t = np.mod(np.mod(offs - theta, _TWO_PI) - sgn * ANGLE_TOL, _TWO_PI)
+        k = np.searchsorted(a_sorted, t, side="right") - plus.astype(np.intp)
+        # the edge found and its neighbours on either side: (palm, candidate, point)
+        e = order[(k[:, None, :] + _NEIGHBOURS[None, :, None]) % b.m]
+        codes_c = e + _PALM_FIRST[:, None, None] * b.m
         # theta and the breakpoints lie in (-pi, pi], so the difference lies in (-2 pi, 2 pi):
         # mod 2 pi is one addition there (the same values as np.mod)
-        dist = sgn * (bp_at(codes_c, cl[None, :]) - theta)
+        dist = sgn * (_wrap(offs[:, None, :] - alpha[e]) - theta)
         dist = np.where(dist < 0.0, dist + _TWO_PI, dist)
         dist = np.where(dist > ANGLE_TOL, dist, np.inf)
-        dm = dist.min(axis=0)
-        nx = np.where(dist == dm, codes_c, 2 * b.m).min(axis=0)
+        dm = dist.min(axis=(0, 1))
+        nx = np.where(dist == dm, codes_c, 2 * b.m).min(axis=(0, 1))
         return nx, theta + sgn * dm, dm
 
     def flat(edge: np.ndarray, theta: np.ndarray, cl: np.ndarray) -> np.ndarray:

@@ -212,6 +212,10 @@ def _alpha_order(b: _Batch) -> tuple[np.ndarray, np.ndarray]:
     return hit
 
 
+#: The candidates of the bisection in :func:`_next_bp_of`: the edge found and its neighbours.
+_NEIGHBOURS = np.array([-1, 0, 1])
+
+
 def _next_bp_of(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
     """The next breakpoint of the cones (:func:`_all_bps`) beyond ANGLE_TOL from ``theta`` in
     ``direction`` (a full turn if none), without all 2m of them: on
@@ -219,15 +223,14 @@ def _next_bp_of(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray) 
     follows by bisection of the sorted directions; it and its two neighbours are compared by the
     exact distances, which makes the result that of the minimum over all 2m."""
     order, a_sorted = _alpha_order(b)
-    best = np.full(theta.size, np.inf)
-    plus = (direction > 0).astype(np.intp)
-    for off in (c.psi_l + math.pi, c.psi_r):
-        t = np.mod(np.mod(off - theta, _TWO_PI) - direction * ANGLE_TOL, _TWO_PI)
-        k = np.searchsorted(a_sorted, t, side="right") - plus
-        for dk in (-1, 0, 1):
-            bp = np.mod(off - b.alpha[order[(k + dk) % b.m]] + math.pi, _TWO_PI) - math.pi
-            d = np.mod(direction * (bp - theta), _TWO_PI)
-            best = np.minimum(best, np.where(d > ANGLE_TOL, d, np.inf))
+    offs = np.stack([c.psi_l + math.pi, c.psi_r])  # (palm, column)
+    t = np.mod(np.mod(offs - theta, _TWO_PI) - direction * ANGLE_TOL, _TWO_PI)
+    k = np.searchsorted(a_sorted, t, side="right") - (direction > 0)
+    # the edge found and its neighbours on either side: (palm, candidate, column)
+    e = order[(k[:, None, :] + _NEIGHBOURS[None, :, None]) % b.m]
+    bp = np.mod(offs[:, None, :] - b.alpha[e] + math.pi, _TWO_PI) - math.pi
+    d = np.mod(direction * (bp - theta), _TWO_PI)
+    best = np.where(d > ANGLE_TOL, d, np.inf).min(axis=(0, 1))
     return np.where(np.isfinite(best), theta + direction * best, theta + direction * _TWO_PI)
 
 
