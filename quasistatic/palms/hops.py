@@ -960,25 +960,19 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     # (c's support vertex, and the energy weights of n's hop). A contact ``(x, c1, c2)`` with
     # c1 < 0 splits every condition. All contacts cut the pieces (the breakpoints' order, or
     # another node's exit, changes there).
-    # Points (job, opening) at which the conditions are evaluated, without repeats
-    pindex: dict[tuple[int, float], int] = {}
-    pt_x: list[float] = []
-    pt_j: list[int] = []
-
-    def point(j: int, x: float) -> int:
-        i = pindex.get((j, x))
-        if i is None:
-            i = pindex[(j, x)] = len(pt_x)
-            pt_x.append(x)
-            pt_j.append(j)
-        return i
-
-    # condition segments: job, breakpoint (-1: the region conditions), end points
+    # condition segments: job, breakpoint (-1: the region conditions), ends; a job without
+    # contacts has one per condition, the whole cell
+    cell_a = np.array([job[2] for job in jobs], dtype=float)
+    cell_z = np.array([job[3] for job in jobs], dtype=float)
+    free = np.array([not cj for cj in contacts], dtype=bool)
+    fj = np.flatnonzero(free)
+    pj_, pc_ = np.nonzero(cand & free[:, None])
     cs_j: list[int] = []
     cs_c: list[int] = []
-    cs_a: list[int] = []
-    cs_z: list[int] = []
-    for j, job in enumerate(jobs):
+    cs_a: list[float] = []
+    cs_z: list[float] = []
+    for j in np.flatnonzero(~free).tolist():
+        job = jobs[j]
         n, a, z = job[0], job[2], job[3]
         base: list[float] = []
         by_code: dict[int, list[float]] = {}
@@ -997,11 +991,15 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                 if q2 > p2:
                     cs_j.append(j)
                     cs_c.append(c)
-                    cs_a.append(point(j, p2))
-                    cs_z.append(point(j, q2))
-    sj = np.array(cs_j, dtype=np.intp)
-    seg_code = np.array(cs_c, dtype=np.intp)
-    seg_a, seg_z = np.array(cs_a, dtype=np.intp), np.array(cs_z, dtype=np.intp)
+                    cs_a.append(p2)
+                    cs_z.append(q2)
+    sj = np.concatenate([fj, pj_, np.array(cs_j, dtype=np.intp)])
+    seg_code = np.concatenate([np.full(fj.size, -1, dtype=np.intp), pc_,
+                               np.array(cs_c, dtype=np.intp)])
+    x_a = np.concatenate([cell_a[fj], cell_a[pj_], np.array(cs_a, dtype=float)])
+    x_z = np.concatenate([cell_z[fj], cell_z[pj_], np.array(cs_z, dtype=float)])
+    # the points (job, opening) at which the conditions are evaluated, without repeats
+    px, pj, (seg_a, seg_z) = _unique_points(sj, x_a, x_z)
     segn = nodes[sj]
     s_seg = s_job[sj]
     ns = sj.size
@@ -1042,9 +1040,6 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         order = np.lexsort((cols[1], cols[0]))
         return tuple(c[order] for c in cols)
 
-    px = np.array(pt_x, dtype=float)
-    pj = np.array(pt_j, dtype=np.intp)
-    x_a, x_z = px[seg_a], px[seg_z]
     sl_code = seg_code[slo_seg]
     reg, plus, minus = values_at(px, pj, np.concatenate([seg_a[reg_seg], seg_z[reg_seg]]),
                                  np.concatenate([seg_a[slo_seg], seg_z[slo_seg]]),
@@ -1078,27 +1073,12 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         in_a = np.minimum(lo_x + _DIP_STEP, hi_x)
         in_z = np.maximum(hi_x - _DIP_STEP, lo_x)
         # the inner points, without repeats (the segments of one job share most of them)
-        iindex: dict[tuple[int, float], int] = {}
-        ip_x: list[float] = []
-        ip_j: list[int] = []
-
-        def inner(j: int, x: float) -> int:
-            i = iindex.get((j, x))
-            if i is None:
-                i = iindex[(j, x)] = len(ip_x)
-                ip_x.append(x)
-                ip_j.append(j)
-            return i
-
-        ia = np.array([inner(j, x) for j, x in zip(sj[ds].tolist(), in_a.tolist(), strict=True)],
-                      dtype=np.intp)
-        iz = np.array([inner(j, x) for j, x in zip(sj[ds].tolist(), in_z.tolist(), strict=True)],
-                      dtype=np.intp)
+        ip_x, ip_j, (ia, iz) = _unique_points(sj[ds], in_a, in_z)
         d_reg = np.flatnonzero(seg_code[ds] < 0)
         d_slo = np.flatnonzero(seg_code[ds] >= 0)
         code_ds = seg_code[ds][d_slo]
         reg_in, plus_in, minus_in = values_at(
-            np.array(ip_x, dtype=float), np.array(ip_j, dtype=np.intp),
+            ip_x, ip_j,
             np.concatenate([ia[d_reg], iz[d_reg]]), np.concatenate([ia[d_slo], iz[d_slo]]),
             np.concatenate([code_ds, code_ds]))
         nr, nsl = d_reg.size, d_slo.size
@@ -1215,6 +1195,21 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             prev = kz
         results.append(changes)
     return results, seen, inside
+
+
+def _unique_points(job: np.ndarray, *xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, list]:
+    """The distinct points ``(job[i], x[i])`` over the arrays ``xs``: their openings, their
+    jobs, and for each array the index of each of its points among them."""
+    kj = np.concatenate([job] * len(xs))
+    kx = np.concatenate(xs)
+    order = np.lexsort((kx, kj))
+    sj, sx = kj[order], kx[order]
+    new = np.ones(kj.size, dtype=bool)
+    new[1:] = (sj[1:] != sj[:-1]) | (sx[1:] != sx[:-1])
+    inv = np.empty(kj.size, dtype=np.intp)
+    inv[order] = np.cumsum(new) - 1
+    n = job.size
+    return sx[new], sj[new], [inv[k * n:(k + 1) * n] for k in range(len(xs))]
 
 
 def _kind_code(cc: np.ndarray, m2: int) -> tuple[np.ndarray, np.ndarray]:
