@@ -967,37 +967,43 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     free = np.array([not cj for cj in contacts], dtype=bool)
     fj = np.flatnonzero(free)
     pj_, pc_ = np.nonzero(cand & free[:, None])
-    cs_j: list[int] = []
-    cs_c: list[int] = []
-    cs_a: list[float] = []
-    cs_z: list[float] = []
-    for j in np.flatnonzero(~free).tolist():
-        job = jobs[j]
-        n, a, z = job[0], job[2], job[3]
-        base: list[float] = []
-        by_code: dict[int, list[float]] = {}
-        for x, c1, c2 in contacts[j]:
-            if c1 < 0 or c1 == n or c2 == n:
-                base.append(x)
-            else:
-                by_code.setdefault(c1, []).append(x)
-                by_code.setdefault(c2, []).append(x)
-        for c in (-1, *np.flatnonzero(cand[j]).tolist()):
-            own = sorted(base + by_code[c]) if c in by_code else base
-            bounds = [a, *own, z]
-            for p, q in zip(bounds[:-1], bounds[1:], strict=True):
-                p2 = p if p == a else p + FLICKER_WIDTH
-                q2 = q if q == z else q - FLICKER_WIDTH
-                if q2 > p2:
-                    cs_j.append(j)
-                    cs_c.append(c)
-                    cs_a.append(p2)
-                    cs_z.append(q2)
-    sj = np.concatenate([fj, pj_, np.array(cs_j, dtype=np.intp)])
-    seg_code = np.concatenate([np.full(fj.size, -1, dtype=np.intp), pc_,
-                               np.array(cs_c, dtype=np.intp)])
-    x_a = np.concatenate([cell_a[fj], cell_a[pj_], np.array(cs_a, dtype=float)])
-    x_z = np.concatenate([cell_z[fj], cell_z[pj_], np.array(cs_z, dtype=float)])
+    # the jobs with contacts: each condition split at the contacts that apply to it
+    cj = np.flatnonzero(~free)
+    ct_j = np.repeat(cj, [len(contacts[j]) for j in cj.tolist()])
+    ct = np.array([c for j in cj.tolist() for c in contacts[j]], dtype=float).reshape(-1, 3)
+    ct_x, ct_1, ct_2 = ct[:, 0], ct[:, 1].astype(np.intp), ct[:, 2].astype(np.intp)
+    first_ct = np.zeros(len(jobs) + 1, dtype=np.intp)
+    np.add.at(first_ct, ct_j + 1, 1)
+    first_ct = np.cumsum(first_ct)
+    qj, qc = np.nonzero(cand[cj])
+    cond_j = np.concatenate([cj, cj[qj]])
+    cond_c = np.concatenate([np.full(cj.size, -1, dtype=np.intp), qc])
+    count = first_ct[cond_j + 1] - first_ct[cond_j]
+    rep = np.repeat(np.arange(cond_j.size), count)
+    ci = first_ct[cond_j[rep]] + np.arange(rep.size) - np.repeat(np.cumsum(count) - count,
+                                                                   count)
+    n_r, c_r = nodes[cond_j[rep]], cond_c[rep]
+    applies = ((ct_1[ci] < 0) | (ct_1[ci] == n_r) | (ct_2[ci] == n_r) | (ct_1[ci] == c_r)
+               | (ct_2[ci] == c_r))
+    # boundaries of every condition: the cell's ends and the contacts that apply
+    b_cond = np.concatenate([np.arange(cond_j.size), rep[applies], np.arange(cond_j.size)])
+    b_x = np.concatenate([cell_a[cond_j], ct_x[ci[applies]], cell_z[cond_j]])
+    b_end = np.concatenate([np.zeros(cond_j.size, dtype=np.intp),
+                            np.ones(int(applies.sum()), dtype=np.intp),
+                            np.full(cond_j.size, 2, dtype=np.intp)])
+    order = np.lexsort((b_end, b_x, b_cond))
+    b_cond, b_x = b_cond[order], b_x[order]
+    same = b_cond[1:] == b_cond[:-1]
+    p_, q_, k_ = b_x[:-1][same], b_x[1:][same], b_cond[:-1][same]
+    seg_a_x = np.where(p_ == cell_a[cond_j[k_]], p_, p_ + FLICKER_WIDTH)
+    seg_z_x = np.where(q_ == cell_z[cond_j[k_]], q_, q_ - FLICKER_WIDTH)
+    keep = seg_z_x > seg_a_x
+    cs_j, cs_c = cond_j[k_[keep]], cond_c[k_[keep]]
+    cs_a, cs_z = seg_a_x[keep], seg_z_x[keep]
+    sj = np.concatenate([fj, pj_, cs_j])
+    seg_code = np.concatenate([np.full(fj.size, -1, dtype=np.intp), pc_, cs_c])
+    x_a = np.concatenate([cell_a[fj], cell_a[pj_], cs_a])
+    x_z = np.concatenate([cell_z[fj], cell_z[pj_], cs_z])
     # the points (job, opening) at which the conditions are evaluated, without repeats
     px, pj, (seg_a, seg_z) = _unique_points(sj, x_a, x_z)
     segn = nodes[sj]
