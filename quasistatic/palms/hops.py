@@ -1320,7 +1320,8 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
     """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
     (a hop that re-settles without moving). Between the located cuts of the cell's hops the
     outcome is taken from one batched model tilt in the middle and checked at both ends
-    (2 * FLICKER_WIDTH inside); a cell where that check fails is located by multisection."""
+    (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or the last
+    one differs from the cell's end, the change between them is located by multisection."""
     pieces = []
     for j, i in bad:
         cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
@@ -1331,29 +1332,28 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
                       for _, _, p, q in pieces]).ravel()
     pc = np.repeat(starts[[p[0] for p in pieces]], 3)
     pk = _keys(b, pc, *_batched(b, pc, probe, forbid))
-    good: dict[tuple[int, int], bool] = {}
-    found: dict[tuple[int, int], list[tuple[float, Any]]] = {}
-    prev: dict[tuple[int, int], Any] = {}
+    # the probes in order through each cell: a change between two probes either side of a cut
+    # is put at the cut; one inside a piece, or at the cell's end, is located by multisection
+    # of the model's outcome between those two probes
+    out: dict[int, list[tuple[float, Any]]] = {}
+    brackets: list[tuple[int, float, float, Any, Any]] = []
+    last: dict[tuple[int, int], tuple[float, Any]] = {}
     for t, (j, i, p, _) in enumerate(pieces):
         mid, a, z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
-        cell = (j, i)
-        good[cell] = good.get(cell, True) and mid == a == z
-        left = prev.get(cell, keys[j][i])
-        if mid != left:
-            found.setdefault(cell, []).append((p, mid))
-        prev[cell] = mid
-    for cell, key in prev.items():
-        j, i = cell
-        good[cell] = good[cell] and key == keys[j][i + 1]
-    out: dict[int, list[tuple[float, Any]]] = {}
-    redo = [cell for cell, ok in good.items() if not ok]
-    for cell, ok in good.items():
-        if ok:
-            out.setdefault(cell[0], []).extend(found.get(cell, []))
-    if redo:
-        changes = _multisect(b, starts, [(j, float(xs[i]), float(xs[i + 1]), keys[j][i],
-                                          keys[j][i + 1]) for j, i in redo], starts.size, forbid)
-        for j, ch in enumerate(changes):
+        xm, xa, xz = probe[3 * t], probe[3 * t + 1], probe[3 * t + 2]
+        left = last.get((j, i), (float(xs[i]), keys[j][i]))[1]
+        if a != left:
+            out.setdefault(j, []).append((p, a))
+        if mid != a:
+            brackets.append((j, float(xa), float(xm), a, mid))
+        if z != mid:
+            brackets.append((j, float(xm), float(xz), mid, z))
+        last[(j, i)] = (float(xz), z)
+    for (j, i), (x, key) in last.items():
+        if key != keys[j][i + 1]:
+            brackets.append((j, x, float(xs[i + 1]), key, keys[j][i + 1]))
+    if brackets:
+        for j, ch in enumerate(_multisect(b, starts, brackets, starts.size, forbid)):
             out.setdefault(j, []).extend((x, right) for x, _, right in ch)
     return out
 
