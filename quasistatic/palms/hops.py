@@ -453,7 +453,24 @@ def _slope_conditions(b: _Batch, c: np.ndarray, phi: np.ndarray, c_l: np.ndarray
     ``c_l``, ``c_r``: :math:`U'(\theta_c^+) + tol` (< 0: the descent goes on past c) and
     :math:`U'(\theta_c^-) - tol` (> 0: it goes back)."""
     _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, c, phi)
+    return _slope_values(b, c_l, c_r, dl_l, dr_l, dl_r, dr_r)
+
+
+def _slope_values(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, dl_l: np.ndarray,
+                  dr_l: np.ndarray, dl_r: np.ndarray, dr_r: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` from the energy weights and the one-sided support
+    derivatives at a breakpoint (left ``dl``, right ``dr``, on the left and right palm):
+    :math:`c_L d^+_L + c_R d^+_R + tol` and :math:`c_L d^-_L + c_R d^-_R - tol`."""
     return c_l * dr_l + c_r * dr_r + b.tol, c_l * dl_l + c_r * dl_r - b.tol
+
+
+def _walk_slopes(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, walk: dict[str, Any],
+                 cc: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_slope_values` at breakpoints ``cc`` with the support derivatives of the walk
+    tables ``walk`` at columns ``col``."""
+    return _slope_values(b, c_l, c_r, *(walk[name][cc, col]
+                                        for name in ("dl_l", "dr_l", "dl_r", "dr_r")))
 
 
 def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: np.ndarray,
@@ -583,11 +600,6 @@ def _grid_region(b: _Batch, walk: dict[str, Any], ph: np.ndarray, s: float,
     return region.reshape(m2, k, -1), c_l.reshape(m2, k), c_r.reshape(m2, k)
 
 
-#: The slope conditions (:func:`_slope_conditions`): the walk tables' one-sided support
-#: derivatives they weigh, and the offset (+tol for _DOWN_PLUS, -tol for _DOWN_MINUS).
-_SLOPES = (("dr_l", "dr_r", 1.0), ("dl_l", "dl_r", -1.0))
-
-
 def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.ndarray,
             s: float, forbid: bool, inner: tuple[dict, dict] | None = None
             ) -> tuple[np.ndarray, np.ndarray]:
@@ -610,12 +622,12 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     out |= table.last[:, :-1] != table.last[:, 1:]
     out |= ((region[:, :-1] >= 0.0) != (region[:, 1:] >= 0.0)).any(axis=2)
     nn, ii, cc = np.nonzero(near)  # (node, cell, breakpoint) of the slope conditions
-    slopes = []
-    for name_l, name_r, sign in _SLOPES:
-        jj = ii + 1
-        fa = c_l[nn, ii] * walk[name_l][cc, ii] + c_r[nn, ii] * walk[name_r][cc, ii] + sign * b.tol
-        fb = c_l[nn, jj] * walk[name_l][cc, jj] + c_r[nn, jj] * walk[name_r][cc, jj] + sign * b.tol
-        slopes.append((fa, fb))
+    jj = ii + 1
+    # (_DOWN_PLUS, _DOWN_MINUS) at the cells' lower and upper ends
+    ends_a = _walk_slopes(b, c_l[nn, ii], c_r[nn, ii], walk, cc, ii)
+    ends_b = _walk_slopes(b, c_l[nn, jj], c_r[nn, jj], walk, cc, jj)
+    slopes = list(zip(ends_a, ends_b, strict=True))
+    for fa, fb in slopes:
         flip = (fa >= 0.0) != (fb >= 0.0)
         out[nn[flip], ii[flip]] = True
     if inner is not None:
@@ -630,12 +642,10 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
         cand = [(rn, ri, np.zeros(rn.size, dtype=np.intp), rk, t_min[rn, ri, rk],
                  region[rn, ri, rk], region[rn, ri + 1, rk])]
         wa, wb = inner
-        for (name_l, name_r, sign), (fa, fb), kind in zip(_SLOPES, slopes,
-                                                           (_DOWN_PLUS, _DOWN_MINUS), strict=True):
-            fa_in = (cl_a[nn, ii] * wa[name_l][cc, ii] + cr_a[nn, ii] * wa[name_r][cc, ii]
-                     + sign * b.tol)
-            fb_in = (cl_b[nn, ii] * wb[name_l][cc, ii] + cr_b[nn, ii] * wb[name_r][cc, ii]
-                     + sign * b.tol)
+        in_a = _walk_slopes(b, cl_a[nn, ii], cr_a[nn, ii], wa, cc, ii)
+        in_b = _walk_slopes(b, cl_b[nn, ii], cr_b[nn, ii], wb, cc, ii)
+        for (fa, fb), fa_in, fb_in, kind in zip(slopes, in_a, in_b, (_DOWN_PLUS, _DOWN_MINUS),
+                                                strict=True):
             flag, t_min = _dips(fa, fa_in, fb, fb_in, width[ii], step_a[ii], step_b[ii])
             q = np.flatnonzero(flag)
             cand.append((nn[q], ii[q], cc[q], np.full(q.size, kind), t_min[q], fa[q], fb[q]))
@@ -1033,9 +1043,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, slope_code[o], ph[slope_at[o]])
             for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
                 data[name][o] = arr
-        cl2, cr2 = c_l[slope_at], c_r[slope_at]
-        plus = cl2 * data["dr_l"] + cr2 * data["dr_r"] + b.tol
-        minus = cl2 * data["dl_l"] + cr2 * data["dl_r"] - b.tol
+        plus, minus = _slope_values(b, c_l[slope_at], c_r[slope_at], data["dl_l"], data["dr_l"],
+                                    data["dl_r"], data["dr_r"])
         return region[reg_at], plus, minus
 
     def ordered(*parts: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
