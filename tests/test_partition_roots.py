@@ -248,3 +248,38 @@ def test_outcome_keys_of_a_table_equal_the_scalar_rule():
     want = [[H._key_of(b, int(starts[j]), int(final[j, i]), bool(crossed[j, i]))
              for i in range(50)] for j in range(4)]
     assert H._keys_of(b, starts, final, crossed) == want
+
+
+@pytest.mark.parametrize("n", [3, 4, 7, 20, 60])
+def test_next_breakpoint_by_bisection_equals_the_minimum_over_all(n):
+    """The next breakpoint of a cone (``_next_bp_of``: bisection of the sorted edge directions,
+    three candidates per palm) equals the minimum distance over all 2m breakpoints
+    (``_all_bps``), bit for bit, at random cones and orientations, both directions; also at
+    orientations on a breakpoint and just beside one."""
+    rng = np.random.default_rng(300 + n)
+    part = random_part(rng, n)
+    b = P._Batch(part)
+    k = 500
+    phi = rng.uniform(1e-3, math.pi, k)
+    beta = rng.uniform(-1.0, 1.0, k) * 0.5 * (math.pi - phi)
+    c = P._Cones(phi, beta)
+    bps = P._all_bps(b, c)
+    on = bps[rng.integers(0, 2 * b.m, k), np.arange(k)]
+    for theta in (rng.uniform(-4.0, 4.0, k), on, on + 1e-13, on - 0.5 * P.ANGLE_TOL):
+        for direction in (np.ones(k), -np.ones(k), np.where(rng.random(k) < 0.5, 1.0, -1.0)):
+            d = np.mod(direction * (bps - theta), P._TWO_PI)
+            dm = np.where(d > P.ANGLE_TOL, d, np.inf).min(axis=0)
+            want = np.where(np.isfinite(dm), theta + direction * dm, theta + direction * P._TWO_PI)
+            assert np.array_equal(P._next_bp_of(b, c, theta, direction), want)
+
+
+def test_unique_points_index_every_point():
+    rng = np.random.default_rng(12)
+    job = rng.integers(0, 5, 200)
+    xs = [np.round(rng.uniform(0.0, 1.0, 200), 2) for _ in range(2)]
+    px, pj, idx = H._unique_points(job, *xs)
+    pairs = set(zip(pj.tolist(), px.tolist(), strict=True))
+    assert len(pairs) == px.size  # no repeats
+    assert pairs == {(j, v) for x in xs for j, v in zip(job.tolist(), x.tolist(), strict=True)}
+    for x, i in zip(xs, idx, strict=True):
+        assert np.array_equal(px[i], x) and np.array_equal(pj[i], job)
