@@ -550,6 +550,12 @@ class _Search:
             out |= b
         return out
 
+    def markov_image(self, mask: int, k: int) -> int:
+        """The part of :meth:`mask_image` that the states of ``mask`` resting on the tilting
+        palm give (table outcomes, whatever the pose): a subset of the whole image, computed
+        without executing anything."""
+        return self.mask_image(mask & self.markov_mask[self.t.motions[k].palm], FLAT_POSE, k)
+
     def correct(self, state: Node, pose: tuple[float, float], k: int, got: Node | None) -> None:
         """Add the model's outcome ``got`` of motion ``k`` for ``state`` (a failed validation)."""
         if got is None:
@@ -610,39 +616,56 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     info: dict[Any, tuple[float, Any, int]] = {root: (math.inf, None, -1)}
     level = [root]
     expanded = 0
+
+    def fits(img: int, palm: str) -> bool:
+        """Whether ``img`` holds only states resting on the horizontal ``palm``, inside one goal
+        set (a goal is such a set, and not empty)."""
+        return not img & ~markov[palm] and any(img & ~g == 0 for g in goals_m)
+
     while level:
-        nxt: dict[Any, tuple[float, Any, int]] = {}
+        # the motions each node of the level admits, in order
+        moves = []
         for node in level:
             mask, palm, pose = node
             expanded += 1
             here = FLAT_POSE if pose is None else pose  # pose None: every state is Markov
-            slack = info[node][0]
             for k in (range(len(motions)) if palm is None else by_palm[palm]):
+                if search.squeeze_accepted(mask, here, k):
+                    moves.append((node, here, k))
+        # a child is a goal only if the image of its states on the tilting palm already fits
+        # one: those are known from the tables, so the states carried from elsewhere (model
+        # executions) are followed first only where a goal can come out
+        hopeful = [mv for mv in moves
+                   if fits(search.markov_image(mv[0][0], mv[2]),
+                           "right" if motions[mv[2]].palm == "left" else "left")]
+        nxt: dict[Any, tuple[float, Any, int]] = {}
+        for batch in ((hopeful, moves) if hopeful else (moves,)):
+            nxt = {}
+            for node, here, k in batch:
+                mask = node[0]
                 mo = motions[k]
-                if not search.squeeze_accepted(mask, here, k):
-                    continue
                 img = search.mask_image(mask, here, k)
                 new_palm = "right" if mo.palm == "left" else "left"
                 held = img & ~markov[new_palm]
                 child = (img, new_palm, search.after[k] if held or keep_pose else None)
                 if child in info:
                     continue
-                cand = min(slack, mo.slack)
+                cand = min(info[node][0], mo.slack)
                 if child not in nxt or cand > nxt[child][0]:
                     nxt[child] = (cand, node, k)
+            goals = [c for c in nxt if c[0] and fits(c[0], c[1])]
+            if goals:
+                info.update(nxt)
+                cur = max(goals, key=lambda c: nxt[c][0])  # first of the best on ties
+                seq: list[int] = []
+                sets: list[frozenset[Node]] = []
+                while info[cur][1] is not None:
+                    _, prev, kk = info[cur]
+                    seq.append(kk)
+                    sets.append(search.states_of(cur[0]))
+                    cur = prev
+                return seq[::-1], sets[::-1], expanded
         info.update(nxt)
-        goals = [c for c in nxt if c[0] and not c[0] & ~markov[c[1]]
-                 and any(c[0] & ~g == 0 for g in goals_m)]
-        if goals:
-            cur = max(goals, key=lambda c: nxt[c][0])  # first of the best on ties
-            seq: list[int] = []
-            sets: list[frozenset[Node]] = []
-            while info[cur][1] is not None:
-                _, prev, kk = info[cur]
-                seq.append(kk)
-                sets.append(search.states_of(cur[0]))
-                cur = prev
-            return seq[::-1], sets[::-1], expanded
         level = list(nxt)
     return None, [], expanded
 
