@@ -1428,10 +1428,11 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for pm, got in zip(palms, _locate_groups(b, walk, xs, groups, forbid), strict=True):
             pm["refined"].update(got)
         for pm in palms:
-            moving = pm["moving"]
+            if "moving_cols" not in pm:
+                pm["moving_cols"] = pm["moving"].T.tolist()  # per column, as Python bools
 
-            def differs(n: int, i: int, moving: np.ndarray = moving) -> bool:
-                return bool(moving[n, i])
+            def differs(n: int, i: int, cols: list = pm["moving_cols"]) -> bool:
+                return cols[i][n]
 
             pm["need"] = set()
             again = []
