@@ -843,79 +843,125 @@ def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                                       float, np.ndarray | None]],
                    forbid: bool) -> list[dict[tuple[int, int], list[tuple[float, tuple]]]]:
     """:func:`_locate_by_roots` of several groups ``(table, jobs, s, dipping)`` (one per
-    tilting palm) at once: each round of :func:`_locate_pass` takes the jobs of all groups,
+    tilting palm) at once: each pass of :func:`_locate_pass` takes the jobs of all groups,
     each with its own tilt direction. Returns the changes per group."""
-    flat = [(g, job) for g, grp in enumerate(groups) for job in grp[1]]
+    loc = _Locator(b, walk, xs, [(grp[0], grp[2], grp[3]) for grp in groups], forbid)
+    for g, grp in enumerate(groups):
+        loc.add(g, grp[1])
     outs: list[dict[tuple[int, int], list[tuple[float, tuple]]]] = [{} for _ in groups]
-    if not flat:
-        return outs
-    jobs = [job for _, job in flat]
-    gid = np.array([g for g, _ in flat], dtype=np.intp)
-    s_job = np.array([groups[g][2] for g in gid.tolist()], dtype=float)
-    cf, c1, c2 = _four_point_contacts(b)
-    cell = np.searchsorted(xs, cf) - 1
-    by_cell: dict[int, list[int]] = {}
-    for t, i in enumerate(cell.tolist()):
-        by_cell.setdefault(i, []).append(t)
-    nears = [grp[0].visited[:, :-1] | grp[0].visited[:, 1:] for grp in groups]
-    # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end), with
-    # the node whose exit it is
-    balance: list[dict[int, list[tuple[float, int]]]] = []
-    for grp in groups:
-        bal, bal_code = _balance_openings(b, grp[2])
-        by: dict[int, list[tuple[float, int]]] = {}
-        for x, c, i in zip(bal.tolist(), bal_code.tolist(),
-                           (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
-            by.setdefault(i, []).append((x, c))
-        balance.append(by)
-
-    def touching(j: int, codes: np.ndarray) -> set[int]:
-        i = jobs[j][1]
-        return {t for t in by_cell.get(i, ()) if codes[c1[t]] or codes[c2[t]]}
-
-    cand = np.array([nears[g][job[0], job[1]] for g, job in flat])
-    use = [touching(j, cand[j]) for j in range(len(jobs))]
-    dip = np.array([True if groups[g][3] is None else bool(groups[g][3][job[0], job[1]])
-                    for g, job in flat], dtype=bool)
-    failed: list[int] = []  # jobs the roots did not locate
-    brackets: list[tuple[int, tuple]] = []  # (job, bracket of a change no cut marks)
-    todo = list(range(len(jobs)))
-    for _ in range(_CONTACT_PASSES):
-        if not todo:
-            break
-        sub = [jobs[j] for j in todo]
-        contacts = [sorted([(float(cf[t]), int(c1[t]), int(c2[t])) for t in use[j]]
-                           + [(x, c, c) for x, c in balance[gid[j]].get(jobs[j][1], [])])
-                    for j in todo]
-        res, seen, inside = _locate_pass(b, walk, xs, sub, contacts, cand[todo], s_job[todo],
-                                         forbid, dip[todo])
-        again = []
-        for j, r, v, ins in zip(todo, res, seen, inside, strict=True):
-            extra = touching(j, v) - use[j]
-            new_codes = v & ~cand[j]
-            if extra or new_codes.any():
-                use[j] |= extra
-                cand[j] |= v
-                again.append(j)
-            elif r is None:
-                failed.append(j)
-            else:
-                outs[gid[j]][(jobs[j][0], jobs[j][1])] = r
-                brackets += [(j, br) for br in ins]
-        todo = again
-    failed += todo
-    # one multisection for the jobs of every group: the brackets of changes no cut marks
-    # (merged into their job's changes), and the jobs the roots did not locate
-    work = [jobs[j] for j in failed] + [br for _, br in brackets]
-    owner = failed + [j for j, _ in brackets]
-    if work:
-        found = _multisect_hops(b, work, s_job[np.array(owner, dtype=np.intp)], forbid, owner)
-        for j in failed:
-            outs[gid[j]][(jobs[j][0], jobs[j][1])] = found[j]
-        for j in dict.fromkeys(j for j, _ in brackets):
-            key = (jobs[j][0], jobs[j][1])
-            outs[gid[j]][key] = sorted(outs[gid[j]][key] + found[j], key=lambda c: c[0])
+    while loc.pending:
+        for out, got in zip(outs, loc.step(), strict=True):
+            out.update(got)
     return outs
+
+
+class _Locator:
+    """The hops' changes of jobs ``(code, col, a, z, hop at a, hop at z)`` of several groups
+    (one per tilting palm: its hop table, tilt direction and dip flags), one pass of
+    :func:`_locate_pass` per :meth:`step` over every job added since and every job to be done
+    again (its pieces stood on breakpoints or four-point contacts not used yet; at most
+    :data:`_CONTACT_PASSES` passes per job, then multisection). The multisection of the
+    changes no cut marks waits for the step after which no job is to be done again (one
+    multisection for the jobs of several steps: each of its rounds costs about as much for
+    one bracket as for many); those jobs' changes are returned then."""
+
+    def __init__(self, b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
+                 groups: list[tuple[_HopTable, float, np.ndarray | None]], forbid: bool) -> None:
+        self.b, self.walk, self.xs, self.groups, self.forbid = b, walk, xs, groups, forbid
+        self.cf, self.c1, self.c2 = _four_point_contacts(b)
+        self.by_cell: dict[int, list[int]] = {}
+        for t, i in enumerate((np.searchsorted(xs, self.cf) - 1).tolist()):
+            self.by_cell.setdefault(i, []).append(t)
+        self.nears = [grp[0].visited[:, :-1] | grp[0].visited[:, 1:] for grp in groups]
+        # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end),
+        # with the node whose exit it is
+        self.balance: list[dict[int, list[tuple[float, int]]]] = []
+        for grp in groups:
+            bal, bal_code = _balance_openings(b, grp[1])
+            by: dict[int, list[tuple[float, int]]] = {}
+            for x, c, i in zip(bal.tolist(), bal_code.tolist(),
+                               (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
+                by.setdefault(i, []).append((x, c))
+            self.balance.append(by)
+        self.jobs: list[tuple[int, int, float, float, tuple, tuple]] = []
+        self.gid: list[int] = []
+        self.cand: list[np.ndarray] = []
+        self.use: list[set[int]] = []
+        self.dip: list[bool] = []
+        self.passes: list[int] = []
+        self.pending: list[int] = []
+        # finished jobs whose changes wait for the multisection: changes by job, jobs the
+        # roots did not locate, (job, bracket of a change no cut marks)
+        self.held: dict[int, list[tuple[float, tuple]]] = {}
+        self.failed: list[int] = []
+        self.brackets: list[tuple[int, tuple]] = []
+
+    def touching(self, j: int, codes: np.ndarray) -> set[int]:
+        """The four-point contacts in job j's cell of the breakpoints ``codes`` marks."""
+        c1, c2 = self.c1, self.c2
+        return {t for t in self.by_cell.get(self.jobs[j][1], ()) if codes[c1[t]] or codes[c2[t]]}
+
+    def add(self, g: int, jobs: list[tuple[int, int, float, float, tuple, tuple]]) -> None:
+        dipping = self.groups[g][2]
+        for job in jobs:
+            j = len(self.jobs)
+            self.jobs.append(job)
+            self.gid.append(g)
+            self.cand.append(self.nears[g][job[0], job[1]].copy())
+            self.use.append(self.touching(j, self.cand[j]))
+            self.dip.append(True if dipping is None else bool(dipping[job[0], job[1]]))
+            self.passes.append(0)
+            self.pending.append(j)
+
+    def step(self) -> list[dict[tuple[int, int], list[tuple[float, tuple]]]]:
+        """One pass over the pending jobs; returns the changes of the jobs finished, per group."""
+        b, jobs, todo = self.b, self.jobs, self.pending
+        outs: list[dict[tuple[int, int], list[tuple[float, tuple]]]] = [{} for _ in self.groups]
+        self.pending = []
+        if not todo:
+            return outs
+        cf, c1, c2 = self.cf, self.c1, self.c2
+        s_job = np.array([self.groups[g][1] for g in self.gid], dtype=float)
+        contacts = [sorted([(float(cf[t]), int(c1[t]), int(c2[t])) for t in self.use[j]]
+                           + [(x, c, c) for x, c in
+                              self.balance[self.gid[j]].get(jobs[j][1], [])])
+                    for j in todo]
+        res, seen, inside = _locate_pass(
+            b, self.walk, self.xs, [jobs[j] for j in todo], contacts,
+            np.array([self.cand[j] for j in todo]), s_job[todo], self.forbid,
+            np.array([self.dip[j] for j in todo], dtype=bool))
+        for j, r, v, ins in zip(todo, res, seen, inside, strict=True):
+            self.passes[j] += 1
+            extra = self.touching(j, v) - self.use[j]
+            new_codes = v & ~self.cand[j]
+            if extra or new_codes.any():
+                if self.passes[j] >= _CONTACT_PASSES:
+                    self.failed.append(j)
+                else:
+                    self.use[j] |= extra
+                    self.cand[j] |= v
+                    self.pending.append(j)
+            elif r is None:
+                self.failed.append(j)
+            elif ins:
+                self.held[j] = r
+                self.brackets += [(j, br) for br in ins]
+            else:
+                outs[self.gid[j]][(jobs[j][0], jobs[j][1])] = r
+        if self.pending:
+            return outs
+        work = [jobs[j] for j in self.failed] + [br for _, br in self.brackets]
+        owner = self.failed + [j for j, _ in self.brackets]
+        if work:
+            found = _multisect_hops(b, work, s_job[np.array(owner, dtype=np.intp)], self.forbid,
+                                    owner)
+            for j in self.failed:
+                outs[self.gid[j]][(jobs[j][0], jobs[j][1])] = found[j]
+            for j, r in self.held.items():
+                outs[self.gid[j]][(jobs[j][0], jobs[j][1])] = sorted(r + found[j],
+                                                                     key=lambda c: c[0])
+        self.held, self.failed, self.brackets = {}, [], []
+        return outs
 
 
 def _balance_openings(b: _Batch, s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -1416,16 +1462,19 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                       "moving": moving, "dipping": dipping, "need": need, "todo": list(cells),
                       "refined": {}, "ends": {j: [] for j in range(starts.size)},
                       "bad": set()})
-    # both palms' hops located together, round by round (each round's passes take the jobs of
-    # both: fewer, larger batches)
-    for _ in range(4 * b.m + 4):
-        groups = []
-        for pm in palms:
+    # both palms' hops located together, one pass per round over the jobs the cells need and
+    # those to be done again (fewer, larger batches; a cell waits for the jobs it needs)
+    loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid)
+    for pm in palms:
+        pm["added"] = set()
+    for _ in range(4 * b.m + 4 + _CONTACT_PASSES):
+        for g, pm in enumerate(palms):
             table = pm["table"]
             jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
-                    for n, i in pm["need"] if (n, i) not in pm["refined"]]
-            groups.append((table, jobs, pm["s"], pm["dipping"]))
-        for pm, got in zip(palms, _locate_groups(b, walk, xs, groups, forbid), strict=True):
+                    for n, i in sorted(pm["need"] - pm["added"]) if (n, i) not in pm["refined"]]
+            pm["added"] |= {(job[0], job[1]) for job in jobs}
+            loc.add(g, jobs)
+        for pm, got in zip(palms, loc.step(), strict=True):
             pm["refined"].update(got)
         for pm in palms:
             if "moving_cols" not in pm:
@@ -1446,7 +1495,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                 else:
                     pm["ends"][j] += found
             pm["todo"] = again
-        if not any(pm["todo"] for pm in palms):
+        if not any(pm["todo"] for pm in palms) and not loc.pending:
             break
     for pm in palms:
         bad_cells = pm["bad"] | set(pm["todo"])
