@@ -1479,15 +1479,12 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for pm in palms:
             if "moving_cols" not in pm:
                 pm["moving_cols"] = pm["moving"].T.tolist()  # per column, as Python bools
-
-            def differs(n: int, i: int, cols: list = pm["moving_cols"]) -> bool:
-                return cols[i][n]
-
+            cols = pm["moving_cols"]
             pm["need"] = set()
             again = []
             for j, i in pm["todo"]:
                 ok, found = _subcells(b, pm["table"], pm["refined"], int(pm["starts"][j]), i,
-                                      float(xs[i]), float(xs[i + 1]), differs, pm["need"])
+                                      float(xs[i]), float(xs[i + 1]), cols[i], pm["need"])
                 if not ok:
                     again.append((j, i))
                 elif found is None:
@@ -1556,27 +1553,33 @@ def _snap(b: _Batch, runs: list[list[Any]], palm: str) -> list[list[Any]]:
 
 
 def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a: float,
-              z: float, differs: Any, need: set) -> tuple[bool, list | None]:
+              z: float, moving: list, need: set) -> tuple[bool, list | None]:
     """The outcome changes of the chain from ``start`` inside the cell ``(a, z)`` (column i to
-    i + 1) from the located hop changes; (False, None) when a node whose hop changes in the cell
-    is not located yet (added to ``need``), (True, None) when the chain is not conclusive.
+    i + 1) from the located hop changes; (False, None) when a node whose hop may change in the
+    cell (``moving[node]``) is not located yet (added to ``need``), (True, None) when the chain
+    is not conclusive.
 
     The chain's outcome changes only where the hop of a node on it changes: the cell is cut at
     the located changes of the nodes the chains pass, first those at the cell's ends, then any
     node a piece's chain reaches as well."""
 
-    col = table.columns(i)
-    fin = col[3]
+    col_next, col_crossed, col_last, fin = table.columns(i)
+    changes: dict[int, Any] = {}  # node -> its located changes in the cell
 
     def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
-        val = col[0][n], col[1][n], col[2][n]
-        for c, right in refined.get((n, i), ()):
+        ch = changes.get(n)
+        if ch is None:
+            ch = changes[n] = refined.get((n, i), ())
+        val = col_next[n], col_crossed[n], col_last[n]
+        for c, right in ch:
             if c < x:
                 val = right
         return val
 
+    key_of: dict[tuple[int, bool], tuple] = {}
     involved: set[int] = set()
     frontier = {start}
+    steps = 8 * b.m + 8
     for _ in range(2 * b.m + 2):
         involved |= frontier
         cuts = sorted({c for n in involved for c, _ in refined.get((n, i), ())})
@@ -1586,9 +1589,9 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
         for lo, hi in zip(pts[:-1], pts[1:], strict=True):
             x = 0.5 * (lo + hi)
             node, crossed, final = start, False, None
-            for _ in range(8 * b.m + 8):
+            for _ in range(steps):
                 reached.add(node)
-                if differs(node, i) and (node, i) not in refined:
+                if moving[node] and (node, i) not in refined:
                     need.add((node, i))
                     return False, None
                 nx, cr, last = hop_at(node, x)
@@ -1605,7 +1608,10 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
                     break
             if final is None:
                 return True, None
-            keys.append(_key_of(b, start, final, crossed))
+            k = key_of.get((final, crossed))
+            if k is None:
+                k = key_of[(final, crossed)] = _key_of(b, start, final, crossed)
+            keys.append(k)
         frontier = {n for n in reached - involved if (n, i) in refined}
         if not frontier:
             break
