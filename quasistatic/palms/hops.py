@@ -100,7 +100,7 @@ def _hops(b: _Batch, codes: np.ndarray, phi: np.ndarray, s: Any, forbid: bool
 _COINCIDE_TOL = 16.0 * ANGLE_TOL
 
 
-def _walk_tables(b: _Batch, phi: np.ndarray, forbid: bool) -> dict[str, np.ndarray]:
+def _walk_tables(b: _Batch, phi: np.ndarray) -> dict[str, Any]:
     """Per opening (columns), the breakpoints of all 2m nodes and everything the descent of U
     decides with at them, independent of the tilt: the one-sided support derivatives on both
     palms, the next breakpoint each way, and whether the piece ahead each way is a sliding
@@ -142,7 +142,7 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     ``t``: :func:`_walk_tables` of ``phi`` if already computed (they serve both palms)."""
     m2, k = 2 * b.m, phi.size
     if t is None:
-        t = _walk_tables(b, phi, forbid)
+        t = _walk_tables(b, phi)
     d, tol, pa, qa, pb, qb = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
                                          t["dr_r"], b.size)
     shape = (m2, k)
@@ -390,26 +390,43 @@ def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, 
 
 
 def _region_terms(b: _Batch, n: np.ndarray, phi: np.ndarray, forbid: bool,
-                  data: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
+                  data: tuple[np.ndarray, ...] | None = None,
+                  base: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, ...]:
     """The parts of :func:`_hop_state` that do not depend on the tilt direction: ``(d, lo,
     hi_raw, gap, valid_a, valid_b, k)``: the half-opening, the region interval's ends, the
-    conditions ``_GAP``, ``_VALID_A``, ``_VALID_B``, and the energy weights' denominator."""
+    conditions ``_GAP``, ``_VALID_A``, ``_VALID_B``, and the energy weights' denominator.
+    ``data``: the support derivatives and free sides if known; ``base``: their
+    :func:`_region_base` if known (it serves both device modes)."""
     if data is None:
         th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, n, phi)
         free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
     else:
         dl_l, dr_l, dl_r, dr_r, free_minus, free_plus = data
-    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
-    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
-    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    if base is None:
+        base = _region_base(b, phi, dl_l, dr_l, dl_r, dr_r)
+    d, a0, a1, b0, b1, smax_a, smax_b, k = base
     a0, a1 = np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     b0, b1 = np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi_raw = np.maximum(a0, b0), np.minimum(a1, b1)
     gap = hi_raw - lo + BETA_TOL
-    valid_a = np.where(free_minus, 1.0, _sinusoid_max(pa, qa, d) + tol)
-    valid_b = np.where(free_plus, 1.0, _sinusoid_max(pb, qb, d) + tol)
-    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    valid_a = np.where(free_minus, 1.0, smax_a)
+    valid_b = np.where(free_plus, 1.0, smax_b)
     return d, lo, hi_raw, gap, valid_a, valid_b, k
+
+
+def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
+                 dl_r: np.ndarray, dr_r: np.ndarray) -> tuple[np.ndarray, ...]:
+    """What :func:`_region_terms` computes before the free sides (the device mode) enter:
+    ``(d, a0, a1, b0, b1, smax_a, smax_b, k)``: the half-opening, the ends of the intervals where
+    each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
+    the energy weights' denominator."""
+    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
+    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    smax_a = _sinusoid_max(pa, qa, d) + tol
+    smax_b = _sinusoid_max(pb, qb, d) + tol
+    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
+    return d, a0, a1, b0, b1, smax_a, smax_b, k
 
 
 def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: Any, forbid: bool,
@@ -592,10 +609,13 @@ def _grid_region(b: _Batch, walk: dict[str, Any], ph: np.ndarray, s: float,
     terms = walk.get(key)
     if terms is None:
         none = np.zeros(m2 * k, dtype=bool)
-        data = (*(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r")),
-                walk["ta_m"].ravel() if forbid else none,
+        slopes = tuple(walk[name].ravel() for name in ("dl_l", "dr_l", "dl_r", "dr_r"))
+        base = walk.get("region_base")  # the same in both device modes
+        if base is None:
+            base = walk["region_base"] = _region_base(b, phis, *slopes)
+        data = (*slopes, walk["ta_m"].ravel() if forbid else none,
                 walk["ta_p"].ravel() if forbid else none)
-        terms = walk[key] = _region_terms(b, codes, phis, forbid, data)
+        terms = walk[key] = _region_terms(b, codes, phis, forbid, data, base)
     region, _, c_l, c_r = _hop_state(b, codes, phis, s, forbid, terms=terms)
     return region.reshape(m2, k, -1), c_l.reshape(m2, k), c_r.reshape(m2, k)
 
@@ -1428,9 +1448,14 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                          [math.pi]])
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
-    walk = _walk_tables(b, _clamp(xs), forbid)
-    inner = (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP), forbid),
-             _walk_tables(b, _clamp(xs[1:] - _DIP_STEP), forbid))
+    # the walk tables do not depend on the device mode: kept per part and grid (with the terms
+    # derived from them per mode)
+    tables = b.cache.get(("walk", lo_lim))
+    if tables is None:
+        tables = b.cache[("walk", lo_lim)] = (
+            _walk_tables(b, _clamp(xs)), (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP)),
+                                          _walk_tables(b, _clamp(xs[1:] - _DIP_STEP))))
+    walk, inner = tables
     palms: list[dict[str, Any]] = []
     for palm in ("left", "right"):
         mine = [n for n in nodes if n[1] == palm]
