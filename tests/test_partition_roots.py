@@ -283,3 +283,44 @@ def test_unique_points_index_every_point():
     assert pairs == {(j, v) for x in xs for j, v in zip(job.tolist(), x.tolist(), strict=True)}
     for x, i in zip(xs, idx, strict=True):
         assert np.array_equal(px[i], x) and np.array_equal(pj[i], job)
+
+
+@pytest.mark.parametrize("n,sliding", [(8, True), (8, False), (13, True), (13, False)])
+def test_conditions_jump_only_at_their_own_contacts(n, sliding):
+    """The conditions of a hop from node n are split only at the four-point contacts of n, of
+    the breakpoint c they are taken at, and (without sliding transfers) of n's edge on the
+    other palm (``hops._locate_pass``): across every other contact each condition is
+    continuous, while some condition of n does jump at a contact of n."""
+    rng = np.random.default_rng(400 + n)
+    part = random_part(rng, n)
+    b = P._Batch(part)
+    m2 = 2 * b.m
+    forbid = not sliding
+    cf, c1, c2 = H._four_point_contacts(b)
+    keep = (cf > 0.1) & (cf < math.pi - 0.1)
+    cf, c1, c2 = cf[keep], c1[keep], c2[keep]
+    # beyond the tie tolerance of the support data (ANGLE_TOL = 1e-9 rad), inside which both
+    # sides of a contact give the same values
+    delta = 1e-7
+    jumped = 0
+    for x0, a1, a2 in zip(cf.tolist(), c1.tolist(), c2.tolist(), strict=True):
+        # random (node, breakpoint) pairs, the contact's own two codes, and the nodes whose edge
+        # on the other palm is one of them
+        r = rng.integers(0, m2, 6)
+        nodes = np.r_[rng.integers(0, m2, 6), a1, a2, (a1 + b.m) % m2, (a2 + b.m) % m2]
+        codes = np.r_[r, a2, a1, r[:2]]
+        for s in (-1.0, 1.0):
+            for node, c in zip(nodes.tolist(), codes.tolist(), strict=True):
+                own = {node, c} | ({(node + b.m) % m2} if forbid else set())
+                kinds = np.arange(H._DOWN_MINUS + 1)
+                nn = np.full(kinds.size, node)
+                cc = np.full(kinds.size, c)
+                lo = H._conditions(b, nn, cc, kinds, np.full(kinds.size, x0 - delta), s, forbid)
+                hi = H._conditions(b, nn, cc, kinds, np.full(kinds.size, x0 + delta), s, forbid)
+                gap = np.abs(hi - lo)
+                if {a1, a2} & own:
+                    jumped += int((gap > 1e-4).any())
+                else:
+                    # smooth: slopes of O(1) to O(10) over 2e-7 rad, jumps of O(0.1) and more
+                    assert (gap <= 1e-5 * np.maximum(1.0, np.abs(lo))).all(), (x0, node, c)
+    assert jumped > 0

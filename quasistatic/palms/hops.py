@@ -1033,9 +1033,10 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     # job's node n at the four-point contacts of n (its support vertex on the other palm
     # changes there) and at its balance openings (its exit reaches the end: the re-settling
     # tilt switches to the end), the slope conditions at breakpoint c at those of n and of c
-    # (c's support vertex, and the energy weights of n's hop). A contact ``(x, c1, c2)`` with
-    # c1 < 0 splits every condition. All contacts cut the pieces (the breakpoints' order, or
-    # another node's exit, changes there).
+    # (c's support vertex, and the energy weights of n's hop); without sliding transfers all of
+    # them also at the contacts of n's edge on the other palm (where the free sides of n's
+    # region may change). A contact ``(x, c1, c2)`` with c1 < 0 splits every condition. All
+    # contacts cut the pieces (the breakpoints' order, or another node's exit, changes there).
     # condition segments: job, breakpoint (-1: the region conditions), ends; a job without
     # contacts has one per condition, the whole cell
     cell_a = np.array([job[2] for job in jobs], dtype=float)
@@ -1061,6 +1062,12 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     n_r, c_r = nodes[cond_j[rep]], cond_c[rep]
     applies = ((ct_1[ci] < 0) | (ct_1[ci] == n_r) | (ct_2[ci] == n_r) | (ct_1[ci] == c_r)
                | (ct_2[ci] == c_r))
+    if forbid:
+        # the free sides of n's region (a blocked sliding transfer ahead: n's edge flat at
+        # the next breakpoint, its own on the other palm) change where that breakpoint passes
+        # another one
+        twin = (n_r + b.m) % m2
+        applies |= (ct_1[ci] == twin) | (ct_2[ci] == twin)
     # boundaries of every condition: the cell's ends and the contacts that apply
     b_cond = np.concatenate([np.arange(cond_j.size), rep[applies], np.arange(cond_j.size)])
     b_x = np.concatenate([cell_a[cond_j], ct_x[ci[applies]], cell_z[cond_j]])
