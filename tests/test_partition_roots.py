@@ -324,3 +324,34 @@ def test_conditions_jump_only_at_their_own_contacts(n, sliding):
                     # smooth: slopes of O(1) to O(10) over 2e-7 rad, jumps of O(0.1) and more
                     assert (gap <= 1e-5 * np.maximum(1.0, np.abs(lo))).all(), (x0, node, c)
     assert jumped > 0
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_conditions_are_continuous_at_other_nodes_balance_openings(sliding):
+    """Lemma 9's balance opening of node e (its exit reaches the end of the tilt) splits only
+    e's conditions: every condition of another node's hop is continuous across it, away from
+    that node's own contacts."""
+    rng = np.random.default_rng(500)
+    part = random_part(rng, 9)
+    b = P._Batch(part)
+    m2 = 2 * b.m
+    forbid = not sliding
+    cf, c1, c2 = H._four_point_contacts(b)
+    delta = 1e-7
+    checked = 0
+    for s in (-1.0, 1.0):
+        bal, bal_code = H._balance_openings(b, s)
+        for x0, e in zip(bal.tolist(), bal_code.tolist(), strict=True):
+            if not 0.1 < x0 < math.pi - 0.1 or np.min(np.abs(cf - x0)) < 1e-5:
+                continue
+            for node in range(m2):
+                if node == e:
+                    continue
+                kinds = np.arange(H._DOWN_MINUS + 1)
+                cc = rng.integers(0, m2, kinds.size)
+                nn = np.full(kinds.size, node)
+                lo = H._conditions(b, nn, cc, kinds, np.full(kinds.size, x0 - delta), s, forbid)
+                hi = H._conditions(b, nn, cc, kinds, np.full(kinds.size, x0 + delta), s, forbid)
+                assert (np.abs(hi - lo) <= 1e-5 * np.maximum(1.0, np.abs(lo))).all(), (x0, e, node)
+                checked += 1
+    assert checked > 50
