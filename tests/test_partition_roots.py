@@ -355,3 +355,38 @@ def test_conditions_are_continuous_at_other_nodes_balance_openings(sliding):
                 assert (np.abs(hi - lo) <= 1e-5 * np.maximum(1.0, np.abs(lo))).all(), (x0, e, node)
                 checked += 1
     assert checked > 50
+
+
+@pytest.mark.parametrize("n,sliding", [(9, True), (14, False)])
+def test_hop_changes_by_roots_equal_multisection_of_the_hop(n, sliding):
+    """Two routes to where a tabulated hop changes inside a grid cell: the roots of its
+    conditions (``_locate_by_roots``) and the multisection of the hop itself
+    (``_multisect_hops``) give the same hop everywhere in the cell except within the model's
+    flicker at a critical opening (where either may report two changes 1e-7 apart)."""
+    rng = np.random.default_rng(600 + n)
+    part = random_part(rng, n)
+    b = P._Batch(part)
+    forbid = not sliding
+    k = 65
+    xs = np.concatenate([[0.0], (np.arange(k - 2) + 0.5) * (math.pi / (k - 2)), [math.pi]])
+    walk = H._walk_tables(b, H._clamp(xs))
+    for s in (-1.0, 1.0):
+        table = H._HopTable(b, H._clamp(xs), s, forbid, walk)
+        jobs = [(c, i, float(xs[i]), float(xs[i + 1]), table.hop(c, i), table.hop(c, i + 1))
+                for c in range(2 * b.m) for i in range(k - 1)
+                if table.hop(c, i) != table.hop(c, i + 1) and min(table.hop(c, i)[0],
+                                                                  table.hop(c, i + 1)[0]) >= 0]
+        assert jobs
+        roots = H._locate_by_roots(b, table, walk, xs, jobs, s, forbid)
+        multi = H._multisect_hops(b, jobs, s, forbid, [(j[0], j[1]) for j in jobs])
+        for job in jobs:
+            key = (job[0], job[1])
+            ends = sorted({x for x, _ in roots[key]} | {x for x, _ in multi[key]})
+            pts = [job[2], *ends, job[3]]
+            for lo, hi in zip(pts[:-1], pts[1:], strict=True):
+                if hi - lo <= 3 * H.FLICKER_WIDTH:
+                    continue  # the model's flicker at a critical opening: either may report it
+                x = 0.5 * (lo + hi)
+                a = [h for c, h in roots[key] if c < x]
+                z = [h for c, h in multi[key] if c < x]
+                assert (a[-1] if a else job[4]) == (z[-1] if z else job[4]), (key, x)

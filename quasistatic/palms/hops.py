@@ -288,18 +288,12 @@ def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: Any, forbid: bool
     return list(zip(nxt.tolist(), cr.tolist(), last.tolist(), strict=True))
 
 
-def _locate_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: Any,
-                 forbid: bool) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
-    """Multisection of the hop of node ``code`` on the cell ``[a, z]`` (column ``col``) for each
-    job ``(code, col, a, z, hop at a, hop at z)``: the sorted changes ``[(opening, hop right of
-    it)]`` per ``(code, col)``. ``s``: the tilt direction, one for all jobs or one per job."""
-    return _multisect_hops(b, jobs, s, forbid, [(j[0], j[1]) for j in jobs])
-
-
 def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, tuple]], s: Any,
                     forbid: bool, keys: list) -> dict[Any, list[tuple[float, tuple]]]:
-    """:func:`_locate_hops` with the changes gathered per ``keys[job]`` (every job's brackets
-    multisected in one batch per round, each with its own tilt direction)."""
+    """Multisection of the hop of node ``code`` on the cell ``[a, z]`` (column ``col``) for each
+    job ``(code, col, a, z, hop at a, hop at z)``: the sorted changes ``[(opening, hop right of
+    it)]`` gathered per ``keys[job]``; every job's brackets multisected in one batch per round,
+    each with its own tilt direction ``s`` (one for all jobs or one per job)."""
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     codes = np.array([j[0] for j in jobs], dtype=np.intp)
 
@@ -842,37 +836,28 @@ def _locate_by_roots(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray],
                      xs: np.ndarray, jobs: list[tuple[int, int, float, float, tuple, tuple]],
                      s: float, forbid: bool, dipping: np.ndarray | None = None
                      ) -> dict[tuple[int, int], list[tuple[float, tuple]]]:
-    """:func:`_locate_hops` by the roots of the hop's conditions (:func:`_conditions`) instead of
-    multisection.
+    """The changes of the hops of ``jobs`` ``(code, col, a, z, hop at a, hop at z)`` by the
+    roots of the hop's conditions (:func:`_conditions`) instead of multisection
+    (:func:`_multisect_hops`): the sorted changes ``[(opening, hop right of it)]`` per
+    ``(code, col)``. One group of :class:`_Locator`, run to the end.
 
     A hop changes only where one of its conditions changes sign or at a four-point contact
     that involves a breakpoint its descent stands on (the breakpoints' order or a support
     vertex changes there; the conditions at those breakpoints jump). For each cell: the
-    contacts involving the breakpoints visited at either end split the cell into segments; the
-    conditions of the node and at those breakpoints that change sign across a segment are solved
-    for their roots (:func:`_roots`); the roots and contacts cut the cell, and the hop is
-    evaluated in the middle of each piece. Where a piece's descent stands on a breakpoint of a
-    contact not yet used, or on a breakpoint whose conditions were not solved, the cell is done
-    again with it. A cell whose pieces do not end in the hops at its ends is located by
-    multisection (:func:`_locate_hops`)."""
-    return _locate_groups(b, walk, xs, [(table, jobs, s, dipping)], forbid)[0]
-
-
-def _locate_groups(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
-                   groups: list[tuple[_HopTable, list[tuple[int, int, float, float, tuple, tuple]],
-                                      float, np.ndarray | None]],
-                   forbid: bool) -> list[dict[tuple[int, int], list[tuple[float, tuple]]]]:
-    """:func:`_locate_by_roots` of several groups ``(table, jobs, s, dipping)`` (one per
-    tilting palm) at once: each pass of :func:`_locate_pass` takes the jobs of all groups,
-    each with its own tilt direction. Returns the changes per group."""
-    loc = _Locator(b, walk, xs, [(grp[0], grp[2], grp[3]) for grp in groups], forbid)
-    for g, grp in enumerate(groups):
-        loc.add(g, grp[1])
-    outs: list[dict[tuple[int, int], list[tuple[float, tuple]]]] = [{} for _ in groups]
+    contacts involving the breakpoints visited at either end split the conditions they apply to
+    into segments; the conditions of the node and at those breakpoints that change sign across a
+    segment are solved for their roots (:func:`_roots`); the roots and contacts cut the cell, and
+    the hop is evaluated in the middle of each piece and just inside its cuts. Where a piece's
+    descent stands on a breakpoint of a contact not yet used, or on a breakpoint whose conditions
+    were not solved, the cell is done again with it. A cell whose pieces do not end in the hops
+    at its ends, and a change between a piece's middle and a probe inside a cut, are located by
+    multisection."""
+    loc = _Locator(b, walk, xs, [(table, s, dipping)], forbid)
+    loc.add(0, jobs)
+    out: dict[tuple[int, int], list[tuple[float, tuple]]] = {}
     while loc.pending:
-        for out, got in zip(outs, loc.step(), strict=True):
-            out.update(got)
-    return outs
+        out.update(loc.step()[0])
+    return out
 
 
 class _Locator:
@@ -1022,7 +1007,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     ``[(opening, hop right of it)]`` per job that the cuts mark (None if the pieces do not end
     in the hops at the cell's ends), the codes the pieces' descents stood on, and per job the
     brackets ``(code, col, a, z, hop at a, hop at z)`` of changes that no cut marks (a piece
-    whose hop just inside a cut differs from its middle; for :func:`_locate_hops`). ``s``: the
+    whose hop just inside a cut differs from its middle; for :func:`_multisect_hops`). ``s``: the
     tilt direction, one for all jobs or one per job."""
     m2 = 2 * b.m
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
@@ -1260,7 +1245,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     results: list[list[tuple[float, tuple]] | None] = []
     seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
     # a piece whose hop just inside a cut differs from its middle holds a change that no cut
-    # marks: its brackets between the two probes, for multisection (:func:`_locate_groups`)
+    # marks: its brackets between the two probes, for multisection (:class:`_Locator`)
     inside: list[list[tuple[int, int, float, float, tuple, tuple]]] = []
     for j, job in enumerate(jobs):
         vals = [ks[sub[2][0]] for sub in plan[j]]
