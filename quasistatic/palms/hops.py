@@ -24,11 +24,9 @@ from ..part import Part
 from .energy import ANGLE_TOL, REST_TOL
 from .manipulator import BETA_TOL
 from .partition import (
-    _NEIGHBOURS,
     _TWO_PI,
     LOCATE_TOL,
     SNAP_TOL,
-    _alpha_order,
     _Batch,
     _batched,
     _bp,
@@ -40,6 +38,7 @@ from .partition import (
     _keys,
     _multisect,
     _multisection,
+    _next_edges,
     _nonneg,
     _partitions,
     _resting,
@@ -698,7 +697,6 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
     th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r = _bp_data(b, codes, ph)
     off_l, psi_r0 = 0.5 * (math.pi + ph) + math.pi, 0.5 * (math.pi - ph)
     alpha = b.alpha
-    order, a_sorted = _alpha_order(b)
     cols = np.arange(n)
 
     def bp_at(code: np.ndarray, cl: np.ndarray) -> np.ndarray:
@@ -717,10 +715,7 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         code wins a tie), which makes the result that of the minimum over all 2m codes."""
         sgn = np.where(plus, 1.0, -1.0)
         offs = np.stack([off_l[cl], psi_r0[cl]])  # (palm, point)
-        t = np.mod(np.mod(offs - theta, _TWO_PI) - sgn * ANGLE_TOL, _TWO_PI)
-        k = np.searchsorted(a_sorted, t, side="right") - plus.astype(np.intp)
-        # the edge found and its neighbours on either side: (palm, candidate, point)
-        e = order[(k[:, None, :] + _NEIGHBOURS[None, :, None]) % b.m]
+        e = _next_edges(b, offs, theta, sgn)
         codes_c = e + _PALM_FIRST[:, None, None] * b.m
         # theta and the breakpoints lie in (-pi, pi], so the difference lies in (-2 pi, 2 pi):
         # mod 2 pi is one addition there (the same values as np.mod)
@@ -973,19 +968,14 @@ def _balance_openings(b: _Batch, s: float) -> tuple[np.ndarray, np.ndarray]:
     """Lemma 9's openings of the palm tilting in direction ``s`` (closed form, as in
     :func:`closed_form_openings`) and the node code of each (the edge flat on that palm whose
     exit reaches the end of the tilt there), sorted by opening; kept per part."""
-    from .tilt import _frame_angles, _openings_of
+    from .tilt import _lemma9_by_edge
 
     key = ("balance", s)
     hit = b.cache.get(key)
     if hit is None:
         palm = "left" if s < 0 else "right"
-        xs, codes = [], []
-        for e in range(b.m):
-            x = _openings_of(_frame_angles(b.part, e), palm)
-            x = x[x < math.pi]
-            xs.append(x)
-            codes.append(np.full(x.size, e + (0 if palm == "left" else b.m), dtype=np.intp))
-        x_all, c_all = np.concatenate(xs), np.concatenate(codes)
+        x_all, edge = _lemma9_by_edge(b.part, palm)
+        c_all = edge + (0 if palm == "left" else b.m)
         order = np.lexsort((c_all, x_all))
         hit = b.cache[key] = (x_all[order], c_all[order])
     return hit
@@ -1476,7 +1466,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         need = {(int(n), i) for j, i in cells
                 for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
         palms.append({"mine": mine, "s": s, "table": table, "starts": starts, "keys": keys,
-                      "moving": moving, "dipping": dipping, "need": need, "todo": list(cells),
+                      "moving": moving, "moving_cols": moving.T.tolist(),  # per column
+                      "dipping": dipping, "need": need, "todo": list(cells),
                       "refined": {}, "ends": {j: [] for j in range(starts.size)},
                       "bad": set()})
     # both palms' hops located together, one pass per round over the jobs the cells need and
@@ -1494,8 +1485,6 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for pm, got in zip(palms, loc.step(), strict=True):
             pm["refined"].update(got)
         for pm in palms:
-            if "moving_cols" not in pm:
-                pm["moving_cols"] = pm["moving"].T.tolist()  # per column, as Python bools
             cols = pm["moving_cols"]
             pm["need"] = set()
             again = []

@@ -216,18 +216,26 @@ def _alpha_order(b: _Batch) -> tuple[np.ndarray, np.ndarray]:
 _NEIGHBOURS = np.array([-1, 0, 1])
 
 
+def _next_edges(b: _Batch, offs: np.ndarray, theta: np.ndarray, direction: np.ndarray
+                ) -> np.ndarray:
+    """The candidates for the next breakpoint beyond ANGLE_TOL from ``theta`` in ``direction``
+    (+1 / -1) on each palm, whose breakpoints are ``offs[palm] - alpha_e`` (mod 2 pi): the edge
+    found by bisection of the sorted edge directions and its two neighbours, ``(palm,
+    candidate, column)``. The caller compares their exact distances."""
+    order, a_sorted = _alpha_order(b)
+    t = np.mod(np.mod(offs - theta, _TWO_PI) - direction * ANGLE_TOL, _TWO_PI)
+    k = np.searchsorted(a_sorted, t, side="right") - (direction > 0)
+    return order[(k[:, None, :] + _NEIGHBOURS[None, :, None]) % b.m]
+
+
 def _next_bp_of(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray) -> np.ndarray:
     """The next breakpoint of the cones (:func:`_all_bps`) beyond ANGLE_TOL from ``theta`` in
     ``direction`` (a full turn if none), without all 2m of them: on
     each palm the breakpoints lie in the cyclic order of the edge directions, so the next one
     follows by bisection of the sorted directions; it and its two neighbours are compared by the
     exact distances, which makes the result that of the minimum over all 2m."""
-    order, a_sorted = _alpha_order(b)
     offs = np.stack([c.psi_l + math.pi, c.psi_r])  # (palm, column)
-    t = np.mod(np.mod(offs - theta, _TWO_PI) - direction * ANGLE_TOL, _TWO_PI)
-    k = np.searchsorted(a_sorted, t, side="right") - (direction > 0)
-    # the edge found and its neighbours on either side: (palm, candidate, column)
-    e = order[(k[:, None, :] + _NEIGHBOURS[None, :, None]) % b.m]
+    e = _next_edges(b, offs, theta, direction)
     bp = np.mod(offs[:, None, :] - b.alpha[e] + math.pi, _TWO_PI) - math.pi
     d = np.mod(direction * (bp - theta), _TWO_PI)
     best = np.where(d > ANGLE_TOL, d, np.inf).min(axis=(0, 1))

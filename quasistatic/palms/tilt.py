@@ -225,10 +225,17 @@ def _openings_of(gamma: np.ndarray, palm: str) -> np.ndarray:
 def lemma9_values(part: Part, palm: str) -> np.ndarray:
     r"""Lemma 9's openings :math:`\phi^\star_k` in (0, pi) of every edge on ``palm`` (the values
     of :func:`lemma9_openings` over all edges, unsorted)."""
+    return _lemma9_by_edge(part, palm)[0]
+
+
+def _lemma9_by_edge(part: Part, palm: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`lemma9_values` (in the same order) and the edge each belongs to."""
     check_palm(palm)
-    x = np.concatenate([_openings_of(_frame_angles(part, e), palm)
-                        for e in range(len(part.edges))])
-    return x[x < math.pi]
+    x = [_openings_of(_frame_angles(part, e), palm) for e in range(len(part.edges))]
+    edge = np.repeat(np.arange(len(x)), [v.size for v in x])
+    x_all = np.concatenate(x)
+    keep = x_all < math.pi
+    return x_all[keep], edge[keep]
 
 
 def _ray(palm: str, phi: float) -> float:
