@@ -353,18 +353,30 @@ def _dips(fa: np.ndarray, fa_in: np.ndarray, fb: np.ndarray, fb_in: np.ndarray,
     with np.errstate(divide="ignore", invalid="ignore"):
         ma = sg * (fa_in - fa) / step_a
         mb = sg * (fb - fb_in) / step_b
-    out = (pos == (fb >= 0.0)) & (ma < 0.0) & (mb > 0.0) & (step_a > 0.0) & (step_b > 0.0)
+    same = (pos == (fb >= 0.0)) & (step_a > 0.0) & (step_b > 0.0)
+    ga, gb = sg * fa, sg * fb
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # where the tangent at each end reaches zero (in units of the interval)
+        t_a = np.where(ma < 0.0, ga / (-ma * width), np.inf)
+        t_b = np.where(mb > 0.0, 1.0 - gb / (mb * width), -np.inf)
+    tangent = same & ((t_a < 1.0) | (t_b > 0.0))
+    out = same & (ma < 0.0) & (mb > 0.0)
     t_min = np.full(out.shape, np.nan)
     idx = np.nonzero(out)
     if idx[0].size:
         t = _HERMITE_T[None, :]
-        ga, gb = (sg * fa)[idx][:, None], (sg * fb)[idx][:, None]
+        ha, hb = ga[idx][:, None], gb[idx][:, None]
         w = width[idx][:, None]
-        herm = (ga * (2 * t**3 - 3 * t**2 + 1) + w * ma[idx][:, None] * (t**3 - 2 * t**2 + t)
-                + gb * (-2 * t**3 + 3 * t**2) + w * mb[idx][:, None] * (t**3 - t**2))
-        out[idx] = herm.min(axis=1) < _DIP_FRACTION * np.minimum(ga, gb)[:, 0]
+        herm = (ha * (2 * t**3 - 3 * t**2 + 1) + w * ma[idx][:, None] * (t**3 - 2 * t**2 + t)
+                + hb * (-2 * t**3 + 3 * t**2) + w * mb[idx][:, None] * (t**3 - t**2))
+        out[idx] = herm.min(axis=1) < _DIP_FRACTION * np.minimum(ha, hb)[:, 0]
         t_min[idx] = _HERMITE_T[herm.argmin(axis=1)]
-    return out, t_min
+    # the interpolant can be too smooth for a steep end: a tangent that reaches zero inside
+    # flags the interval too, read at the tangent's zero
+    more = tangent & ~out
+    t_min[more] = np.clip(np.where(t_a[more] < 1.0, t_a[more], t_b[more]), _HERMITE_T[0],
+                          _HERMITE_T[-1])
+    return out | more, t_min
 
 
 def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, x: np.ndarray,
