@@ -151,22 +151,37 @@ def test_dips_flag_two_sign_changes_inside_and_not_monotone_or_far_conditions():
     def at(x):
         return np.array([f(x) for f in funcs])
 
-    got, t_min = H._dips(at(0.0), at(h), at(1.0), at(1.0 - h), np.array(1.0), np.array(h),
-                         np.array(h))
+    got, t = H._dips(at(0.0), at(h), at(1.0), at(1.0 - h), np.array(1.0), np.array(h),
+                     np.array(h))
     assert got.tolist() == [True, True, False, False, False]
-    assert t_min[:2] == pytest.approx([0.35, 0.35], abs=1.0 / 32)  # the dip's middle
+    assert t[:2, 0] == pytest.approx([0.35, 0.35], abs=1.0 / 32)  # the dip's middle
 
 
-def _ellipse_ngons(seed: int, count: int) -> list:
+def test_dips_flag_a_dip_next_to_a_steep_end_that_the_interpolant_rule_misses():
+    """-(x - 0.1)(x - 0.3)(x + 0.05) on [0, 1] is positive on (0.1, 0.3) and negative at both
+    ends. Its magnitude first rises inward from 0, so the interpolant rule (the magnitude
+    falling inward from both ends) does not apply; the steep tangent at 1 reaches zero inside,
+    and the interval is flagged, to be read where that tangent reaches zero."""
+    h = 1e-6
+    f = lambda x: -(x - 0.1) * (x - 0.3) * (x + 0.05)  # noqa: E731
+    assert -(f(h) - f(0.0)) / h > 0.0  # the magnitude rises inward from 0
+    got, pts = H._dips(*(np.array([v]) for v in (f(0.0), f(h), f(1.0), f(1.0 - h), 1.0, h, h)))
+    assert got.tolist() == [True]
+    assert np.isnan(pts[0, 0]) and np.isnan(pts[0, 1])  # neither the interpolant nor end 0
+    gb, mb = -f(1.0), -(f(1.0) - f(1.0 - h)) / h
+    assert pts[0, 2] == pytest.approx(1.0 - gb / mb, abs=1e-6)
+
+
+def _ellipse_ngons(seed: int, count: int, sizes: list[int] | None = None) -> list:
     """The random N-gons of ``examples/dense_check.py`` (``random_ngon`` of
     ``examples/bench_graph.py``: N points on an ellipse with axes 1 and 1..2, the CG displaced),
-    N drawn in 5..30."""
+    N drawn in 5..30, or N = ``sizes[i]`` in turn for the i-th (no draw)."""
     from quasistatic import Part
 
     rng = np.random.default_rng(seed)
     out = []
-    for _ in range(count):
-        n = int(rng.integers(5, 31))
+    for i in range(count):
+        n = int(rng.integers(5, 31)) if sizes is None else sizes[i % len(sizes)]
         while True:
             ang = np.sort(rng.uniform(0.0, 2 * math.pi, n))
             if np.min(np.diff(np.r_[ang, ang[0] + 2 * math.pi])) < 0.2 / n:
@@ -194,12 +209,18 @@ def _ellipse_ngons(seed: int, count: int) -> list:
     # a dip inside a segment that a four-point contact ends (the condition jumps there, so the
     # cell's ends show no dip): 1:left on (2.6846, 2.6863) (a 12-gon)
     (21, 6, 3, "left", 2.68, 2.69),
+    # a slope condition at the breakpoint the hop ends on dips through zero next to a cell's
+    # end where it is small and steep, the interpolant of the ends too smooth to show it: runs
+    # of 7:left and 8:left on (0.2356, 0.2453) (a 20-gon)
+    (-7, 20, 16, "right", 0.233, 0.250),
 ])
 def test_runs_inside_one_cell_found_on_seeded_ngons(seed, index, edge, palm, lo, hi):
     """Runs narrower than a cell of the hop grid that dense probing with the scalar model
     finds on seeded random N-gons (no sliding transfer): the partition has each of them.
     Checked at 241 openings of ``[lo, hi]``, away from the partition's ends."""
-    part = _ellipse_ngons(seed, index + 1)[index]
+    # a negative seed: the N-gons of the benchmark's fixed sizes (examples/bench_graph.py)
+    sizes = [5, 8, 12, 16, 20, 20, 25, 30] if seed < 0 else None
+    part = _ellipse_ngons(abs(seed), index + 1, sizes)[index]
     geo = _Geometry(part)
     runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=False)[(edge, palm)]
     ends = np.array([iv.hi for iv in runs])

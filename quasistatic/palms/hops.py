@@ -338,14 +338,29 @@ _DIP_FRACTION = 0.5
 #: Points of the Hermite interpolant at which its smallest magnitude is read.
 _HERMITE_T = np.linspace(0.0, 1.0, 33)[1:-1]
 
+#: Points :func:`_dips` proposes per interval: the Hermite interpolant's smallest point and
+#: the zeros of the two ends' tangents.
+_DIP_CANDIDATES = 3
+
 
 def _dips(fa: np.ndarray, fa_in: np.ndarray, fb: np.ndarray, fb_in: np.ndarray,
-          width: np.ndarray, step_a: np.ndarray, step_b: np.ndarray) -> np.ndarray:
+          width: np.ndarray, step_a: np.ndarray, step_b: np.ndarray
+          ) -> tuple[np.ndarray, np.ndarray]:
     r"""Whether a condition with values ``fa``, ``fb`` at the ends of an interval of ``width``
-    (``fa_in``, ``fb_in`` at ``step_a``, ``step_b`` inside them) may change sign twice inside:
-    the same sign at both ends, the magnitude :math:`g = \pm f` falling inward from both, and
-    the cubic Hermite interpolant of :math:`g` on the interval dipping below
-    :data:`_DIP_FRACTION` of :math:`\min(g_a, g_b)` (elementwise; the arrays broadcast)."""
+    (``fa_in``, ``fb_in`` at ``step_a``, ``step_b`` inside them) may change sign twice inside,
+    and where to look: ``(flag, t)``, ``t[..., :]`` up to :data:`_DIP_CANDIDATES` points in
+    units of the interval (NaN where unused).
+
+    With the same sign at both ends, the magnitude :math:`g = \pm f` is examined two ways:
+
+    * the tangent at an end where g falls inward reaches zero inside the interval (a steep end:
+      looked at where the tangent reaches zero);
+    * g falls inward from both ends and the cubic Hermite interpolant of the ends' values and
+      one-sided slopes dips below :data:`_DIP_FRACTION` of :math:`\min(g_a, g_b)` (looked at
+      the interpolant's smallest point).
+
+    Either flags the interval (elementwise; the arrays broadcast); :func:`_at_dip` reads the
+    condition at the points."""
     fa, fa_in, fb, fb_in, width, step_a, step_b = np.broadcast_arrays(
         fa, fa_in, fb, fb_in, width, step_a, step_b)
     pos = fa >= 0.0
@@ -355,43 +370,53 @@ def _dips(fa: np.ndarray, fa_in: np.ndarray, fb: np.ndarray, fb_in: np.ndarray,
         mb = sg * (fb - fb_in) / step_b
     same = (pos == (fb >= 0.0)) & (step_a > 0.0) & (step_b > 0.0)
     ga, gb = sg * fa, sg * fb
+    t = np.full((*fa.shape, _DIP_CANDIDATES), np.nan)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        # where the tangent at each end reaches zero (in units of the interval)
-        t_a = np.where(ma < 0.0, ga / (-ma * width), np.inf)
-        t_b = np.where(mb > 0.0, 1.0 - gb / (mb * width), -np.inf)
-    tangent = same & ((t_a < 1.0) | (t_b > 0.0))
+        t_a = np.where(same & (ma < 0.0), ga / (-ma * width), np.inf)
+        t_b = np.where(same & (mb > 0.0), 1.0 - gb / (mb * width), -np.inf)
+    lo_t, hi_t = _HERMITE_T[0], _HERMITE_T[-1]
+    steep_a, steep_b = t_a < 1.0, t_b > 0.0
+    t[..., 1] = np.where(steep_a, np.clip(t_a, lo_t, hi_t), np.nan)
+    t[..., 2] = np.where(steep_b, np.clip(t_b, lo_t, hi_t), np.nan)
     out = same & (ma < 0.0) & (mb > 0.0)
-    t_min = np.full(out.shape, np.nan)
     idx = np.nonzero(out)
     if idx[0].size:
-        t = _HERMITE_T[None, :]
+        h = _HERMITE_T[None, :]
         ha, hb = ga[idx][:, None], gb[idx][:, None]
         w = width[idx][:, None]
-        herm = (ha * (2 * t**3 - 3 * t**2 + 1) + w * ma[idx][:, None] * (t**3 - 2 * t**2 + t)
-                + hb * (-2 * t**3 + 3 * t**2) + w * mb[idx][:, None] * (t**3 - t**2))
-        out[idx] = herm.min(axis=1) < _DIP_FRACTION * np.minimum(ha, hb)[:, 0]
-        t_min[idx] = _HERMITE_T[herm.argmin(axis=1)]
-    # the interpolant can be too smooth for a steep end: a tangent that reaches zero inside
-    # flags the interval too, read at the tangent's zero
-    more = tangent & ~out
-    t_min[more] = np.clip(np.where(t_a[more] < 1.0, t_a[more], t_b[more]), _HERMITE_T[0],
-                          _HERMITE_T[-1])
-    return out | more, t_min
+        herm = (ha * (2 * h**3 - 3 * h**2 + 1) + w * ma[idx][:, None] * (h**3 - 2 * h**2 + h)
+                + hb * (-2 * h**3 + 3 * h**2) + w * mb[idx][:, None] * (h**3 - h**2))
+        dip = herm.min(axis=1) < _DIP_FRACTION * np.minimum(ha, hb)[:, 0]
+        out[idx] = dip
+        t[(*idx, np.full(idx[0].size, 0))] = np.where(dip, _HERMITE_T[herm.argmin(axis=1)],
+                                                      np.nan)
+    return out | steep_a | steep_b, t
 
 
-def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, x: np.ndarray,
-            fa: np.ndarray, fb: np.ndarray, s: float, forbid: bool
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _at_dip(b: _Batch, nodes: np.ndarray, codes: np.ndarray, kinds: np.ndarray, lo: np.ndarray,
+            hi: np.ndarray, t: np.ndarray, fa: np.ndarray, fb: np.ndarray, s: Any, forbid: bool
+            ) -> tuple[np.ndarray, ...]:
     """The conditions (``kinds`` at breakpoint ``codes`` of node ``nodes``' hop) flagged by
-    :func:`_dips`, evaluated at their predicted smallest point ``x``: ``(crosses, near, f)``:
-    the value there has the other sign than at the ends ``fa``, ``fb`` (two sign changes, one
-    on each side of ``x``), or its magnitude is below :data:`_DIP_FRACTION` of the ends' (the
-    interpolant was not accurate enough to tell: the interval is sampled), and the value."""
-    f = _conditions(b, nodes, codes, kinds, _clamp(x), s, forbid)
+    :func:`_dips` on ``[lo, hi]``, read at its points ``t`` (rows; NaN unused) and the
+    smallest magnitude kept: ``(crosses, near, f, x)``: the value ``f`` there (at ``x``) has
+    the other sign than at the ends ``fa``, ``fb`` (two sign changes, one on each side of
+    ``x``), or its magnitude is below :data:`_DIP_FRACTION` of the ends' (the prediction was not
+    accurate enough to tell: the interval is sampled)."""
+    rows, cols = np.nonzero(np.isfinite(t))
+    x_all = lo[rows] + t[rows, cols] * (hi[rows] - lo[rows])
+    s_all = np.broadcast_to(np.asarray(s, dtype=float), lo.shape)[rows]
+    f_all = _conditions(b, nodes[rows], codes[rows], kinds[rows], _clamp(x_all), s_all, forbid)
     sg = np.where(fa >= 0.0, 1.0, -1.0)
-    crosses = sg * f < 0.0
-    near = ~crosses & (sg * f < _DIP_FRACTION * np.minimum(sg * fa, sg * fb))
-    return crosses, near, f
+    mag = np.full(t.shape, np.inf)
+    mag[rows, cols] = sg[rows] * f_all
+    best = mag.argmin(axis=1)
+    pick = np.arange(lo.size)
+    g = mag[pick, best]
+    f = sg * g
+    x = lo + t[pick, best] * (hi - lo)
+    crosses = g < 0.0
+    near = ~crosses & (g < _DIP_FRACTION * np.minimum(sg * fa, sg * fb))
+    return crosses, near, f, x
 
 
 def _region_terms(b: _Batch, n: np.ndarray, phi: np.ndarray, forbid: bool,
@@ -661,24 +686,24 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
         reg_b, cl_b, cr_b = _grid_region(b, inner[1], ph_b, s, forbid)
         width = ph[1:] - ph[:-1]
         step_a, step_b = ph_a - ph[:-1], ph[1:] - ph_b
-        flag, t_min = _dips(region[:, :-1], reg_a, region[:, 1:], reg_b, width[None, :, None],
+        flag, t_pts = _dips(region[:, :-1], reg_a, region[:, 1:], reg_b, width[None, :, None],
                             step_a[None, :, None], step_b[None, :, None])
         rn, ri, rk = np.nonzero(flag)
-        cand = [(rn, ri, np.zeros(rn.size, dtype=np.intp), rk, t_min[rn, ri, rk],
+        cand = [(rn, ri, np.zeros(rn.size, dtype=np.intp), rk, t_pts[rn, ri, rk],
                  region[rn, ri, rk], region[rn, ri + 1, rk])]
         wa, wb = inner
         in_a = _walk_slopes(b, cl_a[nn, ii], cr_a[nn, ii], wa, cc, ii)
         in_b = _walk_slopes(b, cl_b[nn, ii], cr_b[nn, ii], wb, cc, ii)
         for (fa, fb), fa_in, fb_in, kind in zip(slopes, in_a, in_b, (_DOWN_PLUS, _DOWN_MINUS),
                                                 strict=True):
-            flag, t_min = _dips(fa, fa_in, fb, fb_in, width[ii], step_a[ii], step_b[ii])
+            flag, t_pts = _dips(fa, fa_in, fb, fb_in, width[ii], step_a[ii], step_b[ii])
             q = np.flatnonzero(flag)
-            cand.append((nn[q], ii[q], cc[q], np.full(q.size, kind), t_min[q], fa[q], fb[q]))
+            cand.append((nn[q], ii[q], cc[q], np.full(q.size, kind), t_pts[q], fa[q], fb[q]))
         n_d, i_d, c_d, k_d, t_d, fa_d, fb_d = (np.concatenate(col) for col in zip(*cand,
                                                                                    strict=True))
         if n_d.size:
-            x_d = xs[i_d] + t_d * (xs[i_d + 1] - xs[i_d])
-            crosses, near_zero, _ = _at_dip(b, n_d, c_d, k_d, x_d, fa_d, fb_d, s, forbid)
+            crosses, near_zero, _, _ = _at_dip(b, n_d, c_d, k_d, xs[i_d], xs[i_d + 1], t_d,
+                                               fa_d, fb_d, s, forbid)
             keep = crosses | near_zero
             out[n_d[keep], i_d[keep]] = True
             dipping[n_d[keep], i_d[keep]] = True
@@ -1165,24 +1190,23 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         pos_s = np.full(ns, -1, dtype=np.intp)
         pos_s[slo_seg] = np.arange(n_s)
         rr = pos_r[ds[d_reg]]
-        flag, t_min = _dips(reg_lo[rr], reg_in[:nr], reg_hi[rr], reg_in[nr:],
+        flag, t_pts = _dips(reg_lo[rr], reg_in[:nr], reg_hi[rr], reg_in[nr:],
                             width[d_reg][:, None], step_a[d_reg][:, None],
                             step_b[d_reg][:, None])
         r, k = np.nonzero(flag)
-        dipped = [(ds[d_reg][r], k, reg_lo[rr][r, k], reg_hi[rr][r, k], t_min[r, k])]
+        dipped = [(ds[d_reg][r], k, reg_lo[rr][r, k], reg_hi[rr][r, k], t_pts[r, k])]
         ss = pos_s[ds[d_slo]]
         for (first, f_a, f_b), f_in in zip(slopes, (plus_in, minus_in), strict=True):
-            flag, t_min = _dips(f_a[ss], f_in[:nsl], f_b[ss], f_in[nsl:], width[d_slo],
+            flag, t_pts = _dips(f_a[ss], f_in[:nsl], f_b[ss], f_in[nsl:], width[d_slo],
                                 step_a[d_slo], step_b[d_slo])
             q = np.flatnonzero(flag)
-            dipped.append((ds[d_slo][q], first + code_ds[q], f_a[ss][q], f_b[ss][q], t_min[q]))
+            dipped.append((ds[d_slo][q], first + code_ds[q], f_a[ss][q], f_b[ss][q], t_pts[q]))
         d_seg, d_cc, fa, fb, t_d = ordered(*dipped)
         if d_seg.size:
             kind_d, code_d = _kind_code(d_cc, m2)
             xa, xb = x_a[d_seg], x_z[d_seg]
-            xm = xa + t_d * (xb - xa)
-            crosses, near_zero, fm = _at_dip(b, segn[d_seg], code_d, kind_d, xm, fa, fb,
-                                             s_seg[d_seg], forbid)
+            crosses, near_zero, fm, xm = _at_dip(b, segn[d_seg], code_d, kind_d, xa, xb, t_d,
+                                                 fa, fb, s_seg[d_seg], forbid)
             c = np.flatnonzero(crosses)
             seg = np.concatenate([seg, d_seg[c], d_seg[c]])
             cc = np.concatenate([cc, d_cc[c], d_cc[c]])
