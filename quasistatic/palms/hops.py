@@ -328,6 +328,14 @@ def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
 #: their O(1) size), far below a cell (~0.025 rad).
 _DIP_STEP = 1e-6
 
+def _inner(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The points :data:`_DIP_STEP` inside the ends of the intervals ``[lo, hi]`` of (clamped)
+    openings, at most the other end: taken after clamping, so that an interval that ends at a
+    limit of the model (phi = pi, its outcome read at pi - FLAT_PHI_MARGIN) still has its
+    one-sided differences there."""
+    return np.minimum(lo + _DIP_STEP, hi), np.maximum(hi - _DIP_STEP, lo)
+
+
 #: A condition with the same sign at both ends of a cell or segment can still change sign twice
 #: inside (a near-tangency: an equilibrium that appears and vanishes again within the cell). When
 #: its magnitude falls inward from both ends, the cubic Hermite interpolant of the ends' values
@@ -681,7 +689,7 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
         flip = (fa >= 0.0) != (fb >= 0.0)
         out[nn[flip], ii[flip]] = True
     if inner is not None:
-        ph_a, ph_b = _clamp(xs[:-1] + _DIP_STEP), _clamp(xs[1:] - _DIP_STEP)
+        ph_a, ph_b = _inner(ph[:-1], ph[1:])
         reg_a, cl_a, cr_a = _grid_region(b, inner[0], ph_a, s, forbid)
         reg_b, cl_b, cr_b = _grid_region(b, inner[1], ph_b, s, forbid)
         width = ph[1:] - ph[:-1]
@@ -1170,8 +1178,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     ds = np.flatnonzero(dj[sj])
     if ds.size:
         lo_x, hi_x = x_a[ds], x_z[ds]
-        in_a = np.minimum(lo_x + _DIP_STEP, hi_x)
-        in_z = np.maximum(hi_x - _DIP_STEP, lo_x)
+        in_a, in_z = _inner(_clamp(lo_x), _clamp(hi_x))
         # the inner points, without repeats (the segments of one job share most of them)
         ip_x, ip_j, (ia, iz) = _unique_points(sj[ds], in_a, in_z)
         d_reg = np.flatnonzero(seg_code[ds] < 0)
@@ -1471,8 +1478,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     tables = b.cache.get(("walk", lo_lim))
     if tables is None:
         tables = b.cache[("walk", lo_lim)] = (
-            _walk_tables(b, _clamp(xs)), (_walk_tables(b, _clamp(xs[:-1] + _DIP_STEP)),
-                                          _walk_tables(b, _clamp(xs[1:] - _DIP_STEP))))
+            _walk_tables(b, _clamp(xs)), tuple(_walk_tables(b, ph)
+                                               for ph in _inner(_clamp(xs[:-1]), _clamp(xs[1:]))))
     walk, inner = tables
     palms: list[dict[str, Any]] = []
     for palm in ("left", "right"):
