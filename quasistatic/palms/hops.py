@@ -810,7 +810,12 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         kl = np.where(plus, e_kr_l, e_kl_l)
         kr = np.where(plus, e_kr_r, e_kl_r)
         nx, nxt_th, dm = nearest(theta, act, plus)
-        ta = ((kr == (kl + 1) % b.m) & flat(kl, theta, act) & flat(kl, nxt_th, act)) & ~done
+        # a sliding transfer ahead: the two support vertices are the ends of one edge (it
+        # bridges the hinge), flat at this breakpoint and at the next (tested where they are)
+        ta = (kr == (kl + 1) % b.m) & ~done
+        if ta.any():
+            w = np.flatnonzero(ta)
+            ta[w] = flat(kl[w], theta[w], act[w]) & flat(kl[w], nxt_th[w], act[w])
         if forbid:
             done |= ta
         else:
