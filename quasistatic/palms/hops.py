@@ -301,7 +301,8 @@ def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, t
 
     out: dict[Any, list[tuple[float, tuple]]] = {k: [] for k in keys}
     brackets = [(n, j[2], j[3], j[4], j[5]) for n, j in enumerate(jobs) if j[4] != j[5]]
-    for n, x, _, right in _multisection(brackets, evaluate, _HOP_POINTS, FLICKER_WIDTH):
+    for n, x, _, right in _multisection(brackets, evaluate, _HOP_POINTS, FLICKER_WIDTH,
+                                        _ROOT_BUDGET):
         out[keys[n]].append((x, right))
     for v in out.values():
         v.sort()
@@ -555,6 +556,11 @@ _ROOT_ITERATIONS = 20
 _ROOT_FAST = 6
 _ROOT_POINTS = 16
 
+#: Points per multisection round of :func:`_roots` shared by the brackets still open (at least
+#: _ROOT_POINTS each): a round's cost is mostly fixed (a few hundred numpy calls), so a few
+#: brackets get more points and fewer rounds.
+_ROOT_BUDGET = 512
+
 
 def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
            ) -> np.ndarray:
@@ -602,7 +608,7 @@ def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.nd
     if act.size:
         # brackets still wide after the fast steps (a kink or a steep condition): multisection
         # on the condition, _ROOT_POINTS per bracket and round
-        q = _ROOT_POINTS
+        q = max(_ROOT_POINTS, _ROOT_BUDGET // act.size)
         frac = np.arange(1, q + 1) / (q + 1)
         lo_a, hi_a = lo_out[act], hi_out[act]
         f_lo = np.where(x1[act] < x2[act], f1[act], f2[act])

@@ -697,15 +697,18 @@ def _batch_of(part: Part) -> _Batch:
 
 
 def _multisection(brackets: list[tuple[int, float, float, Any, Any]], evaluate: Any, q: int,
-                  flicker: float | None = None) -> list[tuple[int, float, Any, Any]]:
+                  flicker: float | None = None, budget: int = 0
+                  ) -> list[tuple[int, float, Any, Any]]:
     """Where a piecewise-constant key changes inside ``brackets`` ``(owner, a, z, key at a, key
     at z)``, by batched multisection to LOCATE_TOL: ``[(owner, opening, key left, key right)]``
     in the order found. Each round evaluates ``evaluate(owners, openings)`` (a list of keys) at
     ``q`` evenly spaced inner points of every bracket and keeps the sub-brackets where the key
     changes. ``flicker``: several changes of one bracket within this width are one change, at
-    their middle (a model's tolerances deciding right at a critical opening)."""
+    their middle (a model's tolerances deciding right at a critical opening). ``budget``: a
+    round shares this many points among its brackets when that gives each more than ``q`` (a
+    round's cost is mostly fixed: a few brackets take fewer, finer rounds)."""
     out: list[tuple[int, float, Any, Any]] = []
-    t = (np.arange(1, q + 1) / (q + 1))[None, :]
+    q0 = q
     while brackets:
         for br in brackets:
             if br[2] - br[1] <= LOCATE_TOL:
@@ -713,6 +716,8 @@ def _multisection(brackets: list[tuple[int, float, float, Any, Any]], evaluate: 
         brackets = [br for br in brackets if br[2] - br[1] > LOCATE_TOL]
         if not brackets:
             break
+        q = max(q0, budget // len(brackets))
+        t = (np.arange(1, q + 1) / (q + 1))[None, :]
         lo = np.array([br[1] for br in brackets])[:, None]
         hi = np.array([br[2] for br in brackets])[:, None]
         pts = (lo + t * (hi - lo)).ravel()
