@@ -1337,9 +1337,10 @@ def _kind_code(cc: np.ndarray, m2: int) -> tuple[np.ndarray, np.ndarray]:
     return kind, code
 
 
-#: Points per round at which :func:`_dip_brackets` samples a dipping condition, and its rounds
-#: (each narrows the search to two sample spacings around the smallest magnitude): a dip
-#: through zero wider than the cell / 17^3 (~5e-6 rad) is found.
+#: Points per round at which :func:`_dip_brackets` samples a dipping condition (at least; a
+#: few conditions share _ROOT_BUDGET points), and its rounds (each narrows the search to two
+#: sample spacings around the smallest magnitude): a dip through zero wider than the cell /
+#: 17^3 (~5e-6 rad) is found.
 _DIP_POINTS = 16
 _DIP_ROUNDS = 3
 
@@ -1355,7 +1356,7 @@ def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, 
     dips through zero, ``which`` indexing the input rows."""
     kind, code = _kind_code(cc, 2 * b.m)
     s_row = np.broadcast_to(np.asarray(s, dtype=float), lo.shape)
-    q = _DIP_POINTS
+    q = max(_DIP_POINTS, _ROOT_BUDGET // max(lo.size, 1))
     frac = np.arange(1, q + 1) / (q + 1)
     a, z = lo.astype(float).copy(), hi.astype(float).copy()
     fa, fz = f_lo.astype(float).copy(), f_hi.astype(float).copy()
