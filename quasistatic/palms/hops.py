@@ -300,7 +300,9 @@ def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, t
         return _hop_keys(b, codes[owners], pts, s_job[owners], forbid)
 
     out: dict[Any, list[tuple[float, tuple]]] = {k: [] for k in keys}
-    brackets = [(n, j[2], j[3], j[4], j[5]) for n, j in enumerate(jobs) if j[4] != j[5]]
+    # a job with the same hop at both ends is multisected too (its first round's points show a
+    # change inside, if any)
+    brackets = [(n, j[2], j[3], j[4], j[5]) for n, j in enumerate(jobs)]
     for n, x, _, right in _multisection(brackets, evaluate, _HOP_POINTS, FLICKER_WIDTH,
                                         _ROOT_BUDGET):
         out[keys[n]].append((x, right))
