@@ -1,17 +1,18 @@
 """Dense check of the exact partition against the model tilt.
 
 Run:  .venv/bin/python examples/dense_check.py [--seed 11] [--parts 12] [--openings 4096]
-      [--min-opening 0] [--family ellipse|star|near-regular] [--quick]
+      [--min-opening 0] [--family ellipse|star|near-regular] [--bench-sizes] [--quick]
 
-For ``--parts`` random N-gons (N drawn in 5..30; ``--family``: ``ellipse``, the ``random_ngon``
-of ``examples/bench_graph.py``; ``star``, the star-shaped, mostly non-convex ``random_part`` of
-``quasistatic.palms.sampling`` with its CG moved toward the hull; ``near-regular``, its
-``random_polygon``), every stable node and both device modes: the batched model tilt
-(``partition.batched_tilt``'s decisions, equal to the scalar model tilt) at ``--openings``
-evenly spaced openings in (``--min-opening``, pi), compared with the exact partition's outcome
-there. Openings within 1e-6 rad of a partition end (the model's flicker at a critical opening)
-are skipped.
-Prints each disagreement and the totals; exit status 1 if there is any.
+For ``--parts`` random N-gons (N drawn in 5..30, or with ``--bench-sizes`` N = 5, 8, 12, 16,
+20, 20, 25, 30 in turn, the parts of ``examples/grid_check.py``; ``--family``: ``ellipse``,
+the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the star-shaped, mostly
+non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG moved toward the hull;
+``near-regular``, its ``random_polygon``), every stable node and both device modes: the
+batched model tilt (``partition.batched_tilt``'s decisions, equal to the scalar model tilt) at
+``--openings`` evenly spaced openings in (``--min-opening``, pi), compared with the exact
+partition's outcome there. Openings within 1e-6 rad of a partition end (the model's flicker at
+a critical opening) are skipped. Prints each disagreement and the totals; exit status 1 if
+there is any.
 """
 
 from __future__ import annotations
@@ -26,6 +27,9 @@ from bench_graph import random_ngon
 from quasistatic.palms import partition as P
 from quasistatic.palms.sampling import random_part, random_polygon
 
+#: The benchmark's polygon sizes (``--bench-sizes``), in turn.
+SIZES = (5, 8, 12, 16, 20, 20, 25, 30)
+
 #: Openings this close (rad) to a partition end are not compared (the model's own tolerances
 #: decide within ~1e-7 of a critical opening; below any run a device can hold).
 END_GAP = 1e-6
@@ -39,6 +43,8 @@ def main() -> int:
     ap.add_argument("--min-opening", type=float, default=0.0, help="device limit (rad)")
     ap.add_argument("--family", choices=("ellipse", "star", "near-regular"), default="ellipse",
                     help="the random polygons (module docstring)")
+    ap.add_argument("--bench-sizes", action="store_true",
+                    help="N = 5, 8, 12, 16, 20, 20, 25, 30 in turn instead of drawn")
     ap.add_argument("--quick", action="store_true", help="3 parts, 512 openings")
     args = ap.parse_args()
     parts, k = (3, 512) if args.quick else (args.parts, args.openings)
@@ -47,8 +53,9 @@ def main() -> int:
     xs = lo + (np.arange(k) + 0.5) * ((math.pi - lo) / k)
     total = bad = 0
     make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon}
-    for _ in range(parts):
-        part = make[args.family](rng, int(rng.integers(5, 31)))
+    for i in range(parts):
+        n = SIZES[i % len(SIZES)] if args.bench_sizes else int(rng.integers(5, 31))
+        part = make[args.family](rng, n)
         for sliding in (True, False):
             nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
             parts_of = P.tilt_partitions(part, nodes, sliding_transfer=sliding, min_opening=lo)

@@ -235,6 +235,28 @@ def test_runs_inside_one_cell_found_on_seeded_ngons(seed, index, edge, palm, lo,
     assert len(seen) >= 2  # the window holds a run narrower than a cell and its neighbours
 
 
+def test_a_run_inside_the_last_cell_of_a_coarse_grid_is_found(monkeypatch):
+    """The cell that ends at phi = pi, where the model reads the outcome at pi - 1e-5 (a
+    clamped opening, as 1e-6 rad inside pi is): the dip test's one-sided differences there are
+    taken after the clamping. A seeded 20-gon (the benchmark's sizes, seed 8) from 1:right with
+    sliding transfers has a run to 3:left on (3.1226, 3.1271) inside the last cell of a
+    64-opening grid; checked at 201 openings of [3.118, 3.135] against the scalar model."""
+    monkeypatch.setattr(H, "HOP_GRID", 64)
+    part = _ellipse_ngons(8, 13, [5, 8, 12, 16, 20, 20, 25, 30])[12]
+    geo = _Geometry(part)
+    runs = tilt_partitions(part, [(1, "right")], sliding_transfer=True)[(1, "right")]
+    ends = np.array([iv.hi for iv in runs])
+    seen = set()
+    for x in np.linspace(3.118, 3.135, 201):
+        iv = runs[min(int(np.searchsorted(ends, x)), len(runs) - 1)]
+        if min(x - iv.lo, iv.hi - x) < END_PROBE:
+            continue
+        want = _tilt_key(_model_tilt(geo, 1, "right", float(x), False), "right")
+        assert (iv.to_edge, iv.to_palm, iv.kind) == want, x
+        seen.add(want[:2])
+    assert (3, "left") in seen and (1, "left") in seen  # the run and its neighbours
+
+
 def test_lemma9_values_hand_derived_and_equal_to_lemma9_openings():
     """The 3 x 2 rectangle, hand-derived: edge i of length L with the other side H has
     phi* = pi/2 -+ atan(H / L) on either palm (the CG-to-vertex rays at +-atan(H / L) from the
