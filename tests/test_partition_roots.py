@@ -221,18 +221,25 @@ def test_runs_inside_one_cell_found_on_seeded_ngons(seed, index, edge, palm, lo,
     # a negative seed: the N-gons of the benchmark's fixed sizes (examples/bench_graph.py)
     sizes = [5, 8, 12, 16, 20, 20, 25, 30] if seed < 0 else None
     part = _ellipse_ngons(abs(seed), index + 1, sizes)[index]
+    seen = _window_outcomes(part, edge, palm, False, np.linspace(lo, hi, 241))
+    assert len(seen) >= 2  # the window holds a run narrower than a cell and its neighbours
+
+
+def _window_outcomes(part, edge: int, palm: str, sliding: bool, xs: np.ndarray) -> set:
+    """The outcomes of node (edge, palm)'s partition at the openings ``xs`` (those within
+    END_PROBE of an end skipped), each asserted equal to the scalar model tilt's there."""
     geo = _Geometry(part)
-    runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=False)[(edge, palm)]
+    runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=sliding)[(edge, palm)]
     ends = np.array([iv.hi for iv in runs])
     seen = set()
-    for x in np.linspace(lo, hi, 241):
+    for x in xs:
         iv = runs[min(int(np.searchsorted(ends, x)), len(runs) - 1)]
         if min(x - iv.lo, iv.hi - x) < END_PROBE:
             continue
-        want = _tilt_key(_model_tilt(geo, edge, palm, float(x), True), palm)
+        want = _tilt_key(_model_tilt(geo, edge, palm, float(x), not sliding), palm)
         assert (iv.to_edge, iv.to_palm, iv.kind) == want, x
         seen.add(want)
-    assert len(seen) >= 2  # the window holds a run narrower than a cell and its neighbours
+    return seen
 
 
 def test_a_run_inside_the_last_cell_of_a_coarse_grid_is_found(monkeypatch):
@@ -243,17 +250,8 @@ def test_a_run_inside_the_last_cell_of_a_coarse_grid_is_found(monkeypatch):
     64-opening grid; checked at 201 openings of [3.118, 3.135] against the scalar model."""
     monkeypatch.setattr(H, "HOP_GRID", 64)
     part = _ellipse_ngons(8, 13, [5, 8, 12, 16, 20, 20, 25, 30])[12]
-    geo = _Geometry(part)
-    runs = tilt_partitions(part, [(1, "right")], sliding_transfer=True)[(1, "right")]
-    ends = np.array([iv.hi for iv in runs])
-    seen = set()
-    for x in np.linspace(3.118, 3.135, 201):
-        iv = runs[min(int(np.searchsorted(ends, x)), len(runs) - 1)]
-        if min(x - iv.lo, iv.hi - x) < END_PROBE:
-            continue
-        want = _tilt_key(_model_tilt(geo, 1, "right", float(x), False), "right")
-        assert (iv.to_edge, iv.to_palm, iv.kind) == want, x
-        seen.add(want[:2])
+    seen = {key[:2] for key in _window_outcomes(part, 1, "right", True,
+                                                 np.linspace(3.118, 3.135, 201))}
     assert (3, "left") in seen and (1, "left") in seen  # the run and its neighbours
 
 
