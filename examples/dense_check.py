@@ -1,13 +1,15 @@
 """Dense check of the exact partition against the model tilt.
 
 Run:  .venv/bin/python examples/dense_check.py [--seed 11] [--parts 12] [--openings 4096]
-      [--min-opening 0] [--family ellipse|star|near-regular] [--bench-sizes] [--quick]
+      [--min-opening 0] [--family ellipse|star|near-regular|round] [--bench-sizes | --size N]
+      [--quick]
 
 For ``--parts`` random N-gons (N drawn in 5..30, or with ``--bench-sizes`` N = 5, 8, 12, 16,
-20, 20, 25, 30 in turn, the parts of ``examples/grid_check.py``; ``--family``: ``ellipse``,
-the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the star-shaped, mostly
-non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG moved toward the hull;
-``near-regular``, its ``random_polygon``), every stable node and both device modes: the
+20, 20, 25, 30 in turn, the parts of ``examples/grid_check.py``, or all ``--size``; ``--family``:
+``ellipse``, the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the star-shaped,
+mostly non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG moved toward the
+hull; ``near-regular``, its ``random_polygon``; ``round``, the near-round ``round_ngon`` of
+``examples/bench_graph.py``), every stable node and both device modes: the
 batched model tilt (``partition.batched_tilt``'s decisions, equal to the scalar model tilt) at
 ``--openings`` evenly spaced openings in (``--min-opening``, pi), compared with the exact
 partition's outcome there. Openings within 1e-6 rad of a partition end (the model's flicker at
@@ -22,7 +24,7 @@ import math
 import sys
 
 import numpy as np
-from bench_graph import random_ngon
+from bench_graph import random_ngon, round_ngon
 
 from quasistatic.palms import partition as P
 from quasistatic.palms.sampling import random_part, random_polygon
@@ -41,8 +43,9 @@ def main() -> int:
     ap.add_argument("--parts", type=int, default=12)
     ap.add_argument("--openings", type=int, default=4096)
     ap.add_argument("--min-opening", type=float, default=0.0, help="device limit (rad)")
-    ap.add_argument("--family", choices=("ellipse", "star", "near-regular"), default="ellipse",
-                    help="the random polygons (module docstring)")
+    ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
+                    default="ellipse", help="the random polygons (module docstring)")
+    ap.add_argument("--size", type=int, default=0, help="every part an N-gon")
     ap.add_argument("--bench-sizes", action="store_true",
                     help="N = 5, 8, 12, 16, 20, 20, 25, 30 in turn instead of drawn")
     ap.add_argument("--quick", action="store_true", help="3 parts, 512 openings")
@@ -52,9 +55,11 @@ def main() -> int:
     lo = args.min_opening
     xs = lo + (np.arange(k) + 0.5) * ((math.pi - lo) / k)
     total = bad = 0
-    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon}
+    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
+            "round": round_ngon}
     for i in range(parts):
-        n = SIZES[i % len(SIZES)] if args.bench_sizes else int(rng.integers(5, 31))
+        n = (args.size or (SIZES[i % len(SIZES)] if args.bench_sizes
+                           else int(rng.integers(5, 31))))
         part = make[args.family](rng, n)
         for sliding in (True, False):
             nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]

@@ -1,19 +1,21 @@
 """Grid check of the exact partition: the same partitions whatever the hop grid.
 
 Run:  .venv/bin/python examples/grid_check.py [--seed 7] [--parts 24] [--grids 64,96,128,192]
-      [--family ellipse|star|near-regular] [--quick]
+      [--family ellipse|star|near-regular|round] [--size N] [--quick]
 
 The hop grid (``quasistatic.palms.hops.HOP_GRID`` openings per palm) only decides where the
 exact partition looks for the critical openings: the cells it examines, where the dip test
 reads the conditions. The partitions must not depend on it. For ``--parts`` random N-gons
 (``--family``: ``ellipse``, the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the
 star-shaped, mostly non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG
-moved toward the hull; ``near-regular``, its ``random_polygon``; N = 5, 8, 12, 16, 20, 20, 25,
-30 in turn), every stable node, both device modes and minimum openings 0 and 0.5, the partitions are
-computed at every grid of ``--grids`` and compared with the first: an opening where two grids
-give different outcomes (outside 1e-6 rad of an end, the model's flicker at a critical opening)
-means that one of them missed a run. Prints each difference and the totals; exit status 1 if
-there is any. ``--quick``: 4 parts, grids 64 and 128.
+moved toward the hull; ``near-regular``, its ``random_polygon``; ``round``, the near-round
+``round_ngon`` of ``examples/bench_graph.py``, every edge stable or nearly; N = 5, 8, 12, 16,
+20, 20, 25, 30 in turn, or ``--size``), every stable node, both device modes and minimum
+openings 0 and 0.5, the partitions are computed at every grid of ``--grids`` and compared with
+the first: an opening where two grids give different outcomes (outside 1e-6 rad of an end, the
+model's flicker at a critical opening) means that one of them missed a run. Prints each
+difference and the totals; exit status 1 if there is any. ``--quick``: 4 parts, grids 64 and
+128.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import argparse
 import sys
 
 import numpy as np
-from bench_graph import random_ngon
+from bench_graph import random_ngon, round_ngon
 
 from quasistatic.palms import hops
 from quasistatic.palms.partition import _Batch
@@ -61,15 +63,17 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--parts", type=int, default=24)
     ap.add_argument("--grids", default="64,96,128,192", help="comma-separated grid sizes")
-    ap.add_argument("--family", choices=("ellipse", "star", "near-regular"), default="ellipse",
-                    help="the random polygons (module docstring)")
+    ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
+                    default="ellipse", help="the random polygons (module docstring)")
+    ap.add_argument("--size", type=int, default=0, help="every part an N-gon (default: SIZES)")
     ap.add_argument("--quick", action="store_true", help="4 parts, grids 64 and 128")
     args = ap.parse_args()
     n_parts = 4 if args.quick else args.parts
     grids = [64, 128] if args.quick else [int(g) for g in args.grids.split(",")]
     rng = np.random.default_rng(args.seed)
-    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon}
-    parts = [make[args.family](rng, SIZES[i % len(SIZES)]) for i in range(n_parts)]
+    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
+            "round": round_ngon}
+    parts = [make[args.family](rng, args.size or SIZES[i % len(SIZES)]) for i in range(n_parts)]
     default = hops.HOP_GRID
     results: dict[int, dict] = {}
     try:
