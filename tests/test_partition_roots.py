@@ -255,6 +255,40 @@ def test_a_run_inside_the_last_cell_of_a_coarse_grid_is_found(monkeypatch):
     assert (3, "left") in seen and (1, "left") in seen  # the run and its neighbours
 
 
+def test_partitions_do_not_depend_on_the_hop_grid(monkeypatch):
+    """The hop grid only decides where the partition looks (the cells, the points the dip test
+    reads): on two seeded random 20-gons (the benchmark's sizes, seeds 7 and 8: the parts of
+    the two cases above), both device modes, the partitions at grids of 64, 96 and 128 openings
+    have the same outcome everywhere (``examples/grid_check.py`` at four grids on more parts;
+    pieces within 1e-6 rad of an end, the model's flicker, aside). On the 96 grid the runs of
+    the seed-7 part from 2:right and 3:right on (0.0503, 0.0568) are found only because the dip
+    test reads the condition at every point it predicts."""
+    from quasistatic.palms.partition import _Batch
+
+    def outcome(runs, x):
+        return next((iv.to_edge, iv.to_palm, iv.kind) for iv in runs if iv.lo <= x <= iv.hi)
+
+    sizes = [5, 8, 12, 16, 20, 20, 25, 30]
+    compared = 0
+    for part in (_ellipse_ngons(7, 21, sizes)[20], _ellipse_ngons(8, 13, sizes)[12]):
+        nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
+        for sliding in (True, False):
+            got = []
+            for grid in (128, 64, 96):
+                monkeypatch.setattr(H, "HOP_GRID", grid)
+                got.append(H._hop_partitions(part, _Batch(part), nodes, sliding, 0.0))
+            for other in got[1:]:
+                for node in nodes:
+                    a, c = got[0][node], other[node]
+                    ends = sorted({iv.lo for iv in a + c} | {iv.hi for iv in a + c})
+                    for lo, hi in zip(ends[:-1], ends[1:], strict=True):
+                        if hi - lo >= END_PROBE:
+                            x = 0.5 * (lo + hi)
+                            assert outcome(a, x) == outcome(c, x), (sliding, node, x)
+                            compared += 1
+    assert compared > 1000  # many pieces of many runs
+
+
 def test_lemma9_values_hand_derived_and_equal_to_lemma9_openings():
     """The 3 x 2 rectangle, hand-derived: edge i of length L with the other side H has
     phi* = pi/2 -+ atan(H / L) on either palm (the CG-to-vertex rays at +-atan(H / L) from the
