@@ -225,11 +225,13 @@ def test_runs_inside_one_cell_found_on_seeded_ngons(seed, index, edge, palm, lo,
     assert len(seen) >= 2  # the window holds a run narrower than a cell and its neighbours
 
 
-def _window_outcomes(part, edge: int, palm: str, sliding: bool, xs: np.ndarray) -> set:
+def _window_outcomes(part, edge: int, palm: str, sliding: bool, xs: np.ndarray,
+                     min_opening: float = 0.0) -> set:
     """The outcomes of node (edge, palm)'s partition at the openings ``xs`` (those within
     END_PROBE of an end skipped), each asserted equal to the scalar model tilt's there."""
     geo = _Geometry(part)
-    runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=sliding)[(edge, palm)]
+    runs = tilt_partitions(part, [(edge, palm)], sliding_transfer=sliding,
+                           min_opening=min_opening)[(edge, palm)]
     ends = np.array([iv.hi for iv in runs])
     seen = set()
     for x in xs:
@@ -253,6 +255,21 @@ def test_a_run_inside_the_last_cell_of_a_coarse_grid_is_found(monkeypatch):
     seen = {key[:2] for key in _window_outcomes(part, 1, "right", True,
                                                  np.linspace(3.118, 3.135, 201))}
     assert (3, "left") in seen and (1, "left") in seen  # the run and its neighbours
+
+
+def test_a_run_inside_a_cell_whose_chain_the_hops_do_not_follow(monkeypatch):
+    """At both ends of a cell the hops do not follow the start's chain (its own hop depends on
+    more than the node and the opening, and the outcome there is the model's): the cell is
+    examined with the model at 1/16 of its width. A seeded 30-gon (the benchmark's sizes, seed
+    15) from 1:left, minimum opening 0.5, has a run to 26:right on (0.7118, 0.7245) inside one
+    cell of a 144-opening grid, between runs to 17:right; checked at 141 openings of
+    [0.70, 0.735] against the scalar model."""
+    monkeypatch.setattr(H, "HOP_GRID", 144)
+    part = _ellipse_ngons(15, 16, [5, 8, 12, 16, 20, 20, 25, 30])[15]
+    for sliding in (True, False):
+        seen = {key[:2] for key in _window_outcomes(part, 1, "left", sliding,
+                                                     np.linspace(0.70, 0.735, 141), 0.5)}
+        assert (26, "right") in seen and (17, "right") in seen
 
 
 def test_partitions_do_not_depend_on_the_hop_grid(monkeypatch):

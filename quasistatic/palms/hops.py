@@ -1428,22 +1428,38 @@ _DEBUG = False
 FLICKER_WIDTH = 1e-7
 
 
+#: Pieces per cell into which :func:`_bad_cells` splits a cell at whose end the hops do not
+#: follow the start's chain (a few cells per graph): its probes are then 1/16 of the cell apart.
+_UNKNOWN_PIECES = 8
+
+
 def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refined: dict,
-               xs: np.ndarray, keys: list[list[Any]], forbid: bool
+               xs: np.ndarray, keys: list[list[Any]], forbid: bool,
+               unknown: set[tuple[int, int]] | frozenset = frozenset()
                ) -> dict[int, list[tuple[float, Any]]]:
     """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
     (a hop that re-settles without moving). Between the located cuts of the cell's hops the
     outcome is taken from one batched model tilt in the middle and checked at both ends
     (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or the last
-    one differs from the cell's end, the change between them is located by multisection."""
+    one differs from the cell's end, the change between them is located by multisection.
+
+    In the cells of ``unknown`` the hops do not follow the start's chain to its end at an end
+    of the cell (the outcome there is the model's), so the located cuts need not be where the
+    outcome changes: each piece is also split into :data:`_UNKNOWN_PIECES` per cell, and a change
+    across such a split is located by multisection too."""
     pieces = []
     for j, i in bad:
         cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
-        pts = [float(xs[i]), *cuts, float(xs[i + 1])]
-        pieces += [(j, i, p, q) for p, q in zip(pts[:-1], pts[1:], strict=True) if q > p]
+        a, z = float(xs[i]), float(xs[i + 1])
+        pts = [(a, True), *((c, True) for c in cuts), (z, True)]
+        if (j, i) in unknown:
+            extra = [(a + (z - a) * t / _UNKNOWN_PIECES, False) for t in range(1, _UNKNOWN_PIECES)]
+            pts = sorted(pts + extra)
+        pieces += [(j, i, p, q, real) for (p, real), (q, _) in zip(pts[:-1], pts[1:], strict=True)
+                   if q > p]
     eps = 2.0 * FLICKER_WIDTH
     probe = np.array([[0.5 * (p + q), min(p + eps, 0.5 * (p + q)), max(q - eps, 0.5 * (p + q))]
-                      for _, _, p, q in pieces]).ravel()
+                      for _, _, p, q, _ in pieces]).ravel()
     pc = np.repeat(starts[[p[0] for p in pieces]], 3)
     pk = _keys(b, pc, *_batched(b, pc, probe, forbid))
     # the probes in order through each cell: a change between two probes either side of a cut
@@ -1452,12 +1468,15 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
     out: dict[int, list[tuple[float, Any]]] = {}
     brackets: list[tuple[int, float, float, Any, Any]] = []
     last: dict[tuple[int, int], tuple[float, Any]] = {}
-    for t, (j, i, p, _) in enumerate(pieces):
+    for t, (j, i, p, _, real) in enumerate(pieces):
         mid, a, z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
         xm, xa, xz = probe[3 * t], probe[3 * t + 1], probe[3 * t + 2]
-        left = last.get((j, i), (float(xs[i]), keys[j][i]))[1]
+        x_left, left = last.get((j, i), (float(xs[i]), keys[j][i]))
         if a != left:
-            out.setdefault(j, []).append((p, a))
+            if real:
+                out.setdefault(j, []).append((p, a))
+            else:
+                brackets.append((j, x_left, float(xa), left, a))
         if mid != a:
             brackets.append((j, float(xa), float(xm), a, mid))
         if z != mid:
@@ -1518,15 +1537,20 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             jj, ii = np.nonzero(h >= 0)
             on_chain[jj, ii, h[jj, ii]] = True
         chain_moves = ((on_chain[:, :-1] | on_chain[:, 1:]) & moving.T[None, :, :]).any(axis=2)
+        # a start whose chain the hops do not follow to its end at a cell's end (the outcome
+        # there is the model's): nothing tells whether the chain changes inside, so the cell
+        # is examined
+        unknown = {(int(j), int(i)) for j, i in zip(*np.nonzero(unsure[:, :-1] | unsure[:, 1:]),
+                                                     strict=True)}
         cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
-                 if keys[j][i] != keys[j][i + 1] or chain_moves[j, i]]
+                 if keys[j][i] != keys[j][i + 1] or chain_moves[j, i] or (j, i) in unknown]
         need = {(int(n), i) for j, i in cells
                 for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
         palms.append({"mine": mine, "s": s, "table": table, "starts": starts, "keys": keys,
                       "moving": moving, "moving_cols": moving.T.tolist(),  # per column
                       "dipping": dipping, "need": need, "todo": list(cells),
                       "refined": {}, "ends": {j: [] for j in range(starts.size)},
-                      "bad": set()})
+                      "bad": set(), "unknown": unknown})
     # both palms' hops located together, one pass per round over the jobs the cells need and
     # those to be done again (fewer, larger batches; a cell waits for the jobs it needs)
     loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid)
@@ -1562,7 +1586,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         keys, ends = pm["keys"], pm["ends"]
         if bad_cells:
             for j, changes in _bad_cells(b, pm["starts"], sorted(bad_cells), pm["refined"], xs,
-                                         keys, forbid).items():
+                                         keys, forbid, pm["unknown"]).items():
                 ends[j] += changes
         for j, (e, p) in enumerate(pm["mine"]):
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
