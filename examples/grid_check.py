@@ -58,18 +58,32 @@ def _differences(a: tuple[TiltInterval, ...], c: tuple[TiltInterval, ...]) -> li
     return out
 
 
+def _grids(text: str) -> list[int]:
+    """``--grids``: comma-separated grid sizes, each at least 8 openings per palm."""
+    try:
+        grids = [int(g) for g in text.split(",")]
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated integers, got {text!r}") from err
+    if len(grids) < 2 or min(grids) < 8:
+        raise argparse.ArgumentTypeError(f"expected two or more grids of at least 8, got {text!r}")
+    return grids
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--parts", type=int, default=24)
-    ap.add_argument("--grids", default="64,96,128,192", help="comma-separated grid sizes")
+    ap.add_argument("--grids", type=_grids, default=[64, 96, 128, 192],
+                    help="comma-separated grid sizes (default 64,96,128,192)")
     ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
                     default="ellipse", help="the random polygons (module docstring)")
-    ap.add_argument("--size", type=int, default=0, help="every part an N-gon (default: SIZES)")
+    ap.add_argument("--size", type=int, default=0, choices=[0, *range(3, 65)], metavar="N",
+                    help="every part an N-gon, 3 to 64 (default: SIZES in turn)")
     ap.add_argument("--quick", action="store_true", help="4 parts, grids 64 and 128")
     args = ap.parse_args()
     n_parts = 4 if args.quick else args.parts
-    grids = [64, 128] if args.quick else [int(g) for g in args.grids.split(",")]
+    grids = [64, 128] if args.quick else args.grids
     rng = np.random.default_rng(args.seed)
     make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
             "round": round_ngon}
