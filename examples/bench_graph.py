@@ -114,6 +114,17 @@ def round_ngon(rng: np.random.Generator, n: int, jitter: float = 0.15) -> Part:
     return Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"round-{n}-gon")
 
 
+def polygon_size(text: str) -> int:
+    """An argparse type: a polygon size N, 3 to 64 (the graph's limit), or 0 for the default."""
+    try:
+        n = int(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from err
+    if n != 0 and not 3 <= n <= 64:
+        raise argparse.ArgumentTypeError(f"expected 3 to 64 (or 0: the default), got {n}")
+    return n
+
+
 def growth(ns: list[float], ts: list[float]) -> float:
     """Least-squares exponent k of t ~ N^k."""
     x, y = np.log(np.asarray(ns, float)), np.log(np.asarray(ts, float))

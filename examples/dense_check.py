@@ -24,7 +24,7 @@ import math
 import sys
 
 import numpy as np
-from bench_graph import random_ngon, round_ngon
+from bench_graph import polygon_size, random_ngon, round_ngon
 
 from quasistatic.palms import partition as P
 from quasistatic.palms.sampling import random_part, random_polygon
@@ -45,7 +45,8 @@ def main() -> int:
     ap.add_argument("--min-opening", type=float, default=0.0, help="device limit (rad)")
     ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
                     default="ellipse", help="the random polygons (module docstring)")
-    ap.add_argument("--size", type=int, default=0, help="every part an N-gon")
+    ap.add_argument("--size", type=polygon_size, default=0, metavar="N",
+                    help="every part an N-gon, 3 to 64")
     ap.add_argument("--bench-sizes", action="store_true",
                     help="N = 5, 8, 12, 16, 20, 20, 25, 30 in turn instead of drawn")
     ap.add_argument("--quick", action="store_true", help="3 parts, 512 openings")

@@ -24,7 +24,7 @@ import argparse
 import sys
 
 import numpy as np
-from bench_graph import random_ngon, round_ngon
+from bench_graph import polygon_size, random_ngon, round_ngon
 
 from quasistatic.palms import hops
 from quasistatic.palms.partition import _Batch
@@ -78,7 +78,7 @@ def main() -> int:
                     help="comma-separated grid sizes (default 64,96,128,192)")
     ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
                     default="ellipse", help="the random polygons (module docstring)")
-    ap.add_argument("--size", type=int, default=0, choices=[0, *range(3, 65)], metavar="N",
+    ap.add_argument("--size", type=polygon_size, default=0, metavar="N",
                     help="every part an N-gon, 3 to 64 (default: SIZES in turn)")
     ap.add_argument("--quick", action="store_true", help="4 parts, grids 64 and 128")
     args = ap.parse_args()
