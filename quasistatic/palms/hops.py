@@ -1428,14 +1428,13 @@ _DEBUG = False
 FLICKER_WIDTH = 1e-7
 
 
-#: Pieces per cell into which :func:`_bad_cells` splits a cell at whose end the hops do not
-#: follow the start's chain (a few cells per graph): its probes are then 1/16 of the cell apart.
-_UNKNOWN_PIECES = 8
+#: Pieces per cell into which :func:`_bad_cells` splits every cell it examines (a few per graph):
+#: its probes are then 1/16 of the cell apart.
+_BAD_PIECES = 8
 
 
 def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refined: dict,
-               xs: np.ndarray, keys: list[list[Any]], forbid: bool,
-               unknown: set[tuple[int, int]] | frozenset = frozenset()
+               xs: np.ndarray, keys: list[list[Any]], forbid: bool
                ) -> dict[int, list[tuple[float, Any]]]:
     """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
     (a hop that re-settles without moving). Between the located cuts of the cell's hops the
@@ -1443,18 +1442,17 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
     (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or the last
     one differs from the cell's end, the change between them is located by multisection.
 
-    In the cells of ``unknown`` the hops do not follow the start's chain to its end at an end
-    of the cell (the outcome there is the model's), so the located cuts need not be where the
-    outcome changes: each piece is also split into :data:`_UNKNOWN_PIECES` per cell, and a change
+    The hops do not decide the chain there (a hop on it depends on more than its node and the
+    opening, at an end of the cell or inside), so the located cuts need not be the only openings
+    where the outcome changes: the cell is also split into :data:`_BAD_PIECES`, and a change
     across such a split is located by multisection too."""
     pieces = []
     for j, i in bad:
         cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
         a, z = float(xs[i]), float(xs[i + 1])
         pts = [(a, True), *((c, True) for c in cuts), (z, True)]
-        if (j, i) in unknown:
-            extra = [(a + (z - a) * t / _UNKNOWN_PIECES, False) for t in range(1, _UNKNOWN_PIECES)]
-            pts = sorted(pts + extra)
+        extra = [(a + (z - a) * t / _BAD_PIECES, False) for t in range(1, _BAD_PIECES)]
+        pts = sorted(pts + extra)
         pieces += [(j, i, p, q, real) for (p, real), (q, _) in zip(pts[:-1], pts[1:], strict=True)
                    if q > p]
     eps = 2.0 * FLICKER_WIDTH
@@ -1550,7 +1548,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                       "moving": moving, "moving_cols": moving.T.tolist(),  # per column
                       "dipping": dipping, "need": need, "todo": list(cells),
                       "refined": {}, "ends": {j: [] for j in range(starts.size)},
-                      "bad": set(), "unknown": unknown})
+                      "bad": set()})
     # both palms' hops located together, one pass per round over the jobs the cells need and
     # those to be done again (fewer, larger batches; a cell waits for the jobs it needs)
     loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid)
@@ -1586,7 +1584,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         keys, ends = pm["keys"], pm["ends"]
         if bad_cells:
             for j, changes in _bad_cells(b, pm["starts"], sorted(bad_cells), pm["refined"], xs,
-                                         keys, forbid, pm["unknown"]).items():
+                                         keys, forbid).items():
                 ends[j] += changes
         for j, (e, p) in enumerate(pm["mine"]):
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
