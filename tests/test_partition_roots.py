@@ -281,9 +281,7 @@ def test_partitions_do_not_depend_on_the_hop_grid(monkeypatch):
     the seed-7 part from 2:right and 3:right on (0.0503, 0.0568) are found only because the dip
     test reads the condition at every point it predicts."""
     from quasistatic.palms.partition import _Batch
-
-    def outcome(runs, x):
-        return next((iv.to_edge, iv.to_palm, iv.kind) for iv in runs if iv.lo <= x <= iv.hi)
+    from quasistatic.palms.tilt import _overlay
 
     sizes = [5, 8, 12, 16, 20, 20, 25, 30]
     compared = 0
@@ -296,13 +294,10 @@ def test_partitions_do_not_depend_on_the_hop_grid(monkeypatch):
                 got.append(H._hop_partitions(part, _Batch(part), nodes, sliding, 0.0))
             for other in got[1:]:
                 for node in nodes:
-                    a, c = got[0][node], other[node]
-                    ends = sorted({iv.lo for iv in a + c} | {iv.hi for iv in a + c})
-                    for lo, hi in zip(ends[:-1], ends[1:], strict=True):
-                        if hi - lo >= END_PROBE:
-                            x = 0.5 * (lo + hi)
-                            assert outcome(a, x) == outcome(c, x), (sliding, node, x)
-                            compared += 1
+                    for lo, hi, ra, rc in _overlay(got[0][node], other[node], END_PROBE):
+                        assert ((ra.to_edge, ra.to_palm, ra.kind)
+                                == (rc.to_edge, rc.to_palm, rc.kind)), (sliding, node, lo, hi)
+                        compared += 1
     assert compared > 1000  # many pieces of many runs
 
 

@@ -525,7 +525,7 @@ def lemma9_differences(part: Part, *, sliding_transfer: bool = True, min_opening
     ()
     """
     from .partition import tilt_partitions
-    from .tilt import lemma9_intervals
+    from .tilt import _overlay, lemma9_intervals
 
     if not isinstance(part, Part):
         raise InputError("part", type(part).__name__, "a quasistatic.Part")
@@ -540,15 +540,8 @@ def lemma9_differences(part: Part, *, sliding_transfer: bool = True, min_opening
     for s in states:
         lem = lemma9_intervals(part, s.edge, s.palm, sliding_transfer=sliding,
                                min_opening=phi_min)
-        mod = exact[(s.edge, s.palm)]
-        cuts = sorted({phi_min, math.pi, *(iv.hi for iv in lem), *(iv.hi for iv in mod)})
         runs: list[list[Any]] = []
-        for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
-            if hi - lo < MIN_INTERVAL_WIDTH:
-                continue
-            x = 0.5 * (lo + hi)
-            a = next(iv for iv in lem if iv.lo <= x <= iv.hi)
-            b = next(iv for iv in mod if iv.lo <= x <= iv.hi)
+        for lo, hi, a, b in _overlay(lem, exact[(s.edge, s.palm)], MIN_INTERVAL_WIDTH):
             pair = (_arc_target(a, s, sliding), _arc_target(b, s, sliding))
             if pair[0] == pair[1]:
                 continue

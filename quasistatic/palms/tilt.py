@@ -70,6 +70,7 @@ With infinite palms and :math:`|\beta| \le (\pi-\phi)/2` the part never falls of
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -521,6 +522,22 @@ _CUT_ROUNDS = 4  # rounds of adding the Lemma 9 openings of nodes met on the sam
 #: Runs of openings narrower than this (rad) are knife-edge slivers between two outcomes (found
 #: only by bisection to CRITICAL_TOL); no device holds an opening that precisely.
 MIN_INTERVAL_WIDTH = 1e-6
+
+
+def _overlay(a: Sequence[TiltInterval], c: Sequence[TiltInterval],
+             min_width: float = MIN_INTERVAL_WIDTH
+             ) -> Iterator[tuple[float, float, TiltInterval, TiltInterval]]:
+    """Two partitions of one range of openings overlaid: ``(lo, hi, run of a, run of c)`` for
+    every piece between consecutive ends of either, skipping pieces narrower than ``min_width``
+    (slivers between two outcomes), each run the one that holds the piece's middle."""
+    ends = sorted({iv.lo for iv in a} | {iv.hi for iv in a} | {iv.lo for iv in c}
+                  | {iv.hi for iv in c})
+    for lo, hi in zip(ends[:-1], ends[1:], strict=True):
+        if hi - lo < min_width:
+            continue
+        x = 0.5 * (lo + hi)
+        yield (lo, hi, next(iv for iv in a if iv.lo <= x <= iv.hi),
+               next(iv for iv in c if iv.lo <= x <= iv.hi))
 
 
 def _outcome(part: Part, geo: _Geometry, e: int, p: str, phi: float, forbid: bool,
