@@ -31,6 +31,7 @@ import os
 import statistics
 import sys
 import time
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -38,6 +39,7 @@ from scipy.spatial import ConvexHull
 
 from quasistatic.palms.graph import transition_graph
 from quasistatic.palms.plan import plan
+from quasistatic.palms.sampling import random_part, random_polygon
 from quasistatic.part import Part
 
 GRAPH_TARGET_MS = 50.0
@@ -112,6 +114,15 @@ def round_ngon(rng: np.random.Generator, n: int, jitter: float = 0.15) -> Part:
     k = np.arange(n)
     ang = 2 * math.pi * (k + rng.uniform(-jitter, jitter, n)) / n
     return Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"round-{n}-gon")
+
+
+def polygon_families() -> dict[str, Any]:
+    """The random polygon families of the grid and dense checks, by name: ``ellipse``
+    (:func:`random_ngon`), ``star`` (``quasistatic.palms.sampling.random_part``, star-shaped,
+    mostly non-convex, the CG moved toward the hull), ``near-regular`` (its
+    ``random_polygon``) and ``round`` (:func:`round_ngon`); each is called as ``f(rng, n)``."""
+    return {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
+            "round": round_ngon}
 
 
 def polygon_size(text: str) -> int:

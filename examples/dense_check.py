@@ -24,10 +24,9 @@ import math
 import sys
 
 import numpy as np
-from bench_graph import polygon_size, random_ngon, round_ngon
+from bench_graph import polygon_families, polygon_size
 
 from quasistatic.palms import partition as P
-from quasistatic.palms.sampling import random_part, random_polygon
 
 #: The benchmark's polygon sizes (``--bench-sizes``), in turn.
 SIZES = (5, 8, 12, 16, 20, 20, 25, 30)
@@ -43,7 +42,7 @@ def main() -> int:
     ap.add_argument("--parts", type=int, default=12)
     ap.add_argument("--openings", type=int, default=4096)
     ap.add_argument("--min-opening", type=float, default=0.0, help="device limit (rad)")
-    ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
+    ap.add_argument("--family", choices=tuple(polygon_families()),
                     default="ellipse", help="the random polygons (module docstring)")
     ap.add_argument("--size", type=polygon_size, default=0, metavar="N",
                     help="every part an N-gon, 3 to 64")
@@ -56,8 +55,7 @@ def main() -> int:
     lo = args.min_opening
     xs = lo + (np.arange(k) + 0.5) * ((math.pi - lo) / k)
     total = bad = 0
-    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
-            "round": round_ngon}
+    make = polygon_families()
     for i in range(parts):
         n = (args.size or (SIZES[i % len(SIZES)] if args.bench_sizes
                            else int(rng.integers(5, 31))))

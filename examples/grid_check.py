@@ -24,12 +24,11 @@ import argparse
 import sys
 
 import numpy as np
-from bench_graph import polygon_size, random_ngon, round_ngon
+from bench_graph import polygon_families, polygon_size
 
 from quasistatic.palms import hops
 from quasistatic.palms.partition import _Batch
-from quasistatic.palms.sampling import random_part, random_polygon
-from quasistatic.palms.tilt import TiltInterval
+from quasistatic.palms.tilt import TiltInterval, _overlay
 
 #: The benchmark's polygon sizes, in turn.
 SIZES = (5, 8, 12, 16, 20, 20, 25, 30)
@@ -39,23 +38,11 @@ SIZES = (5, 8, 12, 16, 20, 20, 25, 30)
 END_GAP = 1e-6
 
 
-def _outcome(runs: tuple[TiltInterval, ...], x: float) -> tuple:
-    for iv in runs:
-        if iv.lo <= x <= iv.hi:
-            return (iv.to_edge, iv.to_palm, iv.kind)
-    return ()
-
-
 def _differences(a: tuple[TiltInterval, ...], c: tuple[TiltInterval, ...]) -> list[tuple]:
     """The pieces between the ends of both partitions where their outcomes differ."""
-    ends = sorted({iv.lo for iv in a} | {iv.hi for iv in a} | {iv.lo for iv in c}
-                  | {iv.hi for iv in c})
-    out = []
-    for lo, hi in zip(ends[:-1], ends[1:], strict=True):
-        x = 0.5 * (lo + hi)
-        if hi - lo >= END_GAP and _outcome(a, x) != _outcome(c, x):
-            out.append((lo, hi, _outcome(a, x), _outcome(c, x)))
-    return out
+    return [(lo, hi, (ra.to_edge, ra.to_palm, ra.kind), (rc.to_edge, rc.to_palm, rc.kind))
+            for lo, hi, ra, rc in _overlay(a, c, END_GAP)
+            if (ra.to_edge, ra.to_palm, ra.kind) != (rc.to_edge, rc.to_palm, rc.kind)]
 
 
 def _grids(text: str) -> list[int]:
@@ -76,7 +63,7 @@ def main() -> int:
     ap.add_argument("--parts", type=int, default=24)
     ap.add_argument("--grids", type=_grids, default=[64, 96, 128, 192],
                     help="comma-separated grid sizes (default 64,96,128,192)")
-    ap.add_argument("--family", choices=("ellipse", "star", "near-regular", "round"),
+    ap.add_argument("--family", choices=tuple(polygon_families()),
                     default="ellipse", help="the random polygons (module docstring)")
     ap.add_argument("--size", type=polygon_size, default=0, metavar="N",
                     help="every part an N-gon, 3 to 64 (default: SIZES in turn)")
@@ -85,8 +72,7 @@ def main() -> int:
     n_parts = 4 if args.quick else args.parts
     grids = [64, 128] if args.quick else args.grids
     rng = np.random.default_rng(args.seed)
-    make = {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
-            "round": round_ngon}
+    make = polygon_families()
     parts = [make[args.family](rng, args.size or SIZES[i % len(SIZES)]) for i in range(n_parts)]
     default = hops.HOP_GRID
     results: dict[int, dict] = {}
