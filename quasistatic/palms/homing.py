@@ -636,8 +636,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
         # one: those are known from the tables, so the states carried from elsewhere (model
         # executions) are followed first only where a goal can come out
         hopeful = [mv for mv in moves
-                   if fits(search.markov_image(mv[0][0], mv[2]),
-                           "right" if motions[mv[2]].palm == "left" else "left")]
+                   if fits(search.markov_image(mv[0][0], mv[2]), other_palm(motions[mv[2]].palm))]
         nxt: dict[Any, tuple[float, Any, int]] = {}
         for batch in ((hopeful, moves) if hopeful else (moves,)):
             nxt = {}
@@ -645,7 +644,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                 mask = node[0]
                 mo = motions[k]
                 img = search.mask_image(mask, here, k)
-                new_palm = "right" if mo.palm == "left" else "left"
+                new_palm = other_palm(mo.palm)
                 held = img & ~markov[new_palm]
                 child = (img, new_palm, search.after[k] if held or keep_pose else None)
                 if child in info:

@@ -331,6 +331,7 @@ def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
 #: their O(1) size), far below a cell (~0.025 rad).
 _DIP_STEP = 1e-6
 
+
 def _inner(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The points :data:`_DIP_STEP` inside the ends of the intervals ``[lo, hi]`` of (clamped)
     openings, at most the other end: taken after clamping, so that an interval that ends at a
