@@ -24,8 +24,8 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["MAX_INPUT_BYTES", "atomic_write", "check_output_path", "read_json_file",
-           "write_json_file", "write_text_file"]
+__all__ = ["MAX_INPUT_BYTES", "atomic_write", "check_output_path", "check_figure_path",
+           "figure_format", "read_json_file", "write_json_file", "write_text_file"]
 
 #: Largest input file (part files, system files) read, in bytes: 4 MiB. The largest valid inputs
 #: (a part of MAX_VERTICES vertices, a system of MAX_CONTACTS contacts) take well under 1 MiB as
@@ -63,6 +63,39 @@ def check_output_path(path: Any, field: str = "output file") -> str:
         os.unlink(trial)
     except OSError as err:
         raise InputError(field, path, f"a writable file path ({err.strerror or err})") from None
+    return path
+
+
+def figure_format(path: str) -> str:
+    """The image format a figure is saved in: the extension of the file name, lower case
+    (``"plot.PDF"`` -> ``"pdf"``), ``"png"`` without one. Only the last path component counts,
+    so ``"out.d/figure"`` is a PNG.
+
+    >>> figure_format("runs/fig.SVG"), figure_format("out.d/figure")
+    ('svg', 'png')
+    """
+    return os.path.splitext(os.path.basename(path))[1][1:].lower() or "png"
+
+
+def check_figure_path(path: Any, field: str = "--plot") -> str:
+    """Check, before any work, that a figure can be written to ``path``; return it.
+
+    :func:`check_output_path`, then that matplotlib (the ``[plot]`` extra) is installed and can
+    write the format :func:`figure_format` reads from the name (png, pdf, svg, eps, ...).
+    Raises :class:`~quasistatic.errors.InputError` naming ``field``, or
+    :class:`~quasistatic.extras.MissingExtraError`.
+    """
+    from .extras import require
+
+    check_output_path(path, field)
+    require("matplotlib", "plot", field)
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = FigureCanvasBase.get_supported_filetypes()
+    fmt = figure_format(path)
+    if fmt not in formats:
+        raise InputError(field, path, "a file name ending in an image format matplotlib writes ("
+                         + ", ".join(f".{f}" for f in sorted(formats)) + "; none: .png)")
     return path
 
 

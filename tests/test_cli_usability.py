@@ -53,6 +53,48 @@ def test_plot_without_matplotlib_is_one_line_naming_the_extra(main, argv, no_mat
     assert not target.exists()
 
 
+#: Every command with ``--plot FILE``, as a user runs it (the file name is appended).
+PLOT_COMMANDS = [
+    (quasistatic_main, ["plan", "rectangle-3x2", "--start", "0:left", "--goal", "3:any"]),
+    (quasistatic_main, ["graph", "triangle"]),
+    (quasistatic_main, ["home", "rectangle-3x2"]),
+    (quasistatic_main, ["robustness", "rectangle-3x2", "--start", "0:left", "--goal", "3:left",
+                        "--trials", "2", "--calibration-rms", "0", "--workers", "0"]),
+    (fscells_main, ["forceflow", "--object", "sphere", "--grid", "3"]),
+    (fscells_main, ["plan", "rectangle-3x2", "--start", "0:left", "--goal", "3:any",
+                    "--mu", "0.3"]),
+    (fscells_main, ["home", "rectangle-3x2", "--mu", "0.3"]),
+    (fscells_main, ["graph", "triangle", "--mu", "0.3"]),
+]
+
+
+@pytest.mark.parametrize("main, argv", PLOT_COMMANDS)
+@pytest.mark.parametrize("name", ["p.txt", "p.foo", ""])
+def test_plot_to_a_file_matplotlib_cannot_write_is_one_line(main, argv, name, tmp_path, capsys):
+    target = str(tmp_path / name) if name else ""
+    code, out, err = run(main, [*argv, "--plot", target], capsys)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert "--plot" in err and repr(target) in err
+    if name:
+        assert "image format" in err and ".png" in err
+    assert list(tmp_path.iterdir()) == []  # nothing written
+    if main is quasistatic_main or argv[0] != "forceflow":
+        # checked before the part is even read (so before any work): with a part that does not
+        # exist, the --plot error still comes first
+        bad = [a if a not in ("rectangle-3x2", "triangle") else "no-such-part" for a in argv]
+        code, out, err2 = run(main, [*bad, "--plot", target], capsys)
+        assert code == 2 and err2 == err
+
+
+def test_figure_format_reads_the_last_path_component():
+    from quasistatic.files import figure_format
+
+    assert figure_format("a/b.PDF") == "pdf"
+    assert figure_format("runs.v2/figure") == "png"  # a dot in a directory name is no format
+    assert figure_format("figure") == "png"
+
+
 def test_plot_api_without_matplotlib_raises_missing_extra(no_matplotlib, tmp_path):
     from quasistatic import transition_graph
     from quasistatic.palms.plot import plot_graph

@@ -8,8 +8,7 @@ from __future__ import annotations
 import argparse
 
 from quasistatic.cli.framework import csv_text, warn_angle
-from quasistatic.extras import require
-from quasistatic.files import check_output_path
+from quasistatic.files import check_figure_path
 
 from ..grasp.forceflow import AXES, ForceFlowDiagram, force_flow
 
@@ -52,8 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> ForceFlowDiagram:
     if args.plot is not None:  # checked before the work: '' or a directory fails at once
-        check_output_path(args.plot, "--plot")
-        require("matplotlib", "plot", "--plot")
+        check_figure_path(args.plot)
     if args.alpha is not None:
         warn_angle("--alpha", args.alpha)
     hand: dict = {"edges": args.edges}

@@ -14,6 +14,7 @@ import argparse
 from quasistatic.cli.framework import add_part_argument
 from quasistatic.cli.graph import _min_opening
 from quasistatic.cli.graph import format_text as graph_text
+from quasistatic.files import check_figure_path
 from quasistatic.part import load_part
 
 from ..device.annotate import SqueezeGraph, squeeze_graph
@@ -37,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> SqueezeGraph:
+    if args.plot is not None:  # checked before the work
+        check_figure_path(args.plot)
     g = squeeze_graph(load_part(args.part), args.mu, sliding_transfer=args.sliding_transfer,
                       min_opening=_min_opening(args.min_opening), method=args.method)
     if args.plot:

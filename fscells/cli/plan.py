@@ -12,7 +12,7 @@ import argparse
 from collections.abc import Sequence
 
 from quasistatic.cli import plan as qs_plan
-from quasistatic.extras import require
+from quasistatic.files import check_figure_path
 from quasistatic.palms.plan import PlanStep
 from quasistatic.part import load_part
 
@@ -29,8 +29,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> JamAwarePlan:
-    if args.plot:
-        require("matplotlib", "plot", "--plot")
+    if args.plot is not None:  # checked before the work
+        check_figure_path(args.plot)
     part = load_part(args.part)
     p = jam_aware_plan(part, args.start, args.goal, args.mu,
                        sliding_transfer=args.sliding_transfer,

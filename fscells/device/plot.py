@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from quasistatic.extras import require
-from quasistatic.files import atomic_write
+from quasistatic.files import atomic_write, figure_format
 
 from .annotate import SqueezeGraph
 
@@ -49,6 +49,6 @@ def plot_squeeze_graph(g: SqueezeGraph, path: str) -> None:
     fig.suptitle(f"mu_jam of closing squeezes: {g.graph.part_name}", fontsize=10)
 
     def write(p: str) -> None:
-        fig.savefig(p, format=path.rsplit(".", 1)[-1].lower() if "." in path else "png")
+        fig.savefig(p, format=figure_format(path))
 
     atomic_write(path, write)

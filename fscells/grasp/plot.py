@@ -7,14 +7,13 @@ half-written file.
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 import numpy as np
 
 from quasistatic.errors import InputError
 from quasistatic.extras import require
-from quasistatic.files import atomic_write
+from quasistatic.files import atomic_write, figure_format
 
 from .forceflow import ForceFlowDiagram
 
@@ -87,7 +86,7 @@ def plot_force_flow(diagram: ForceFlowDiagram, path: str, axes: str | None = Non
         f"{'stable' if diagram.transition_stable else 'not guaranteed'}"
     )
     fig.tight_layout()
-    fmt = os.path.splitext(path)[1].lstrip(".") or "png"
+    fmt = figure_format(path)
     try:
         atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=110))
     finally:

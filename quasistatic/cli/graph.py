@@ -11,8 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..extras import require
-from ..files import check_output_path
+from ..files import check_figure_path
 from ..palms.graph import TransitionGraph, check_opening, transition_graph
 from ..part import load_part
 from .framework import add_part_argument, resolved_parameters, warn_angle
@@ -49,8 +48,7 @@ def _min_opening(value: float | None) -> float:
 
 def run(args: argparse.Namespace) -> TransitionGraph:
     if args.plot is not None:  # checked before the work: '' or a directory fails at once
-        check_output_path(args.plot, "--plot")
-        require("matplotlib", "plot", "--plot")
+        check_figure_path(args.plot)
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     g = transition_graph(part, sliding_transfer=args.sliding_transfer,

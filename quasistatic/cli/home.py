@@ -12,7 +12,7 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
-from ..extras import require
+from ..files import check_figure_path
 from ..palms.homing import HomingSequence, home
 from ..part import load_part
 from .framework import resolved_parameters, warn_angle
@@ -52,8 +52,8 @@ def run_homing(args: argparse.Namespace, search: Callable[..., Any],
                sequence: Callable[[Any], HomingSequence] = lambda h: h) -> Any:
     """The homing commands' run: check the extras, load the part, ``search(part, goal, mu=...,
     sliding_transfer=..., min_opening=...)``, draw ``sequence(result)`` with ``--plot``."""
-    if args.plot:
-        require("matplotlib", "plot", "--plot")
+    if args.plot is not None:  # checked before the work: '' or a bad format fails at once
+        check_figure_path(args.plot)
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     h = search(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,

@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..extras import require
-from ..files import check_output_path
+from ..files import check_figure_path
 from ..palms.graph import check_opening
 from ..palms.plan import Plan, plan
 from ..part import load_part
@@ -49,8 +48,7 @@ def _min_opening(value: float | None) -> float:
 
 def run(args: argparse.Namespace) -> Plan:
     if args.plot is not None:  # checked before the work: '' or a directory fails at once
-        check_output_path(args.plot, "--plot")
-        require("matplotlib", "plot", "--plot")
+        check_figure_path(args.plot)
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     p = plan(part, args.start, args.goal, sliding_transfer=args.sliding_transfer,

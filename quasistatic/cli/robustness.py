@@ -14,6 +14,7 @@ import argparse
 
 from ..dynamics.physics import DEFAULT_SPEED
 from ..dynamics.robustness import DEFAULT_MU, ENGINES, RobustnessResult, robustness_study
+from ..files import check_figure_path
 from ..part import load_part
 from .simulate import add_sequence_arguments, sequence_from_args
 
@@ -50,12 +51,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> RobustnessResult:
+    if args.plot is not None:
+        check_figure_path(args.plot)  # fail before the sequence and the study, not after them
     part = load_part(args.part)
     seq = sequence_from_args(part, args)
-    if args.plot:
-        from ..extras import require
-
-        require("matplotlib", "plot", "--plot")  # fail before the study, not after it
     result = robustness_study(part, seq, args.trials, args.calibration_rms, engine=args.engine,
                               seed=args.seed, mu=args.mu, speed=args.speed,
                               cg_error=args.cg_error, mu_error=args.mu_error,

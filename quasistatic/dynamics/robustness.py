@@ -487,7 +487,7 @@ def _on_dask(part: Part, sequence: MotionSequence, seed: int,
 def plot_study(result: RobustnessResult, path: str, title: str | None = None) -> None:
     """Success rate against the RMS calibration error with Wilson 95 % bars (``[plot]`` extra),
     written atomically to ``path`` (the format from its extension)."""
-    from ..files import atomic_write
+    from ..files import atomic_write, figure_format
 
     require("matplotlib", "plot", "--plot")
     import matplotlib
@@ -511,8 +511,6 @@ def plot_study(result: RobustnessResult, path: str, title: str | None = None) ->
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     try:
-        atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110,
-                                                   format=path.rsplit(".", 1)[-1].lower()
-                                                   if "." in path else "png"))
+        atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format=figure_format(path)))
     finally:
         plt.close(fig)

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..extras import require
-from ..files import atomic_write
+from ..files import atomic_write, figure_format
 from ..part import Part
 from .graph import Node, TransitionGraph
 from .plan import Plan
@@ -56,7 +56,7 @@ def _figure(width: float, height: float) -> Any:
 
 
 def _save(fig: Any, path: str) -> str:
-    ext = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
+    ext = figure_format(path)
 
     def write(tmp: str) -> None:
         fig.savefig(tmp, format=ext, bbox_inches="tight")
