@@ -31,7 +31,13 @@ from typing import Any
 
 from quasistatic.errors import InputError
 from quasistatic.palms.graph import Node
-from quasistatic.palms.homing import HomingSequence, OutcomeTables, home, outcome_tables
+from quasistatic.palms.homing import (
+    MAX_SETS,
+    HomingSequence,
+    OutcomeTables,
+    home,
+    outcome_tables,
+)
 from quasistatic.palms.plan import VALIDATION_STEP
 from quasistatic.part import Part
 
@@ -149,7 +155,8 @@ class JamAwareHoming:
 
 def jam_aware_home(part: Part, goal: Any = None, *, mu: Any, sliding_transfer: bool = True,
                    min_opening: Any = 0.0, starts: Any = None,
-                   tables: OutcomeTables | None = None) -> JamAwareHoming:
+                   tables: OutcomeTables | None = None,
+                   max_sets: Any = MAX_SETS) -> JamAwareHoming:
     """:func:`quasistatic.palms.homing.home` with friction ``mu`` (its friction-augmented
     outcomes) and the squeeze predicate of ``mu`` (:func:`~fscells.device.annotate.
     squeeze_predicate`: no closing squeeze of a squeezed state may jam); every step of the result
@@ -168,7 +175,8 @@ def jam_aware_home(part: Part, goal: Any = None, *, mu: Any, sliding_transfer: b
         tables = outcome_tables(part, sliding_transfer=sliding_transfer,
                                 min_opening=min_opening)
     opts: dict[str, Any] = dict(mu=f, sliding_transfer=sliding_transfer,
-                                min_opening=min_opening, starts=starts, tables=tables)
+                                min_opening=min_opening, starts=starts, tables=tables,
+                                max_sets=max_sets)
     h = home(part, goal, accept_squeeze=squeeze_predicate(part, f), **opts)
     if not h.found and h.motion_set_size:
         plain = home(part, goal, **opts)

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..files import check_figure_path
-from ..palms.homing import HomingSequence, home
+from ..palms.homing import MAX_SETS, HomingSequence, home
 from ..part import load_part
 from .framework import resolved_parameters, warn_angle
 from .plan import _min_opening
@@ -39,6 +39,9 @@ def add_arguments(parser: argparse.ArgumentParser, *, mu_required: bool = False,
     parser.add_argument("--min-opening", type=float, default=None, metavar="PHI",
                         help="smallest cone opening the device reaches, in (0, pi] rad "
                              "(default: no limit)")
+    parser.add_argument("--max-sets", type=int, default=MAX_SETS, metavar="N",
+                        help="most state sets the search may create before it gives up "
+                             f"(default {MAX_SETS}; the reachable sets can grow exponentially)")
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="draw the state sets after each motion into FILE (needs "
                              "matplotlib; nothing is written when no sequence is found)")
@@ -57,7 +60,7 @@ def run_homing(args: argparse.Namespace, search: Callable[..., Any],
     warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     h = search(part, args.goal, mu=args.mu, sliding_transfer=args.sliding_transfer,
-               min_opening=_min_opening(args.min_opening))
+               min_opening=_min_opening(args.min_opening), max_sets=args.max_sets)
     if args.plot and h.found:
         from ..palms.plot import plot_homing
 

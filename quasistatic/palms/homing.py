@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from numbers import Integral
 from typing import Any
 
 from ..errors import InputError
@@ -80,6 +81,7 @@ from .tilt import MIN_INTERVAL_WIDTH, TiltInterval, floor_stable_edge
 __all__ = [
     "FLAT_POSE",
     "MAX_ATTEMPTS",
+    "MAX_SETS",
     "HomingMotion",
     "HomingSequence",
     "OutcomeTables",
@@ -99,6 +101,14 @@ FLAT_POSE = (math.pi, 0.0)
 
 #: How often a failed validation may correct an outcome and restart the search.
 MAX_ATTEMPTS = 12
+
+#: Default limit on the state sets one search may create (``max_sets`` of :func:`home`). The
+#: reachable sets can grow exponentially with the number of stable states: on a near-regular
+#: 12-gon without sliding transfers each level is 5-10 times the one before (70, 1107, 9334,
+#: 42595 sets, with the cone's pose part of a set pressed into the hinge), at about 2 ms per
+#: expanded set. 10,000 sets bound a search to seconds and some hundred MB; the benchmark parts
+#: need at most a few hundred, an all-stable 12-gon with sliding transfers about 8,200.
+MAX_SETS = 10_000
 
 #: Length (rad) of the short squeeze that first settles a state off the horizontal palm (one
 #: validation increment): if it then rests on a stable edge of that palm it stays for the rest
@@ -597,13 +607,16 @@ def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
     return out
 
 
-def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset[Node]]
-         ) -> tuple[list[int] | None, list[frozenset[Node]], int]:
+def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset[Node]],
+         max_sets: int = MAX_SETS) -> tuple[list[int] | None, list[frozenset[Node]], int, int]:
     """Shortest motion sequence (indices) from ``starts`` at the flat pose into a goal set.
 
     Level by level; among the shortest sequences the one whose smallest slack (distance of a
     tilt's opening from the ends of its elementary interval) is largest (Sec. 8.1.2).
-    Returns (motion indices or None, the state set after each motion, sets expanded).
+    Returns (motion indices or None, the state set after each motion, sets expanded, depth):
+    ``depth`` is 0 when the search ended by itself, else the number of tilts at which it
+    stopped because it had created ``max_sets`` state sets (no sequence of fewer tilts reaches a
+    goal; a longer one may).
     """
     motions = search.t.motions
     by_palm = {p: [k for k, mo in enumerate(motions) if mo.palm == p] for p in PALMS}
@@ -616,6 +629,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     info: dict[Any, tuple[float, Any, int]] = {root: (math.inf, None, -1)}
     level = [root]
     expanded = 0
+    depth = 0
 
     def fits(img: int, palm: str) -> bool:
         """Whether ``img`` holds only states resting on the horizontal ``palm``, inside one goal
@@ -623,6 +637,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
         return not img & ~markov[palm] and any(img & ~g == 0 for g in goals_m)
 
     while level:
+        depth += 1
         # the motions each node of the level admits, in order
         moves = []
         for node in level:
@@ -650,7 +665,11 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                 if child in info:
                     continue
                 cand = min(info[node][0], mo.slack)
-                if child not in nxt or cand > nxt[child][0]:
+                if child not in nxt:
+                    if len(info) + len(nxt) >= max_sets:
+                        return None, [], expanded, depth
+                    nxt[child] = (cand, node, k)
+                elif cand > nxt[child][0]:
                     nxt[child] = (cand, node, k)
             goals = [c for c in nxt if c[0] and fits(c[0], c[1])]
             if goals:
@@ -663,10 +682,10 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                     seq.append(kk)
                     sets.append(search.states_of(cur[0]))
                     cur = prev
-                return seq[::-1], sets[::-1], expanded
+                return seq[::-1], sets[::-1], expanded, 0
         info.update(nxt)
         level = list(nxt)
-    return None, [], expanded
+    return None, [], expanded, 0
 
 
 def _node_pose(search: _Search, seq: Sequence[int], j: int) -> tuple[float, float]:
@@ -714,7 +733,8 @@ def _validate(search: _Search, starts: Iterable[Node], seq: list[int],
 def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool = True,
          min_opening: Any = 0.0, starts: Any = None,
          tables: OutcomeTables | None = None,
-         accept_squeeze: SqueezePredicate | None = None) -> HomingSequence:
+         accept_squeeze: SqueezePredicate | None = None,
+         max_sets: Any = MAX_SETS) -> HomingSequence:
     r"""A validated homing sequence for ``part`` (Def. 5.1, Thm. 16; Sec. 8.1.1 symmetry).
 
     Parameters
@@ -744,6 +764,11 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
         ``start``/``end`` the cone configurations ``(phi, beta)`` of the squeeze. The search uses
         only motions whose squeezes it accepts for every such state (``fscells`` supplies one
         that rejects closing squeezes that may jam at a given mu).
+    max_sets:
+        Most state sets the search may create (an integer >= 1; default :data:`MAX_SETS`).
+        Reaching it ends the search with ``found=False`` and a reason that says how many tilts
+        were searched through: the reachable sets can grow exponentially (near-regular parts
+        without sliding transfers), and a longer sequence may exist.
 
     Returns a frozen :class:`HomingSequence`; ``found=False`` with a reason when no set reachable
     from the starts lies inside the goal. Bad input raises :class:`~quasistatic.errors.InputError`.
@@ -753,6 +778,9 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     check_graph_size(part)  # the same MAX_GRAPH_EDGES as graphs and plans
     mu_v = check_mu(mu)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
+    if isinstance(max_sets, bool) or not isinstance(max_sets, Integral) or max_sets < 1:
+        raise InputError("max_sets", max_sets, "an integer >= 1 (state sets the search may "
+                         "create)")
     if accept_squeeze is not None and not callable(accept_squeeze):
         raise InputError("accept_squeeze", type(accept_squeeze).__name__,
                          "None or a callable (node, start, end) -> bool")
@@ -811,12 +839,13 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     search = _Search(tables, mu_v, accept_squeeze)
     expanded_total = 0
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        seq, sets, expanded = _bfs(search, start_set, goal_sets)
+        seq, sets, expanded, depth = _bfs(search, start_set, goal_sets, int(max_sets))
         expanded_total += expanded
         if seq is None:
             return not_found(_no_sequence_reason(part, start_set, goal_key, order, expanded,
                                                  mu_v, sliding, phi_min,
-                                                 accept_squeeze is not None),
+                                                 accept_squeeze is not None, depth,
+                                                 int(max_sets)),
                              expanded_total, size)
         bad = _validate(search, start_set, seq, sets)
         if bad is None:
@@ -879,7 +908,8 @@ def _symmetry_note(part: Part, order: int, final: Sequence[Node]) -> str | None:
 
 def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, str | None] | None,
                         order: int, expanded: int, mu: float | None, sliding: bool,
-                        phi_min: float, predicate: bool = False) -> str:
+                        phi_min: float, predicate: bool = False, depth: int = 0,
+                        max_sets: int = MAX_SETS) -> str:
     what = "one state" if order == 1 else f"one orbit of the rotation group (order {order})"
     if goal is not None:
         what = f"{goal[0]}:{goal[1] or 'any'}" + ("" if order == 1 else " (modulo symmetry)")
@@ -893,6 +923,11 @@ def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, st
     if predicate:
         limits.append("only squeezes the squeeze predicate accepts")
     lim = f" with {' and '.join(limits)}" if limits else ""
+    if depth:
+        return (f"No homing sequence to {what}{lim} of at most {depth - 1} tilt(s): the search "
+                f"stopped at its limit of {max_sets} state sets (max_sets; {expanded} expanded) "
+                f"while trying {depth} tilts; a longer sequence may exist (the reachable sets "
+                "grow exponentially here)")
     return (f"No homing sequence to {what}{lim}: none of the {expanded} state sets reachable "
             f"from the {len(starts)} start states by the motion set lies inside the goal")
 
