@@ -253,6 +253,45 @@ def test_validated_from_every_start_on_random_polygons(seed):
             assert h.reason and h.reason.startswith("No homing sequence")
 
 
+#: A near-regular 12-gon (all 12 edges stable, trivial rotation group): without sliding transfers
+#: its reachable state sets grow 5-10 times per tilt (notes/homing.md section 4).
+NEAR_REGULAR_12 = [[0.997, 0.073], [0.845, 0.535], [0.471, 0.882], [-0.035, 0.999],
+                   [-0.541, 0.841], [-0.848, 0.531], [-1.0, -0.02], [-0.841, -0.541],
+                   [-0.446, -0.895], [0.064, -0.998], [0.554, -0.833], [0.833, -0.554]]
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_search_stops_at_max_sets_with_a_reason(sliding):
+    part = Part.create(NEAR_REGULAR_12, name="near-regular-12")
+    assert len(part.stable_edges) == 12 and rotation_symmetry(part)[0] == 1
+    t = outcome_tables(part, sliding_transfer=sliding)
+    h = home(part, sliding_transfer=sliding, tables=t, max_sets=300)
+    assert not h.found and h.motions == () and h.expanded < 300
+    assert "limit of 300 state sets" in h.reason and "at most 1 tilt(s)" in h.reason
+
+
+def test_dominated_sets_change_neither_length_nor_slack(monkeypatch):
+    """Skipping the sets that hold another's states (``_undominated``) against the plain BFS
+    over every reachable set, on seeded random polygons in both device modes: the same answer,
+    or a tie (same length, same smallest slack), never more sets expanded."""
+    import quasistatic.palms.homing as homing
+
+    rng = np.random.default_rng(11)
+    parts = [random_polygon(rng, n) for n in (4, 5, 6)]
+    cases = [(p, sl, mu) for p in parts for sl in (True, False) for mu in (None, 0.4)]
+    pruned = [home(p, sliding_transfer=sl, mu=mu) for p, sl, mu in cases]
+    monkeypatch.setattr(homing, "_undominated", lambda level, info, earlier: level)
+    plain = [home(p, sliding_transfer=sl, mu=mu) for p, sl, mu in cases]
+    assert sum(h.found for h in plain) >= 6  # the comparison has teeth
+    for a, b in zip(pruned, plain, strict=True):
+        assert a.found == b.found and a.expanded <= b.expanded
+        if b.found:
+            assert len(a.motions) == len(b.motions)
+            assert min(m.slack for m in a.motions) == min(m.slack for m in b.motions)
+            assert set(a.final) <= set(b.final) or len(a.final) == len(b.final)
+    assert sum(h.expanded for h in pruned) < sum(h.expanded for h in plain)
+
+
 # ----------------------------------------------------------------------------- input, CLI
 def test_bad_input_and_unreachable_goals():
     part = _part("rectangle-3x2")
@@ -269,6 +308,9 @@ def test_bad_input_and_unreachable_goals():
         home(part, min_opening=4.0)
     with pytest.raises(InputError, match="tables"):
         home(part, sliding_transfer=False, tables=t)
+    for bad in (0, -3, 2.5, True, "100"):
+        with pytest.raises(InputError, match="max_sets"):
+            home(part, tables=t, max_sets=bad)
     h = home(part, min_opening=math.pi)
     assert not h.found and "minimum opening" in h.reason
     # a known subset of starts: the two long edges on the right palm
@@ -289,6 +331,12 @@ def test_cli_json_contract_and_errors(capsys, tmp_path):
     assert err.count("\n") == 1 and "mu" in err
     assert main(["home", "rectangle-3x2", "--goal", "1:nowhere"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+    assert main(["home", "rectangle-3x2", "--max-sets", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "max_sets" in err
+    assert main(["home", "rectangle-3x2", "--max-sets", "50", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["found"] and doc["parameters"]["max_sets"] == 50
     out = tmp_path / "home.png"
     assert main(["home", "square", "--plot", str(out)]) == 0
     assert "regular polygon" in capsys.readouterr().out and out.stat().st_size > 0

@@ -49,7 +49,10 @@ Search and validation
 ---------------------
 Breadth-first search over sets of states (the power-set graph of Sec. 5.1), from the set of all
 start states at the flat pose to a set inside the goal (shortest in number of tilts). Only
-reachable sets are expanded. With a non-trivial rotation group of outline and CG (Sec. 8.1.1,
+reachable sets are expanded, and not those that hold every state of another set with the same
+palm and pose expanded before them (the other set reaches every goal they reach, in as few
+tilts: :func:`_undominated`); a search that creates :data:`MAX_SETS` sets (``max_sets``) stops
+with a reason. With a non-trivial rotation group of outline and CG (Sec. 8.1.1,
 :func:`rotation_symmetry`) states in one orbit are indistinguishable and the goal is an orbit.
 Every sequence is executed in the model from every start state (and, with friction, from every
 rolled state at the start of its tilt) before it is returned; a sequence that fails is never
@@ -630,6 +633,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     level = [root]
     expanded = 0
     depth = 0
+    earlier: dict[tuple[Any, Any], list[int]] = {(None, FLAT_POSE): [root[0]]}
 
     def fits(img: int, palm: str) -> bool:
         """Whether ``img`` holds only states resting on the horizontal ``palm``, inside one goal
@@ -684,8 +688,45 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                     cur = prev
                 return seq[::-1], sets[::-1], expanded, 0
         info.update(nxt)
-        level = list(nxt)
+        level = _undominated(list(nxt), info, earlier)
     return None, [], expanded, 0
+
+
+def _undominated(level: list[Any], info: dict[Any, tuple[float, Any, int]],
+                 earlier: dict[tuple[Any, Any], list[int]]) -> list[Any]:
+    """The nodes of a new search level worth expanding, in their order: without those that
+    another node *dominates*, and with their state masks added to ``earlier`` (kept nodes of
+    every level, by horizontal palm and pose).
+
+    A node ``A`` dominates ``B`` when both have the same palm and pose and ``A``'s states are a
+    subset of ``B``'s. Every image is a union over the states (:meth:`_Search.mask_image`), and
+    a squeeze accepted for ``B``'s states is accepted for ``A``'s, so each motion sequence
+    takes ``A`` to a subset of where it takes ``B``: a goal that ``B``'s sequence reaches,
+    ``A``'s reaches with the same motions (a subset of a goal set lies in it; a state whose
+    image is empty would make ``B``'s sequence fail validation anyway). ``B`` is dropped when
+    ``A`` is of an earlier level (then ``A`` reaches every goal of ``B`` in fewer tilts), or of
+    the same level with at least ``B``'s slack (ties: ``A`` comes first), so neither the length
+    of the shortest sequence nor the slack it is chosen by changes."""
+    groups: dict[tuple[Any, Any], list[int]] = {}
+    for pos, node in enumerate(level):
+        groups.setdefault((node[1], node[2]), []).append(pos)
+    keep: list[int] = []
+    for key, members in groups.items():
+        old = earlier.setdefault(key, [])
+        members.sort(key=lambda p: level[p][0].bit_count())  # a subset has fewer states
+        kept: list[tuple[int, float, int]] = []
+        for p in members:
+            mask = level[p][0]
+            if any(a & ~mask == 0 for a in old):
+                continue
+            s = info[level[p]][0]
+            if any(a != mask and a & ~mask == 0 and (sa > s or (sa == s and pa < p))
+                   for a, sa, pa in kept):
+                continue
+            kept.append((mask, s, p))
+        old += [mask for mask, _, _ in kept]
+        keep += [p for _, _, p in kept]
+    return [level[p] for p in sorted(keep)]
 
 
 def _node_pose(search: _Search, seq: Sequence[int], j: int) -> tuple[float, float]:
@@ -926,10 +967,11 @@ def _no_sequence_reason(part: Part, starts: frozenset[Node], goal: tuple[int, st
     if depth:
         return (f"No homing sequence to {what}{lim} of at most {depth - 1} tilt(s): the search "
                 f"stopped at its limit of {max_sets} state sets (max_sets; {expanded} expanded) "
-                f"while trying {depth} tilts; a longer sequence may exist (the reachable sets "
-                "grow exponentially here)")
-    return (f"No homing sequence to {what}{lim}: none of the {expanded} state sets reachable "
-            f"from the {len(starts)} start states by the motion set lies inside the goal")
+                f"while trying {depth} tilts; a longer sequence may exist (a larger max_sets "
+                "searches further)")
+    return (f"No homing sequence to {what}{lim}: none of the state sets reachable from the "
+            f"{len(starts)} start states by the motion set lies inside the goal ({expanded} "
+            "expanded)")
 
 
 # ------------------------------------------------------------------------------ full graph
