@@ -108,7 +108,7 @@ MAX_ATTEMPTS = 12
 #: Default limit on the state sets one search may create (``max_sets`` of :func:`home`). The
 #: reachable sets can grow exponentially with the number of stable states: on a near-regular
 #: 12-gon without sliding transfers each level is 5-10 times the one before (70, 1107, 9334,
-#: 42595 sets, with the cone's pose part of a set pressed into the hinge), at about 2 ms per
+#: 42595 sets, with the cone's pose part of a set pressed into the hinge), at about 0.5 ms per
 #: expanded set. 10,000 sets bound a search to seconds and some hundred MB; the benchmark parts
 #: need at most a few hundred, an all-stable 12-gon with sliding transfers about 8,200.
 MAX_SETS = 10_000
@@ -397,6 +397,8 @@ class _Search:
                             for p in PALMS}
         self.after = [self.pose_after(k) for k in range(len(tables.motions))]
         self.rows: dict[int, list[int | None]] = {}
+        # the images of the other states, by (pose, motion): they depend on the pose too
+        self.pose_rows: dict[tuple[tuple[float, float], int], list[int | None]] = {}
 
     def pose_after(self, k: int) -> tuple[float, float]:
         mo = self.t.motions[k]
@@ -544,22 +546,31 @@ class _Search:
         return frozenset(out)
 
     def mask_image(self, mask: int, pose: tuple[float, float], k: int) -> int:
-        """The union of :meth:`image` over the states of ``mask``; Markov ones cached per motion
-        (their outcome does not depend on the pose)."""
+        """The union of :meth:`image` over the states of ``mask``, each state's image as a mask
+        cached per motion for the Markov ones (their outcome does not depend on the pose) and per
+        (pose, motion) for the others."""
         row = self.rows.get(k)
         if row is None:
             row = self.rows[k] = [None] * len(self.nodes)
         markov = self.markov_mask[self.t.motions[k].palm]
+        prow: list[int | None] | None = None
         out = 0
         while mask:
             low = mask & -mask
             mask ^= low
             i = low.bit_length() - 1
-            b = row[i]
-            if b is None:
-                b = self.mask(self.image(self.nodes[i], pose, k))
-                if low & markov:
-                    row[i] = b
+            if low & markov:
+                b = row[i]
+                if b is None:
+                    b = row[i] = self.mask(self.image(self.nodes[i], pose, k))
+            else:
+                if prow is None:
+                    prow = self.pose_rows.get((pose, k))
+                    if prow is None:
+                        prow = self.pose_rows[(pose, k)] = [None] * len(self.nodes)
+                b = prow[i]
+                if b is None:
+                    b = prow[i] = self.mask(self.image(self.nodes[i], pose, k))
             out |= b
         return out
 
@@ -574,6 +585,7 @@ class _Search:
         if got is None:
             return
         self.rows.clear()
+        self.pose_rows.clear()
         if self.markov(state, self.t.motions[k].palm):
             self.override[(state, None, k)] = self.tilt_image(state, k) | {got}
         else:
