@@ -110,7 +110,8 @@ MAX_ATTEMPTS = 12
 #: 12-gon without sliding transfers each level is 5-10 times the one before (70, 1107, 9334,
 #: 42595 sets, with the cone's pose part of a set pressed into the hinge), at about 0.5 ms per
 #: expanded set. 10,000 sets bound a search to seconds and some hundred MB; the benchmark parts
-#: need at most a few hundred, an all-stable 12-gon with sliding transfers about 8,200.
+#: need at most a few hundred, an all-stable 12-gon with sliding transfers expands about 4,100
+#: (it homes in 11 tilts).
 MAX_SETS = 10_000
 
 #: Length (rad) of the short squeeze that first settles a state off the horizontal palm (one
