@@ -260,6 +260,20 @@ NEAR_REGULAR_12 = [[0.997, 0.073], [0.845, 0.535], [0.471, 0.882], [-0.035, 0.99
                    [-0.446, -0.895], [0.064, -0.998], [0.554, -0.833], [0.833, -0.554]]
 
 
+def test_full_power_set_graph_refuses_parts_with_many_stable_edges(monkeypatch):
+    import quasistatic.palms.homing as homing
+
+    assert homing.MAX_POWER_SET_EDGES == 12
+    assert len(power_set_graph(_part("triangle"))) == 15  # small parts: built
+    # the 12-gon is within the limit; one below it, it is refused before any work
+    monkeypatch.setattr(homing, "MAX_POWER_SET_EDGES", 11)
+    part = Part.create(NEAR_REGULAR_12, name="near-regular-12")
+    with pytest.raises(InputError, match=r"part: .*12 stable edges.*at most 11 stable edges"):
+        power_set_graph(part)
+    with pytest.raises(InputError, match="part"):
+        power_set_graph("triangle")
+
+
 @pytest.mark.parametrize("sliding", [True, False])
 def test_search_stops_at_max_sets_with_a_reason(sliding):
     part = Part.create(NEAR_REGULAR_12, name="near-regular-12")

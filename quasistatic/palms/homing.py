@@ -85,6 +85,7 @@ __all__ = [
     "FLAT_POSE",
     "MAX_ATTEMPTS",
     "MAX_SETS",
+    "MAX_POWER_SET_EDGES",
     "HomingMotion",
     "HomingSequence",
     "OutcomeTables",
@@ -113,6 +114,11 @@ MAX_ATTEMPTS = 12
 #: need at most a few hundred, an all-stable 12-gon with sliding transfers expands about 4,100
 #: (it homes in 11 tilts).
 MAX_SETS = 10_000
+
+#: Most stable edges of a part whose full power-set graph (:func:`power_set_graph`) is built: it
+#: has 2^(N+1) - 1 nodes (8,191 for 12), each tried with every motion; :func:`home` searches
+#: only the reachable sets and has no such limit.
+MAX_POWER_SET_EDGES = 12
 
 #: Length (rad) of the short squeeze that first settles a state off the horizontal palm (one
 #: validation increment): if it then rests on a stable edge of that palm it stays for the rest
@@ -997,10 +1003,20 @@ def power_set_graph(part: Part, *, sliding_transfer: bool = True, min_opening: f
     non-empty set of right-palm states, :math:`2(2^N - 1) + 1 = 2^{N+1} - 1` for N stable edges.
     Arcs: motion k from a one-palm set (tilting from that palm) or from the set of all states (at
     the flat pose) to its image; images that leave some state pressed into the hinge (blocked
-    tilts) are not nodes of this construction and get no arc. Exponential in N: for small parts.
+    tilts) are not nodes of this construction and get no arc. Exponential in N: for parts with
+    at most :data:`MAX_POWER_SET_EDGES` stable edges (else
+    :class:`~quasistatic.errors.InputError`).
     """
     from itertools import combinations
 
+    if not isinstance(part, Part):
+        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    n_stable = len(part.stable_edges)
+    if n_stable > MAX_POWER_SET_EDGES:
+        raise InputError("part", f"{part.name} with {n_stable} stable edges",
+                         f"at most {MAX_POWER_SET_EDGES} stable edges for the full power-set "
+                         f"graph (2^(N+1) - 1 = {2 ** (n_stable + 1) - 1} nodes here); home() "
+                         "searches only the reachable sets")
     mu_v = check_mu(mu)
     if tables is None:
         tables = outcome_tables(part, sliding_transfer=sliding_transfer,
