@@ -13,6 +13,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quasistatic import InputError, Part
 from quasistatic.cli import main
@@ -304,6 +306,31 @@ def test_dominated_sets_change_neither_length_nor_slack(monkeypatch):
             assert min(m.slack for m in a.motions) == min(m.slack for m in b.motions)
             assert set(a.final) <= set(b.final) or len(a.final) == len(b.final)
     assert sum(h.expanded for h in pruned) < sum(h.expanded for h in plain)
+
+
+@settings(deadline=None, max_examples=200)
+@given(st.integers(1, 2 ** 12 - 1), st.sets(st.integers(1, 2 ** 12 - 1), max_size=40))
+def test_subsets_in_enumerates_or_scans_alike(mask, masks):
+    from quasistatic.palms.homing import _subsets_in
+
+    want = {a for a in masks if a & ~mask == 0}
+    assert set(_subsets_in(mask, masks)) == want
+    assert set(_subsets_in(mask, dict.fromkeys(masks, 0))) == want
+
+
+def test_undominated_drops_supersets_and_empty_sets():
+    from quasistatic.palms.homing import _undominated
+
+    a, b, c, empty = (0b0011, "left", None), (0b0111, "left", None), (0b0111, "right", None), (
+        0, "left", None)
+    info = {a: (0.2, None, 0), b: (0.1, None, 1), c: (0.3, None, 2), empty: (0.5, None, 3)}
+    # b holds a's states with less slack: dropped; c has another palm; the empty set never
+    # leads to a goal and dominates nothing
+    assert _undominated([empty, b, a, c], info, {}) == [a, c]
+    info[b] = (0.4, None, 1)  # more slack than a: kept
+    assert _undominated([empty, b, a, c], info, {}) == [b, a, c]
+    earlier = {("left", None): {0b0001}}  # a subset from an earlier level drops both
+    assert _undominated([b, a, c], info, earlier) == [c]
 
 
 # ----------------------------------------------------------------------------- input, CLI

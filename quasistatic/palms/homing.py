@@ -67,7 +67,7 @@ returned: the failing outcome is replaced by the model's and the search is repea
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from numbers import Integral
 from typing import Any
@@ -653,12 +653,20 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
     level = [root]
     expanded = 0
     depth = 0
-    earlier: dict[tuple[Any, Any], list[int]] = {(None, FLAT_POSE): [root[0]]}
+    earlier: dict[tuple[Any, Any], set[int]] = {(None, FLAT_POSE): {root[0]}}
+
+    # the goal sets holding each state: a set lies in a goal set only if one holding its
+    # lowest state does
+    goals_of = [[g for g in goals_m if g >> i & 1] for i in range(len(search.nodes))]
 
     def fits(img: int, palm: str) -> bool:
         """Whether ``img`` holds only states resting on the horizontal ``palm``, inside one goal
         set (a goal is such a set, and not empty)."""
-        return not img & ~markov[palm] and any(img & ~g == 0 for g in goals_m)
+        if img & ~markov[palm]:
+            return False
+        if not img:
+            return bool(goals_m)
+        return any(img & ~g == 0 for g in goals_of[(img & -img).bit_length() - 1])
 
     while level:
         depth += 1
@@ -713,7 +721,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
 
 
 def _undominated(level: list[Any], info: dict[Any, tuple[float, Any, int]],
-                 earlier: dict[tuple[Any, Any], list[int]]) -> list[Any]:
+                 earlier: dict[tuple[Any, Any], set[int]]) -> list[Any]:
     """The nodes of a new search level worth expanding, in their order: without those that
     another node *dominates*, and with their state masks added to ``earlier`` (kept nodes of
     every level, by horizontal palm and pose).
@@ -726,27 +734,44 @@ def _undominated(level: list[Any], info: dict[Any, tuple[float, Any, int]],
     image is empty would make ``B``'s sequence fail validation anyway). ``B`` is dropped when
     ``A`` is of an earlier level (then ``A`` reaches every goal of ``B`` in fewer tilts), or of
     the same level with at least ``B``'s slack (ties: ``A`` comes first), so neither the length
-    of the shortest sequence nor the slack it is chosen by changes."""
+    of the shortest sequence nor the slack it is chosen by changes. An empty set (every state's
+    image empty) is dropped, never kept: it dominates nothing, since it is never a goal."""
     groups: dict[tuple[Any, Any], list[int]] = {}
     for pos, node in enumerate(level):
         groups.setdefault((node[1], node[2]), []).append(pos)
     keep: list[int] = []
     for key, members in groups.items():
-        old = earlier.setdefault(key, [])
+        old = earlier.setdefault(key, set())
         members.sort(key=lambda p: level[p][0].bit_count())  # a subset has fewer states
-        kept: list[tuple[int, float, int]] = []
+        kept: dict[int, tuple[float, int]] = {}  # mask -> (slack, position) of the level's kept
         for p in members:
             mask = level[p][0]
-            if any(a & ~mask == 0 for a in old):
-                continue
+            if not mask:
+                continue  # every state vanished (the model ends nowhere): no goal comes of it
             s = info[level[p]][0]
-            if any(a != mask and a & ~mask == 0 and (sa > s or (sa == s and pa < p))
-                   for a, sa, pa in kept):
+            if next(_subsets_in(mask, old), None) is not None:
                 continue
-            kept.append((mask, s, p))
-        old += [mask for mask, _, _ in kept]
-        keep += [p for _, _, p in kept]
+            if any(a != mask and (kept[a][0] > s or (kept[a][0] == s and kept[a][1] < p))
+                   for a in _subsets_in(mask, kept)):
+                continue
+            kept[mask] = (s, p)
+        old.update(kept)
+        keep += [p for _, p in kept.values()]
     return [level[p] for p in sorted(keep)]
+
+
+def _subsets_in(mask: int, masks: set[int] | dict[int, Any]) -> Iterator[int]:
+    """The masks of ``masks`` that are subsets of ``mask`` (none is empty; in some order): by
+    enumerating the subsets of ``mask`` when there are fewer of them than masks, else by
+    scanning the masks."""
+    if 1 << mask.bit_count() <= len(masks):
+        sub = mask
+        while sub:
+            if sub in masks:
+                yield sub
+            sub = (sub - 1) & mask
+    else:
+        yield from (a for a in masks if a & ~mask == 0)
 
 
 def _node_pose(search: _Search, seq: Sequence[int], j: int) -> tuple[float, float]:
