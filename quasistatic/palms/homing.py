@@ -110,11 +110,10 @@ MAX_ATTEMPTS = 12
 #: reachable sets can grow exponentially with the number of stable states: on a near-regular
 #: 12-gon without sliding transfers each level is 5-10 times the one before (70, 1107, 9334,
 #: 42595 sets, with the cone's pose part of a set pressed into the hinge). Each created set costs
-#: about 0.2-1 ms and 2 KB: 50,000 bound a search to about a minute and 200 MB. The benchmark
+#: about 0.15-0.2 ms and 2-3 KB: 120,000 bound a search to about 20 s and 350 MB. The benchmark
 #: parts create at most a few hundred; near-regular N-gons with sliding transfers home in N - 1
-#: tilts and create about 6,200 (N = 12), 26,000 (N = 14) and 104,000 (N = 16: beyond the
-#: default, ``max_sets=200_000`` finds it in about 100 s).
-MAX_SETS = 50_000
+#: tilts and create about 6,200 (N = 12), 26,000 (N = 14) and 104,000 (N = 16, 22 s).
+MAX_SETS = 120_000
 
 #: Most stable edges of a part whose full power-set graph (:func:`power_set_graph`) is built: it
 #: has 2^(N+1) - 1 nodes (8,191 for 12), each tried with every motion; :func:`home` searches
