@@ -230,6 +230,25 @@ def test_angle_outside_two_pi_warns_once(capsys):
     assert code == 0 and err == ""  # within [-2 pi, 2 pi]: no warning
 
 
+@pytest.mark.parametrize("main, argv, option", [
+    (quasistatic_main, ["tilt", "square", "--edge", "0", "--palm", "left", "--opening", "90"],
+     "--opening"),
+    (quasistatic_main, ["graph", "triangle", "--min-opening", "30"], "--min-opening"),
+    (quasistatic_main, ["home", "triangle", "--min-opening", "30", "--json"], "--min-opening"),
+    (fscells_main, ["plan", "rectangle-3x2", "--start", "0:left", "--goal", "3:any", "--mu",
+                    "0.3", "--min-opening", "45"], "--min-opening"),
+    (fscells_main, ["graph", "triangle", "--mu", "0.3", "--min-opening", "45"], "--min-opening"),
+    (fscells_main, ["home", "triangle", "--mu", "0.3", "--min-opening", "45"], "--min-opening"),
+])
+def test_an_angle_in_degrees_that_is_refused_is_one_error_line_with_the_hint(main, argv, option,
+                                                                            capsys):
+    code, out, err = run(main, argv, capsys)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert "error:" in err and "expected" in err  # the refusal names what was expected
+    assert f"note: {option}" in err and "deg would be" in err  # and what degrees would mean
+
+
 def test_forceflow_and_example_help_explain_every_option(capsys):
     _, out, _ = run(fscells_main, ["forceflow", "--help"], capsys)
     text = " ".join(out.split())

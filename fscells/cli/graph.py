@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from quasistatic.cli.framework import add_part_argument
+from quasistatic.cli.framework import add_part_argument, warn_angle
 from quasistatic.cli.graph import _min_opening
 from quasistatic.cli.graph import format_text as graph_text
 from quasistatic.files import check_figure_path
@@ -40,6 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> SqueezeGraph:
     if args.plot is not None:  # checked before the work
         check_figure_path(args.plot)
+    warn_angle("--min-opening", args.min_opening)
     g = squeeze_graph(load_part(args.part), args.mu, sliding_transfer=args.sliding_transfer,
                       min_opening=_min_opening(args.min_opening), method=args.method)
     if args.plot:

@@ -12,6 +12,7 @@ import argparse
 from collections.abc import Sequence
 
 from quasistatic.cli import plan as qs_plan
+from quasistatic.cli.framework import warn_angle
 from quasistatic.files import check_figure_path
 from quasistatic.palms.plan import PlanStep
 from quasistatic.part import load_part
@@ -31,6 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> JamAwarePlan:
     if args.plot is not None:  # checked before the work
         check_figure_path(args.plot)
+    warn_angle("--min-opening", args.min_opening)
     part = load_part(args.part)
     p = jam_aware_plan(part, args.start, args.goal, args.mu,
                        sliding_transfer=args.sliding_transfer,

@@ -133,15 +133,22 @@ def resolved_parameters(args: argparse.Namespace) -> dict[str, Any]:
 ANGLE_WARN_RAD = 2 * math.pi
 
 
+#: The warnings of the command being run (:func:`warn_angle`): written to stderr, one line each,
+#: before its output; when the command refuses its input instead, they are folded into the one
+#: error line (an opening of 90 was probably meant in degrees: the error says so too).
+_WARNINGS: list[str] = []
+
+
 def warn_angle(option: str, value: Any) -> None:
-    """One stderr line when an angle in radians lies outside [-2 pi, 2 pi] (degrees meant?)."""
+    """Warn (one stderr line) when an angle in radians lies outside [-2 pi, 2 pi] (degrees
+    meant?)."""
     try:
         x = float(value)
     except (TypeError, ValueError):
         return
     if math.isfinite(x) and abs(x) > ANGLE_WARN_RAD:
-        print(f"warning: {option} {value} rad is outside [-2 pi, 2 pi]; angles are in radians "
-              f"({x:g} deg would be {math.radians(x):.6g} rad)", file=sys.stderr)
+        _WARNINGS.append(f"{option} {value} rad is outside [-2 pi, 2 pi]; angles are in "
+                         f"radians ({x:g} deg would be {math.radians(x):.6g} rad)")
 
 
 def _version() -> str:
@@ -243,6 +250,7 @@ def run_cli(
             out.add_argument("--csv", action="store_true",
                              help="print the result as a CSV table (header row first)")
         commands[module.NAME] = module
+    _WARNINGS.clear()
     try:
         args = parser.parse_args(tokens)
         if args.command is None:
@@ -256,17 +264,22 @@ def run_cli(
         else:
             text = module.format_text(result)
     except SolverError as err:
+        for w in _WARNINGS:
+            _write(sys.stderr, f"warning: {w}\n")
         _write(sys.stderr, f"{prog}: solver failure: {err}\n")
         return 1
     except (QuasistaticError, ValueError) as err:
         msg = " ".join(str(err).split())
-        _write(sys.stderr, (msg if msg.startswith(prog) else f"{prog}: error: {msg}") + "\n")
+        line = msg if msg.startswith(prog) else f"{prog}: error: {msg}"
+        _write(sys.stderr, "".join([line, *(f"; note: {w}" for w in _WARNINGS)]) + "\n")
         return 2
     except (RecursionError, MemoryError, OverflowError) as err:
         # a safety net: inputs are checked against named limits before they get here
         what = type(err).__name__
         _write(sys.stderr, f"{prog}: error: the input is too large to compute ({what})\n")
         return 2
+    for w in _WARNINGS:
+        _write(sys.stderr, f"warning: {w}\n")
     _write(sys.stdout, text + ("" if text.endswith("\n") else "\n"))
     return 0
 
