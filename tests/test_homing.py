@@ -308,6 +308,40 @@ def test_dominated_sets_change_neither_length_nor_slack(monkeypatch):
     assert sum(h.expanded for h in pruned) < sum(h.expanded for h in plain)
 
 
+def test_mirroring_swaps_the_palms_of_a_homing_sequence():
+    """A mirrored part homes in as many tilts with the same smallest slack, every motion's
+    opening mirrored onto the other palm (the motions chosen among equally good sequences may
+    differ: the search's tie order follows the palm names)."""
+    from tests.test_graph import mirror_map
+
+    rng = np.random.default_rng(21)
+    swap = {"left": "right", "right": "left"}
+    checked = 0
+    for n in (4, 5, 6):
+        part = random_polygon(rng, n)
+        mir = part.mirrored()
+        mp = mirror_map(part, mir)
+        for sliding in (True, False):
+            a = home(part, sliding_transfer=sliding)
+            b = home(mir, sliding_transfer=sliding)
+            assert a.found == b.found and a.symmetry == b.symmetry
+            assert {(mp[s.edge], swap[s.palm]) for s in a.starts} == {
+                (s.edge, s.palm) for s in b.starts}
+            if not a.found:
+                continue
+            checked += 1
+            assert len(a.motions) == len(b.motions)
+            assert min(m.slack for m in b.motions) == pytest.approx(
+                min(m.slack for m in a.motions), abs=OPENING_TOL)
+            if [round(m.opening, 6) for m in a.motions] == [round(m.opening, 6)
+                                                             for m in b.motions]:
+                # the same openings: the same sequence, mirrored
+                assert [m.palm for m in b.motions] == [swap[m.palm] for m in a.motions]
+                assert {(s.edge, s.palm) for s in b.final} == {
+                    (mp[s.edge], swap[s.palm]) for s in a.final}
+    assert checked >= 3
+
+
 @settings(deadline=None, max_examples=200)
 @given(st.integers(1, 2 ** 12 - 1), st.sets(st.integers(1, 2 ** 12 - 1), max_size=40))
 def test_subsets_in_enumerates_or_scans_alike(mask, masks):
