@@ -308,6 +308,32 @@ def test_dominated_sets_change_neither_length_nor_slack(monkeypatch):
     assert sum(h.expanded for h in pruned) < sum(h.expanded for h in plain)
 
 
+def test_rotating_moving_and_scaling_a_part_keeps_its_homing_sequence():
+    """The device sees only the outline relative to the CG: a rigidly moved, scaled part homes
+    in as many tilts with the same smallest slack, and where the search picks the same
+    motions, to the same state sets, edge for edge. (Among equally good sequences the pick may
+    differ: slacks equal to round-off order the motions either way, as for the house's two
+    0.0103-rad intervals, or its mirror image's sequence on the other palms.)"""
+    parts = [_part("quad"), _part("house"), *(random_polygon(np.random.default_rng(8), n)
+                                              for n in (5, 6))]
+    same = 0
+    for part in parts:
+        moved = part.transformed(angle=0.7, offset=(3.0, -2.0), scale=2.5)
+        for sliding in (True, False):
+            a, b = home(part, sliding_transfer=sliding), home(moved, sliding_transfer=sliding)
+            assert a.found == b.found and len(a.motions) == len(b.motions)
+            if not a.found:
+                continue
+            assert min(m.slack for m in b.motions) == pytest.approx(
+                min(m.slack for m in a.motions), abs=OPENING_TOL)
+            if [m.palm for m in a.motions] == [m.palm for m in b.motions] and np.allclose(
+                    [m.opening for m in a.motions], [m.opening for m in b.motions],
+                    atol=OPENING_TOL):
+                same += 1
+                assert a.final == b.final and a.state_sets == b.state_sets
+    assert same >= 4
+
+
 def test_mirroring_swaps_the_palms_of_a_homing_sequence():
     """A mirrored part homes in as many tilts with the same smallest slack, every motion's
     opening mirrored onto the other palm (the motions chosen among equally good sequences may
