@@ -282,7 +282,7 @@ def test_search_stops_at_max_sets_with_a_reason(sliding):
     assert len(part.stable_edges) == 12 and rotation_symmetry(part)[0] == 1
     t = outcome_tables(part, sliding_transfer=sliding)
     h = home(part, sliding_transfer=sliding, tables=t, max_sets=300)
-    assert not h.found and h.motions == () and h.expanded < 300
+    assert not h.found and h.motions == () and h.expanded < 300 and h.created == 300
     assert "limit of 300 state sets" in h.reason and "at most 1 tilt(s)" in h.reason
 
 
@@ -301,6 +301,7 @@ def test_dominated_sets_change_neither_length_nor_slack(monkeypatch):
     assert sum(h.found for h in plain) >= 6  # the comparison has teeth
     for a, b in zip(pruned, plain, strict=True):
         assert a.found == b.found and a.expanded <= b.expanded
+        assert a.expanded <= a.created <= b.created
         if b.found:
             assert len(a.motions) == len(b.motions)
             assert min(m.slack for m in a.motions) == min(m.slack for m in b.motions)

@@ -301,8 +301,9 @@ class HomingSequence:
     ``motions[k]`` is the k-th tilt, ``state_sets[k]`` the set of states after it, ``final`` the
     set the sequence ends in (one state, or a symmetry orbit), ``steps`` the palm motions from
     the flat pose :data:`FLAT_POSE`, ``expanded`` the number of state sets the search expanded,
-    ``symmetry`` the order of the part's rotation group. ``to_dict()`` is the
-    ``quasistatic home --json`` document.
+    ``created`` the number it created (what ``max_sets`` limits; not in the JSON), ``symmetry``
+    the order of the part's rotation group. ``to_dict()`` is the ``quasistatic home --json``
+    document.
     """
 
     found: bool
@@ -320,6 +321,7 @@ class HomingSequence:
     min_opening: float = 0.0
     motion_set_size: int = 0
     attempts: int = field(default=1, compare=False)
+    created: int = field(default=0, compare=False)
 
     @property
     def controls(self) -> tuple[tuple[float, float], ...]:
@@ -630,15 +632,16 @@ def _nodes_at(part: Part, state: Node, pose: tuple[float, float],
 
 
 def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset[Node]],
-         max_sets: int = MAX_SETS) -> tuple[list[int] | None, list[frozenset[Node]], int, int]:
+         max_sets: int = MAX_SETS
+         ) -> tuple[list[int] | None, list[frozenset[Node]], int, int, int]:
     """Shortest motion sequence (indices) from ``starts`` at the flat pose into a goal set.
 
     Level by level; among the shortest sequences the one whose smallest slack (distance of a
     tilt's opening from the ends of its elementary interval) is largest (Sec. 8.1.2).
-    Returns (motion indices or None, the state set after each motion, sets expanded, depth):
-    ``depth`` is 0 when the search ended by itself, else the number of tilts at which it
-    stopped because it had created ``max_sets`` state sets (no sequence of fewer tilts reaches a
-    goal; a longer one may).
+    Returns (motion indices or None, the state set after each motion, sets expanded, depth, sets
+    created): ``depth`` is 0 when the search ended by itself, else the number of tilts at which
+    it stopped because it had created ``max_sets`` state sets (no sequence of fewer tilts
+    reaches a goal; a longer one may).
     """
     motions = search.t.motions
     by_palm = {p: [k for k, mo in enumerate(motions) if mo.palm == p] for p in PALMS}
@@ -698,7 +701,7 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                 cand = min(info[node][0], mo.slack)
                 if child not in nxt:
                     if len(info) + len(nxt) >= max_sets:
-                        return None, [], expanded, depth
+                        return None, [], expanded, depth, len(info) + len(nxt)
                     nxt[child] = (cand, node, k)
                 elif cand > nxt[child][0]:
                     nxt[child] = (cand, node, k)
@@ -713,10 +716,10 @@ def _bfs(search: _Search, starts: frozenset[Node], goal_sets: Sequence[frozenset
                     seq.append(kk)
                     sets.append(search.states_of(cur[0]))
                     cur = prev
-                return seq[::-1], sets[::-1], expanded, 0
+                return seq[::-1], sets[::-1], expanded, 0, len(info)
         info.update(nxt)
         level = _undominated(list(nxt), info, earlier)
-    return None, [], expanded, 0
+    return None, [], expanded, 0, len(info)
 
 
 def _undominated(level: list[Any], info: dict[Any, tuple[float, Any, int]],
@@ -899,9 +902,10 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
                                   min_opening=phi_min)
     starts_t = tuple(sorted(start_set, key=_order))
 
-    def not_found(reason: str, expanded: int = 0, size: int = 0) -> HomingSequence:
+    def not_found(reason: str, expanded: int = 0, size: int = 0, created: int = 0
+                  ) -> HomingSequence:
         return HomingSequence(False, starts_t, (), (), (), (), order, expanded, reason,
-                              motion_set_size=size, **common)
+                              motion_set_size=size, created=created, **common)
 
     if goal_key is not None and not part.edges[goal_key[0]].stable:
         return not_found(f"goal edge {goal_key[0]} is unstable: the part cannot rest on it "
@@ -922,16 +926,17 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
         return not_found(f"no tilt is possible: the minimum opening {phi_min:.6g} leaves no "
                          "opening below pi")
     search = _Search(tables, mu_v, accept_squeeze)
-    expanded_total = 0
+    expanded_total = created_total = 0
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        seq, sets, expanded, depth = _bfs(search, start_set, goal_sets, int(max_sets))
+        seq, sets, expanded, depth, created = _bfs(search, start_set, goal_sets, int(max_sets))
         expanded_total += expanded
+        created_total += created
         if seq is None:
             return not_found(_no_sequence_reason(part, start_set, goal_key, order, expanded,
                                                  mu_v, sliding, phi_min,
                                                  accept_squeeze is not None, depth,
                                                  int(max_sets)),
-                             expanded_total, size)
+                             expanded_total, size, created_total)
         bad = _validate(search, start_set, seq, sets)
         if bad is None:
             motions = tuple(tables.motions[k] for k in seq)
@@ -940,11 +945,11 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
             return HomingSequence(True, starts_t, final, motions, tuple(_steps(motions)),
                                   tuple(tuple(sorted(s, key=_order)) for s in sets), order,
                                   expanded_total, reason, motion_set_size=size,
-                                  attempts=attempt, **common)
+                                  attempts=attempt, created=created_total, **common)
         state, j, got = bad
         search.correct(state, _node_pose(search, seq, j), seq[j], got)
     return not_found(f"no homing sequence survived re-execution in the frictionless model after "
-                     f"{MAX_ATTEMPTS} corrected searches", expanded_total, size)
+                     f"{MAX_ATTEMPTS} corrected searches", expanded_total, size, created_total)
 
 
 def state_sets(tables: OutcomeTables, motions: Sequence[HomingMotion], *, mu: Any = None,
