@@ -25,7 +25,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["MAX_NESTING", "real_array", "real_number"]
+__all__ = ["MAX_NESTING", "real_array", "real_number", "whole_number"]
 
 #: Deepest list nesting accepted in a numeric field: the library's arrays have at most two
 #: dimensions, so anything deeper is malformed (and a deeply nested JSON array would otherwise
@@ -100,3 +100,21 @@ def real_number(value: Any, field: str, expected: str, limit: float | None = Non
     if limit is not None and abs(x) > limit:
         raise InputError(field, value, f"{expected} (magnitude at most {limit:g})")
     return x
+
+
+def whole_number(value: Any, field: str, lo: int = 0) -> int:
+    """``value`` (a Python or numpy int, not a bool, float or string) at least ``lo``, as an
+    int, else InputError.
+
+    >>> whole_number(3, "trials", 1)
+    3
+    >>> try:
+    ...     whole_number(2.5, "trials", 1)
+    ... except InputError as err:
+    ...     print(err)
+    trials: got 2.5, expected a whole number >= 1
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or int(
+            value) < lo:
+        raise InputError(field, value, f"a whole number >= {lo}")
+    return int(value)

@@ -56,6 +56,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..extras import require
+from ..numbers import whole_number
 from ..palms.graph import Node, check_mu
 from ..palms.simulate import execute
 from ..part import Part
@@ -337,12 +338,6 @@ def _check_nonneg(name: str, v: Any, limit: float) -> float:
     return x
 
 
-def _check_int(name: str, v: Any, lo: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or int(v) < lo:
-        raise InputError(name, v, f"a whole number >= {lo}")
-    return int(v)
-
-
 def robustness_study(part: Part, sequence: MotionSequence, trials: int,
                      calibration_rms: Sequence[float], *, engine: str = "model", seed: int = 0,
                      mu: float = DEFAULT_MU, speed: float = DEFAULT_SPEED, cg_error: float = 0.0,
@@ -380,10 +375,10 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
         raise InputError("engine", engine, "one of " + ", ".join(ENGINES))
     if not sequence.goals:
         raise InputError("goal", None, "a sequence with a goal state")
-    n = _check_int("trials", trials, 1)
+    n = whole_number(trials, "trials", 1)
     if n > MAX_TRIALS:
         raise InputError("trials", trials, f"at most MAX_TRIALS = {MAX_TRIALS} trials per level")
-    s = _check_int("seed", seed, 0)
+    s = whole_number(seed, "seed", 0)
     try:
         levels = [float(x) for x in calibration_rms]
     except (TypeError, ValueError) as err:
@@ -401,7 +396,7 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
                    mu_error=_check_nonneg("mu_error", mu_error, 10.0),
                    speed_error=_check_nonneg("speed_error", speed_error, 10.0))
     if workers is not None:
-        workers = _check_int("workers", workers, 0)
+        workers = whole_number(workers, "workers", 0)
     if engine == "mujoco":
         require("mujoco", "sim", "the MuJoCo engine")
     tasks = [(lv, lo, min(n, lo + CHUNK)) for lv in levels for lo in range(0, n, CHUNK)]

@@ -69,11 +69,11 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
-from numbers import Integral
 from typing import Any
 
 from ..errors import InputError
 from ..mu_crit import frictionally_unstable
+from ..numbers import whole_number
 from ..part import Part
 from .graph import PALMS, Node, check_graph_size, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
@@ -569,17 +569,16 @@ class _Search:
             mask ^= low
             i = low.bit_length() - 1
             if low & markov:
-                b = row[i]
-                if b is None:
-                    b = row[i] = self.mask(self.image(self.nodes[i], pose, k))
+                r = row
             else:
                 if prow is None:
                     prow = self.pose_rows.get((pose, k))
                     if prow is None:
                         prow = self.pose_rows[(pose, k)] = [None] * len(self.nodes)
-                b = prow[i]
-                if b is None:
-                    b = prow[i] = self.mask(self.image(self.nodes[i], pose, k))
+                r = prow
+            b = r[i]
+            if b is None:
+                b = r[i] = self.mask(self.image(self.nodes[i], pose, k))
             out |= b
         return out
 
@@ -866,9 +865,7 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     check_graph_size(part)  # the same MAX_GRAPH_EDGES as graphs and plans
     mu_v = check_mu(mu)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
-    if isinstance(max_sets, bool) or not isinstance(max_sets, Integral) or max_sets < 1:
-        raise InputError("max_sets", max_sets, "an integer >= 1 (state sets the search may "
-                         "create)")
+    n_sets = whole_number(max_sets, "max_sets", 1)
     if accept_squeeze is not None and not callable(accept_squeeze):
         raise InputError("accept_squeeze", type(accept_squeeze).__name__,
                          "None or a callable (node, start, end) -> bool")
@@ -928,14 +925,14 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     search = _Search(tables, mu_v, accept_squeeze)
     expanded_total = created_total = 0
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        seq, sets, expanded, depth, created = _bfs(search, start_set, goal_sets, int(max_sets))
+        seq, sets, expanded, depth, created = _bfs(search, start_set, goal_sets, n_sets)
         expanded_total += expanded
         created_total += created
         if seq is None:
             return not_found(_no_sequence_reason(part, start_set, goal_key, order, expanded,
                                                  mu_v, sliding, phi_min,
                                                  accept_squeeze is not None, depth,
-                                                 int(max_sets)),
+                                                 n_sets),
                              expanded_total, size, created_total)
         bad = _validate(search, start_set, seq, sets)
         if bad is None:
