@@ -5,8 +5,9 @@ Run:  .venv/bin/python examples/homing_growth.py [--sizes 8 10 12 14 16] [--quic
 For near-regular N-gons (``round_ngon`` of ``examples/bench_graph.py``, seed N: all edges stable,
 trivial rotation group) with sliding transfers: the tilts of the homing sequence, the state sets
 the search expanded and created (``max_sets`` limits the created ones) and the search's time
-(the outcome tables excluded). Then the near-regular 12-gon of ``tests/test_homing.py`` without
-sliding transfers, whose reachable sets grow 5-10x per tilt, at ``max_sets`` = 10,000 and the
+(the outcome tables excluded). Then the near-regular 12-gon ``examples/parts/near-regular-12.json``
+(the tests' one) without sliding transfers, whose reachable sets grow 5-10x per tilt, at
+``max_sets`` = 10,000 and the
 default: where the search stops and why. Figures: ``notes/homing.md`` section 4.
 ``--quick``: N = 8 and 10, and the 12-gon at 2,000 sets only (seconds).
 """
@@ -15,17 +16,16 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
-from bench_graph import round_ngon
+from bench_graph import polygon_size, round_ngon
 
 from quasistatic.palms.homing import MAX_SETS, home, outcome_tables
-from quasistatic.part import Part
+from quasistatic.part import Part, load_part
 
-#: The near-regular 12-gon of tests/test_homing.py (NEAR_REGULAR_12).
-NEAR_REGULAR_12 = [[0.997, 0.073], [0.845, 0.535], [0.471, 0.882], [-0.035, 0.999],
-                   [-0.541, 0.841], [-0.848, 0.531], [-1.0, -0.02], [-0.841, -0.541],
-                   [-0.446, -0.895], [0.064, -0.998], [0.554, -0.833], [0.833, -0.554]]
+#: The near-regular 12-gon of the tests (a part file beside this script).
+NEAR_REGULAR_12 = Path(__file__).resolve().parent / "parts" / "near-regular-12.json"
 
 
 def timed_home(part: Part, sliding: bool, max_sets: int):
@@ -37,12 +37,12 @@ def timed_home(part: Part, sliding: bool, max_sets: int):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sizes", type=int, nargs="+", default=[8, 10, 12, 14, 16],
-                    help="polygon sizes N (even sizes of 4 to 20 are sensible)")
+    ap.add_argument("--sizes", type=polygon_size, nargs="+", default=[8, 10, 12, 14, 16],
+                    help="polygon sizes N, 3 to 64 (even sizes of 4 to 20 are sensible)")
     ap.add_argument("--quick", action="store_true", help="N = 8, 10; the 12-gon at 2,000 sets")
     a = ap.parse_args()
-    if any(not 3 <= n <= 64 for n in a.sizes):
-        ap.error(f"--sizes: expected sizes from 3 to 64, got {a.sizes}")
+    if 0 in a.sizes:
+        ap.error("--sizes: expected sizes from 3 to 64, got 0")
     sizes = [8, 10] if a.quick else a.sizes
     print("near-regular N-gons with sliding transfers (max_sets = 200,000):")
     print(f"{'N':>3} {'found':>5} {'tilts':>5} {'expanded':>9} {'created':>9} {'search s':>9}")
@@ -51,7 +51,7 @@ def main() -> None:
         h, dt = timed_home(part, True, 200_000)
         print(f"{n:>3} {str(h.found):>5} {len(h.motions):>5} {h.expanded:>9} {h.created:>9} "
               f"{dt:>9.2f}", flush=True)
-    part = Part.create(NEAR_REGULAR_12, name="near-regular-12")
+    part = load_part(str(NEAR_REGULAR_12))
     print("\nthe near-regular 12-gon without sliding transfers:")
     for limit in ([2_000] if a.quick else [10_000, MAX_SETS]):
         h, dt = timed_home(part, False, limit)

@@ -10,6 +10,7 @@ import functools
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,7 +31,7 @@ from quasistatic.palms.homing import (
 )
 from quasistatic.palms.manipulator import baseline_tilt
 from quasistatic.palms.simulate import execute
-from quasistatic.part import builtin_part
+from quasistatic.part import builtin_part, load_part
 from tests.polygons import random_polygon
 
 #: Openings are compared with hand-derived critical openings (one atan each); the model partition
@@ -257,9 +258,8 @@ def test_validated_from_every_start_on_random_polygons(seed):
 
 #: A near-regular 12-gon (all 12 edges stable, trivial rotation group): without sliding transfers
 #: its reachable state sets grow 5-10 times per tilt (notes/homing.md section 4).
-NEAR_REGULAR_12 = [[0.997, 0.073], [0.845, 0.535], [0.471, 0.882], [-0.035, 0.999],
-                   [-0.541, 0.841], [-0.848, 0.531], [-1.0, -0.02], [-0.841, -0.541],
-                   [-0.446, -0.895], [0.064, -0.998], [0.554, -0.833], [0.833, -0.554]]
+NEAR_REGULAR_12 = (Path(__file__).resolve().parent.parent / "examples" / "parts"
+                   / "near-regular-12.json")
 
 
 def test_full_power_set_graph_refuses_parts_with_many_stable_edges(monkeypatch):
@@ -269,7 +269,7 @@ def test_full_power_set_graph_refuses_parts_with_many_stable_edges(monkeypatch):
     assert len(power_set_graph(_part("triangle"))) == 15  # small parts: built
     # the 12-gon is within the limit; one below it, it is refused before any work
     monkeypatch.setattr(homing, "MAX_POWER_SET_EDGES", 11)
-    part = Part.create(NEAR_REGULAR_12, name="near-regular-12")
+    part = load_part(str(NEAR_REGULAR_12))
     with pytest.raises(InputError, match=r"part: .*12 stable edges.*at most 11 stable edges"):
         power_set_graph(part)
     with pytest.raises(InputError, match="part"):
@@ -278,7 +278,7 @@ def test_full_power_set_graph_refuses_parts_with_many_stable_edges(monkeypatch):
 
 @pytest.mark.parametrize("sliding", [True, False])
 def test_search_stops_at_max_sets_with_a_reason(sliding):
-    part = Part.create(NEAR_REGULAR_12, name="near-regular-12")
+    part = load_part(str(NEAR_REGULAR_12))
     assert len(part.stable_edges) == 12 and rotation_symmetry(part)[0] == 1
     t = outcome_tables(part, sliding_transfer=sliding)
     h = home(part, sliding_transfer=sliding, tables=t, max_sets=300)
