@@ -44,6 +44,7 @@ from .partition import (
     _resting,
     _stay,
     _stay_from,
+    _stay_parts,
     _stay_terms,
     _wrap,
     closed_form_openings,
@@ -322,7 +323,8 @@ def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
     """max of ``p cos x + q sin x`` over ``[-d, d]`` (d <= pi / 2)."""
     x0 = np.arctan2(q, p)
     inside = np.abs(x0) <= d
-    ends = np.maximum(p * np.cos(d) - q * np.sin(d), p * np.cos(d) + q * np.sin(d))
+    cd, sd = np.cos(d), np.sin(d)
+    ends = np.maximum(p * cd - q * sd, p * cd + q * sd)
     return np.where(inside, np.hypot(p, q), ends)
 
 
@@ -462,12 +464,11 @@ def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
     ``(d, a0, a1, b0, b1, smax_a, smax_b, k)``: the half-opening, the ends of the intervals where
     each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
     the energy weights' denominator."""
-    d, tol, pa, qa, pb, qb = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    d, tol, pa, qa, pb, qb, k = _stay_parts(phi, dl_l, dr_l, dl_r, dr_r, b.size)
     _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
     _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
     smax_a = _sinusoid_max(pa, qa, d) + tol
     smax_b = _sinusoid_max(pb, qb, d) + tol
-    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
     return d, a0, a1, b0, b1, smax_a, smax_b, k
 
 
@@ -794,14 +795,14 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         fp = ahead(th, cols, np.ones(n, dtype=bool), kr_l, kr_r)
     else:
         fm = fp = np.zeros(n, dtype=bool)
-    valid, lo, hi = _stay_from(*_stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size), fm, fp)
-    d = 0.5 * (math.pi - ph)
+    *terms, kk = _stay_parts(ph, dl_l, dr_l, dl_r, dr_r, b.size)
+    valid, lo, hi = _stay_from(*terms, fm, fp)
+    d = terms[0]
     stays, nb, last = _exit_step(valid, lo, hi, d, s)
     nxt = np.full(n, _TERMINAL)
     nxt[~valid] = _UNSURE
     crossed = np.zeros(n, dtype=bool)
     act = np.flatnonzero(valid & ~stays)
-    kk = 2.0 * np.sin(0.5 * ph) * np.sin(d)
     c_l, c_r = np.sin(d + nb) / kk, np.sin(d - nb) / kk
     cur = codes.copy()
     data = (dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r)

@@ -130,9 +130,12 @@ class _Batch:
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
+    """``x`` wrapped into (-pi, pi] (in place on a fresh array: the same values as
+    ``where(y <= 0, y + 2 pi, y) - pi`` with ``y = fmod(x + pi, 2 pi)``)."""
     y = np.fmod(x + math.pi, _TWO_PI)
-    y = np.where(y <= 0.0, y + _TWO_PI, y)
-    return y - math.pi
+    y += (y <= 0.0) * _TWO_PI
+    y -= math.pi
+    return y
 
 
 class _Cones:
@@ -332,8 +335,9 @@ def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: n
     def f(x: np.ndarray) -> np.ndarray:
         return p * np.cos(x) + q * np.sin(x) >= -tol
 
-    k1 = np.where(found, f(0.5 * (lo + z)), f(0.5 * (lo + hi)))
-    k2 = np.where(found, f(0.5 * (z + hi)), False)
+    # elementwise, so f at the chosen midpoint is where(found, f(mid_z), f(mid))
+    k1 = f(0.5 * (lo + np.where(found, z, hi)))
+    k2 = found & f(0.5 * (z + hi))
     out_lo = np.where(k1, lo, z)
     out_hi = np.where(found, np.where(k2, hi, z), hi)
     any_keep = k1 | k2
@@ -348,6 +352,7 @@ def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: n
 #: (the tie rule of ``energy._one_sided`` among them); a tie reaching the window's end (a run of
 #: nearly collinear hull vertices) is resolved over all vertices.
 _WINDOW = 2
+_WINDOW_OFFSETS = np.arange(-_WINDOW, _WINDOW + 1)[:, None]
 
 
 def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -360,7 +365,7 @@ def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
     a = _wrap(ang)
     pos = np.searchsorted(b.n_sorted, a) % b.m
     e = b.n_order[pos]
-    ks = (e[None, :] + np.arange(-_WINDOW, _WINDOW + 1)[:, None]) % b.m
+    ks = (e[None, :] + _WINDOW_OFFSETS) % b.m
     ux, uy = np.cos(a), np.sin(a)
     g = b.r0[ks] * ux + b.r1[ks] * uy
     smax = g.max(axis=0)
@@ -369,8 +374,8 @@ def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
     dmin = np.where(ties, d, np.inf)
     dmax = np.where(ties, d, -np.inf)
     il, ir = dmin.argmin(axis=0), dmax.argmax(axis=0)
-    cols = np.arange(a.size)
-    dl, dr, kl, kr = dmin[il, cols], dmax[ir, cols], ks[il, cols], ks[ir, cols]
+    dl, dr = dmin.min(axis=0), dmax.max(axis=0)
+    kl, kr = (e + (il - _WINDOW)) % b.m, (e + (ir - _WINDOW)) % b.m
     wide = ties[0] | ties[-1]
     if wide.any():
         w = np.flatnonzero(wide)
@@ -413,12 +418,19 @@ def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.nd
     """The two sinusoids of the region's conditions in beta: ``U'(-) <= 0`` is
     ``pa cos(beta) + qa sin(beta) >= -tol`` and ``U'(+) >= 0`` is ``pb cos + qb sin >= -tol``
     (``x sin(d + beta) + y sin(d - beta) = (x + y) sin d cos beta + (x - y) cos d sin beta``)."""
+    return _stay_parts(phi, dl_l, dr_l, dl_r, dr_r, size)[:6]
+
+
+def _stay_parts(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.ndarray,
+                dr_r: np.ndarray, size: float) -> tuple[np.ndarray, ...]:
+    r""":func:`_stay_terms` and the energy weights' denominator
+    :math:`k = 2 \sin(\phi / 2) \sin d`: ``(d, tol, pa, qa, pb, qb, k)``."""
     d = 0.5 * (math.pi - phi)
-    k = 2.0 * np.sin(0.5 * phi) * np.sin(d)
-    tol = SLOPE_TOL * size * k
     sd, cd = np.sin(d), np.cos(d)
+    k = 2.0 * np.sin(0.5 * phi) * sd
+    tol = SLOPE_TOL * size * k
     return (d, tol, -(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, (dr_l + dr_r) * sd,
-            (dr_l - dr_r) * cd)
+            (dr_l - dr_r) * cd, k)
 
 
 def _stay_from(d: np.ndarray, tol: np.ndarray, pa: np.ndarray, qa: np.ndarray, pb: np.ndarray,
