@@ -125,6 +125,7 @@ if TYPE_CHECKING:
         builtin_part,
         load_part,
         part_from_dict,
+        require_part,
     )
     from .reuleaux import MotionClass, PointContact, contact_force_cone, enumerate_motion_classes
     from .wrench import (
@@ -171,7 +172,7 @@ _LAZY = {
     ),
     "part": (
         "BUILTIN_PARTS", "GEOMETRY_TOL", "Edge", "Part", "builtin_part", "load_part",
-        "part_from_dict",
+        "part_from_dict", "require_part",
     ),
     "reuleaux": ("MotionClass", "PointContact", "contact_force_cone", "enumerate_motion_classes"),
     "wrench": (
@@ -237,6 +238,7 @@ __all__ = [
     "builtin_part",
     "load_part",
     "part_from_dict",
+    "require_part",
     # wrenches
     "contact_wrench",
     "normal_wrench",

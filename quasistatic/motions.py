@@ -50,7 +50,7 @@ import numpy as np
 from .cone import PersistentLP, _lp_highs, contains
 from .errors import InputError, SolverError
 from .numbers import real_number
-from .part import Part
+from .part import Part, require_part
 from .reuleaux import (
     MotionClass,
     PointContact,
@@ -411,8 +411,7 @@ def feasible_motions(part: Part, edge: Any, tilt: float, mu: float) -> MotionsRe
     >>> sorted(m.modes for m in feasible_motions(builtin_part("square"), 0, 0.6, 0.2).feasible)
     ['ll']
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic Part")
+    require_part(part)
     mu = _check_mu(mu)
     contacts = palm_contacts(part, edge)
     F = palm_gravity(part, edge, tilt)

@@ -69,7 +69,7 @@ from typing import Any, overload
 import numpy as np
 
 from .errors import InputError
-from .part import Part
+from .part import Part, require_part
 
 __all__ = [
     "MU_CRIT_TOL",
@@ -297,8 +297,7 @@ def mu_crit(part: Part, edge: Any, palm: str) -> float | None:
     >>> round(mu_crit(builtin_part("rectangle-3x2"), 1, "right"), 4)
     0.6667
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic Part")
+    require_part(part)
     e = part.edge(edge)
     palm = _check_palm(palm)
     if not e.stable:
@@ -395,8 +394,7 @@ def mu_crit_table(part: Part, mus: Sequence[Any] = ()) -> MuCritTable:
     ``mus`` may hold strings (kept verbatim as the ``behavior`` keys, as given on a command line)
     or numbers (keyed by ``str(mu)``). Unstable edges get ``None`` and an empty ``behavior``.
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic Part")
+    require_part(part)
     if isinstance(mus, (str, int, float)):  # one value given bare
         mus = (mus,)
     if mus is None:

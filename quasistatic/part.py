@@ -46,6 +46,7 @@ __all__ = [
     "builtin_part",
     "load_part",
     "part_from_dict",
+    "require_part",
     "GEOMETRY_TOL",
     "COORDINATE_LIMIT",
     "MAX_VERTICES",
@@ -309,6 +310,22 @@ BUILTIN_PARTS: dict[str, dict[str, Any]] = {
     # regular, circumradius 1, edge 0 horizontal at the bottom
     "hexagon": {"vertices": _regular(6, -120.0)},
 }
+
+
+def require_part(part: Any, field: str = "part") -> Part:
+    """``part`` itself if it is a :class:`Part`; else an :class:`~quasistatic.errors.InputError`
+    naming ``field`` and the type given.
+
+    >>> require_part(builtin_part("triangle")).name
+    'triangle'
+    >>> require_part([[0, 0], [1, 0], [0, 1]])
+    Traceback (most recent call last):
+    ...
+    quasistatic.errors.InputError: part: got 'list', expected a quasistatic.Part
+    """
+    if not isinstance(part, Part):
+        raise InputError(field, type(part).__name__, "a quasistatic.Part")
+    return part
 
 
 def builtin_part(name: str) -> Part:

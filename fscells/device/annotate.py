@@ -32,11 +32,10 @@ from typing import Any
 
 import numpy as np
 
-from quasistatic.errors import InputError
 from quasistatic.palms.graph import Node, TransitionGraph, check_opening, transition_graph
 from quasistatic.palms.manipulator import check_palm
 from quasistatic.palms.plan import Plan, plan
-from quasistatic.part import Part
+from quasistatic.part import Part, require_part
 
 from .squeeze import _edge_index, check_mu, squeeze_configuration
 
@@ -115,8 +114,7 @@ class BaselineShape:
 
 def baseline_shape(part: Part, edge: Any, palm: Any) -> BaselineShape:
     """The :class:`BaselineShape` of stable ``edge`` on ``palm`` (InputError otherwise)."""
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     e = _edge_index(part, edge)
     pm = check_palm(palm)
     cfg = squeeze_configuration(part, e, pm, math.pi / 2)  # any opening: the shape is fixed

@@ -39,7 +39,7 @@ from quasistatic.palms.homing import (
     outcome_tables,
 )
 from quasistatic.palms.plan import VALIDATION_STEP
-from quasistatic.part import Part
+from quasistatic.part import Part, require_part
 
 from .annotate import (
     NOT_A_SQUEEZE,
@@ -169,8 +169,7 @@ def jam_aware_home(part: Part, goal: Any = None, *, mu: Any, sliding_transfer: b
     (True, [2.3562])
     """
     f = check_mu(mu)
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     if tables is None:
         tables = outcome_tables(part, sliding_transfer=sliding_transfer,
                                 min_opening=min_opening)

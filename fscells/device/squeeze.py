@@ -50,7 +50,7 @@ from quasistatic.palms.manipulator import (
     other_palm,
     resting_orientation,
 )
-from quasistatic.part import Part
+from quasistatic.part import Part, require_part
 
 from ..analysis import FSCellReport, analyze
 from ..planar import LinkEdgeContact, RevoluteChain, planar_system
@@ -149,8 +149,7 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
     Bad input raises InputError: not a Part, an edge index out of range or an unstable edge, a
     palm other than "left"/"right", an opening outside (0, pi].
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     e = _edge_index(part, edge)
     pm = check_palm(palm)
     phi = check_opening(opening)

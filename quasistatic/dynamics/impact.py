@@ -60,7 +60,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..part import Part
+from ..part import Part, require_part
 from ..wrench import _real, as_vec2, tangent_of
 
 __all__ = [
@@ -323,8 +323,7 @@ def part_impact(
     >>> round(r.energy_ratio, 12)
     1.0
     """
-    if not isinstance(part, Part):
-        raise InputError("part", part, "a quasistatic.Part")
+    require_part(part)
     p = as_vec2(point, "point")
     n = as_vec2(normal, "normal")
     norm = float(np.hypot(*n))
@@ -391,8 +390,7 @@ class EscapeResult:
 
 
 def _edge_and_vertex(part: Part, edge: Any, vertex: Any) -> tuple[int, int, float, float]:
-    if not isinstance(part, Part):
-        raise InputError("part", part, "a quasistatic.Part")
+    require_part(part)
     ed = part.edge(edge)
     if isinstance(vertex, (bool, np.bool_)) or not isinstance(vertex, (int, np.integer)):
         raise InputError(

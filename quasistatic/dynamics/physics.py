@@ -69,7 +69,7 @@ from ..palms.manipulator import (
 )
 from ..palms.plan import PlanStep
 from ..palms.simulate import execute
-from ..part import Part
+from ..part import Part, require_part
 from .sequence import MotionSequence
 
 __all__ = [
@@ -525,8 +525,7 @@ def simulate_sequence(part: Part, sequence: MotionSequence, *, speed: float = DE
     Returns a :class:`PhysicsResult`; raises :class:`~quasistatic.errors.InputError` on bad
     input and a one-line error naming the ``[sim]`` extra when mujoco is missing.
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     w_speed = _check_speed(speed)
     mu_v = check_mu(mu)
     mu_f = 0.0 if mu_v is None else float(mu_v)

@@ -59,7 +59,7 @@ from ..extras import require
 from ..numbers import whole_number
 from ..palms.graph import Node, check_mu
 from ..palms.simulate import execute
-from ..part import Part
+from ..part import Part, require_part
 from .physics import DEFAULT_DAMPING, DEFAULT_SPEED, simulate_sequence
 from .sequence import MotionSequence, controls_of
 
@@ -369,8 +369,7 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
     progress:
         Show a progress bar (tqdm) on stderr; default: when stderr is a terminal.
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     if engine not in ENGINES:
         raise InputError("engine", engine, "one of " + ", ".join(ENGINES))
     if not sequence.goals:

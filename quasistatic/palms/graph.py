@@ -59,7 +59,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..numbers import real_number
-from ..part import GEOMETRY_TOL, Part
+from ..part import GEOMETRY_TOL, Part, require_part
 
 __all__ = [
     "PALMS",
@@ -393,8 +393,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
     >>> [str(n) for n in g.components[0]], g.arcs[0].tilt, g.arcs[0].openings[0][1]
     (['0:left', '1:right'], 'cw', 2.0943951023931953)
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     check_graph_size(part)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     mu_f = check_mu(mu)
@@ -527,8 +526,7 @@ def lemma9_differences(part: Part, *, sliding_transfer: bool = True, min_opening
     from .partition import tilt_partitions
     from .tilt import _overlay, lemma9_intervals
 
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     sliding = bool(sliding_transfer)
     states = [Node(i, p) for i in part.stable_edges for p in PALMS]

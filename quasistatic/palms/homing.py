@@ -74,7 +74,7 @@ from typing import Any
 from ..errors import InputError
 from ..mu_crit import frictionally_unstable
 from ..numbers import whole_number
-from ..part import Part
+from ..part import Part, require_part
 from .graph import PALMS, Node, check_graph_size, check_mu, check_opening
 from .manipulator import baseline_tilt, other_palm, tilt_sense
 from .plan import VALIDATION_STEP, PlanStep, SqueezePredicate, controls_of, parse_state
@@ -252,8 +252,7 @@ class OutcomeTables:
 def outcome_tables(part: Part, *, sliding_transfer: bool = True,
                    min_opening: float = 0.0) -> OutcomeTables:
     """Motion set and frictionless outcome table of ``part`` (Thm. 16)."""
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
     states = tuple(Node(e, p) for p in PALMS for e in part.stable_edges)
     parts: dict[Node, tuple[TiltInterval, ...]] = {}
@@ -860,8 +859,7 @@ def home(part: Part, goal: Any = None, *, mu: Any = None, sliding_transfer: bool
     Returns a frozen :class:`HomingSequence`; ``found=False`` with a reason when no set reachable
     from the starts lies inside the goal. Bad input raises :class:`~quasistatic.errors.InputError`.
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     check_graph_size(part)  # the same MAX_GRAPH_EDGES as graphs and plans
     mu_v = check_mu(mu)
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
@@ -1036,8 +1034,7 @@ def power_set_graph(part: Part, *, sliding_transfer: bool = True, min_opening: f
     """
     from itertools import combinations
 
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     n_stable = len(part.stable_edges)
     if n_stable > MAX_POWER_SET_EDGES:
         raise InputError("part", f"{part.name} with {n_stable} stable edges",

@@ -52,7 +52,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import InputError
-from ..part import Part
+from ..part import Part, require_part
 from .graph import (
     PALMS,
     GraphArc,
@@ -571,8 +571,7 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
     out-of-range or unstable start edge, an out-of-range goal edge, a malformed state, a minimum
     opening outside [0, pi].
     """
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic.Part")
+    require_part(part)
     check_graph_size(part)
     s_edge, s_palm = parse_state(start, "start")
     g_edge, g_palm = parse_state(goal, "goal", allow_any=True)

@@ -77,7 +77,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..part import Part
+from ..part import Part, require_part
 from .energy import TRACK_TOL, _Cone, _descend, _Geometry, _resting
 from .manipulator import BETA_TOL, beta_max, check_opening, check_palm, other_palm, tilt_sense
 from .regions import _stay_interval
@@ -116,8 +116,7 @@ TILT_KINDS = ("transfer", "sliding-transfer", "blocked", "balanced")
 
 def check_stable_edge(part: Part, edge: Any, field: str = "edge") -> int:
     """``edge`` if it is an in-range *stable* edge of ``part``, else :class:`InputError`."""
-    if not isinstance(part, Part):
-        raise InputError("part", type(part).__name__, "a quasistatic Part")
+    require_part(part)
     e = part.edge(edge)
     if not e.stable:
         raise InputError(
