@@ -16,6 +16,7 @@ in ``notes/cone-manipulator.md``, sec. 10.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -1435,10 +1436,12 @@ FLICKER_WIDTH = 1e-7
 _BAD_PIECES = 8
 
 
-def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refined: dict,
-               xs: np.ndarray, keys: list[list[Any]], forbid: bool
+def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]],
+               refined: Sequence[dict], xs: np.ndarray, keys: list[list[Any]], forbid: bool
                ) -> dict[int, list[tuple[float, Any]]]:
-    """The model's outcome changes inside cells ``(j, i)`` whose chain the hops cannot follow
+    """The model's outcome changes inside cells ``(j, i)`` of start code ``starts[j]`` (its
+    located hop changes ``refined[j]``, its outcome keys at the grid ``keys[j]``) whose chain
+    the hops cannot follow
     (a hop that re-settles without moving). Between the located cuts of the cell's hops the
     outcome is taken from one batched model tilt in the middle and checked at both ends
     (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or the last
@@ -1450,7 +1453,7 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]], refine
     across such a split is located by multisection too."""
     pieces = []
     for j, i in bad:
-        cuts = sorted({c for (n, col), v in refined.items() if col == i for c, _ in v})
+        cuts = sorted({c for (n, col), v in refined[j].items() if col == i for c, _ in v})
         a, z = float(xs[i]), float(xs[i + 1])
         pts = [(a, True), *((c, True) for c in cuts), (z, True)]
         extra = [(a + (z - a) * t / _BAD_PIECES, False) for t in range(1, _BAD_PIECES)]
@@ -1581,13 +1584,21 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
             pm["todo"] = again
         if not any(pm["todo"] for pm in palms) and not loc.pending:
             break
+    # the cells the hops cannot follow, of both palms in one batch (the start's code gives the
+    # tilting palm)
+    first = np.cumsum([0] + [pm["starts"].size for pm in palms])
+    bad_all = [(int(first[g]) + j, i) for g, pm in enumerate(palms)
+               for j, i in sorted(pm["bad"] | set(pm["todo"]))]
+    if bad_all:
+        owner = [(pm, j) for pm in palms for j in range(pm["starts"].size)]
+        found = _bad_cells(b, np.concatenate([pm["starts"] for pm in palms]), bad_all,
+                           [pm["refined"] for pm, _ in owner], xs,
+                           [pm["keys"][j] for pm, j in owner], forbid)
+        for jg, changes in found.items():
+            pm, j = owner[jg]
+            pm["ends"][j] += changes
     for pm in palms:
-        bad_cells = pm["bad"] | set(pm["todo"])
         keys, ends = pm["keys"], pm["ends"]
-        if bad_cells:
-            for j, changes in _bad_cells(b, pm["starts"], sorted(bad_cells), pm["refined"], xs,
-                                         keys, forbid).items():
-                ends[j] += changes
         for j, (e, p) in enumerate(pm["mine"]):
             runs: list[list[Any]] = [[lo_lim, None, keys[j][0]]]
             for c, key_right in sorted(ends[j], key=lambda x: x[0]):
