@@ -6,7 +6,7 @@ interval, a node's hop depends only on (node, opening, direction of the tilt), s
 all 2m nodes are tabulated on :data:`HOP_GRID` openings per palm (:func:`_table_hops`, walked on
 per-opening breakpoint tables, :func:`_walk_tables`) and every start node's outcome follows by
 composition (:func:`_compose`). Each decision of a hop is the sign of a continuous condition of
-the opening (:func:`_hop_state`, :func:`_slope_conditions`); inside a grid cell a hop changes only
+the opening (:func:`_hop_state`, :func:`_slope_values`); inside a grid cell a hop changes only
 where one of them changes sign or at a four-point contact, and :func:`_locate_by_roots` finds
 those openings by the conditions' roots (:func:`_roots`). :func:`_hop_partitions` assembles the
 partitions that :func:`quasistatic.palms.partition.tilt_partitions` returns; the derivation is
@@ -508,21 +508,13 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: Any, forbid: bool,
     return values, nb, np.sin(d + nb) / k, np.sin(d - nb) / k
 
 
-def _slope_conditions(b: _Batch, c: np.ndarray, phi: np.ndarray, c_l: np.ndarray,
-                      c_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` at breakpoint ``c`` with the energy weights
-    ``c_l``, ``c_r``: :math:`U'(\theta_c^+) + tol` (< 0: the descent goes on past c) and
-    :math:`U'(\theta_c^-) - tol` (> 0: it goes back)."""
-    _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, c, phi)
-    return _slope_values(b, c_l, c_r, dl_l, dr_l, dl_r, dr_r)
-
-
 def _slope_values(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, dl_l: np.ndarray,
                   dr_l: np.ndarray, dl_r: np.ndarray, dr_r: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray]:
-    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` from the energy weights and the one-sided support
-    derivatives at a breakpoint (left ``dl``, right ``dr``, on the left and right palm):
-    :math:`c_L d^+_L + c_R d^+_R + tol` and :math:`c_L d^-_L + c_R d^-_R - tol`."""
+    r"""``_DOWN_PLUS`` and ``_DOWN_MINUS`` at a breakpoint c from the energy weights and the
+    one-sided support derivatives there (left ``dl``, right ``dr``, on the left and right palm):
+    :math:`U'(\theta_c^+) + tol = c_L d^+_L + c_R d^+_R + tol` (< 0: the descent goes on past
+    c) and :math:`U'(\theta_c^-) - tol = c_L d^-_L + c_R d^-_R - tol` (> 0: it goes back)."""
     return c_l * dr_l + c_r * dr_r + b.tol, c_l * dl_l + c_r * dl_r - b.tol
 
 
@@ -536,15 +528,23 @@ def _walk_slopes(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, walk: dict[str, An
 
 def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: np.ndarray,
                 s: float, forbid: bool) -> np.ndarray:
-    """Condition ``kind`` (:func:`_hop_state`, :func:`_slope_conditions` at breakpoint ``c``) of
+    """Condition ``kind`` (:func:`_hop_state`, :func:`_slope_values` at breakpoint ``c``) of
     the hop of node ``n`` at opening ``phi``, elementwise."""
-    values, _, c_l, c_r = _hop_state(b, n, phi, s, forbid)
     region = kind < _DOWN_PLUS
-    out = np.empty(phi.size)
-    out[region] = values[np.flatnonzero(region), kind[region]]
     i = np.flatnonzero(~region)
+    size = phi.size
+    # the breakpoint data of the nodes and of the slope conditions' breakpoints in one call
+    th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(
+        b, np.concatenate([n, c[i]]), np.concatenate([phi, phi[i]]))
+    free_minus, free_plus = _free_sides(b, phi, th[:size], (bl_l[:size], bl_r[:size]),
+                                        (ab_l[:size], ab_r[:size]), forbid)
+    values, _, c_l, c_r = _hop_state(b, n, phi, s, forbid, (
+        dl_l[:size], dr_l[:size], dl_r[:size], dr_r[:size], free_minus, free_plus))
+    out = np.empty(size)
+    out[region] = values[np.flatnonzero(region), kind[region]]
     if i.size:
-        plus, minus = _slope_conditions(b, c[i], phi[i], c_l[i], c_r[i])
+        plus, minus = _slope_values(b, c_l[i], c_r[i], dl_l[size:], dr_l[size:], dl_r[size:],
+                                    dr_r[size:])
         out[i] = np.where(kind[i] == _DOWN_PLUS, plus, minus)
     return out
 
@@ -675,7 +675,7 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     """``(moving, dipping)``; ``moving[n, i]``: the hop of node n may change inside the cell
     ``(xs[i], xs[i + 1])``:
     it differs at the cell's ends, or one of its conditions (:func:`_hop_state` and
-    :func:`_slope_conditions` at the breakpoints its descent visits at either end) changes
+    :func:`_slope_values` at the breakpoints its descent visits at either end) changes
     sign across the cell or may change sign twice inside it (:func:`_dips`, from the walk
     tables ``inner`` at :data:`_DIP_STEP` inside each cell's ends, confirmed at the dip by
     :func:`_at_dip`; ``dipping[n, i]`` marks those), or a four-point contact inside the cell
