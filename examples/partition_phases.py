@@ -1,0 +1,93 @@
+"""Where the exact tilt-outcome partitions spend their time: wall-clock share of each phase.
+
+Run:  PYTHONPATH=. .venv/bin/python examples/partition_phases.py [--size 20] [--parts 20]
+      [--seed 5] [--no-sliding-transfer] [--quick]
+
+For ``--parts`` random convex N-gons (those of ``examples/bench_graph.py``), each partitioned
+once (every stable state, both palms; :func:`quasistatic.palms.partition.tilt_partitions`), the
+time of each phase of the exact route (``quasistatic/palms/hops.py``) summed over the parts:
+
+* ``hop tables``: the per-opening breakpoint tables and every node's hop at the grid openings;
+* ``compose``: the chains of hops from each start at the grid openings;
+* ``moving``: which hops may change inside each grid cell (their conditions across the cell);
+* ``locate``: the openings where those hops change (roots of their conditions, one pass per
+  round, and the multisection of the changes no root marks);
+* ``cells``: the chains through each cell cut at the located changes;
+* ``model cells``: the cells whose chain the hops cannot follow, examined with the model;
+* ``rest``: the rest (one model tilt per elementary interval, snapping, runs).
+
+The phases are timed by wrapping the module's functions, which adds a little to each call.
+``--quick``: three 10-gons.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections import Counter
+from typing import Any
+
+import numpy as np
+from bench_graph import random_ngon
+
+import quasistatic.palms.hops as hops
+from quasistatic.palms.partition import tilt_partitions
+
+#: Phase name of each timed function of ``quasistatic.palms.hops`` (none of them calls another).
+PHASES = {
+    "_walk_tables": "hop tables",
+    "_compose": "compose",
+    "_moving": "moving",
+    "_subcells": "cells",
+    "_bad_cells": "model cells",
+}
+
+
+def _timed(acc: Counter, phase: str, f: Any) -> Any:
+    def g(*args: Any, **kwargs: Any) -> Any:
+        t = time.perf_counter()
+        try:
+            return f(*args, **kwargs)
+        finally:
+            acc[phase] += time.perf_counter() - t
+    return g
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", type=int, default=20, help="N of the random N-gons")
+    ap.add_argument("--parts", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=5)
+    ap.add_argument("--no-sliding-transfer", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="three 10-gons")
+    args = ap.parse_args()
+    size, count = (10, 3) if args.quick else (args.size, args.parts)
+    if size < 3 or count < 1:
+        ap.error("--size must be at least 3 and --parts at least 1")
+    acc: Counter = Counter()
+    for name, phase in PHASES.items():
+        setattr(hops, name, _timed(acc, phase, getattr(hops, name)))
+    table_init = hops._HopTable.__init__
+    hops._HopTable.__init__ = _timed(acc, "hop tables", table_init)  # type: ignore[method-assign]
+    hops._Locator.step = _timed(acc, "locate", hops._Locator.step)  # type: ignore[method-assign]
+    rng = np.random.default_rng(args.seed)
+    parts = [random_ngon(rng, size) for _ in range(count)]
+    total = 0.0
+    for k, part in enumerate(parts):
+        print(f"part {k + 1}/{count}", file=sys.stderr, flush=True)
+        nodes = [(e, p) for p in ("left", "right") for e in part.stable_edges]
+        t = time.perf_counter()
+        tilt_partitions(part, nodes, sliding_transfer=not args.no_sliding_transfer)
+        total += time.perf_counter() - t
+    acc["rest"] = total - sum(acc.values())
+    print(f"{count} random {size}-gons, "
+          f"{'no ' if args.no_sliding_transfer else ''}sliding transfers: "
+          f"{1e3 * total / count:.1f} ms per part")
+    for phase in ("hop tables", "compose", "moving", "locate", "cells", "model cells", "rest"):
+        share = 100 * acc[phase] / total
+        print(f"  {phase:12s} {1e3 * acc[phase] / count:8.1f} ms  {share:5.1f} %")
+
+
+if __name__ == "__main__":
+    main()
