@@ -71,15 +71,25 @@ def main() -> None:
     table_init = hops._HopTable.__init__
     hops._HopTable.__init__ = _timed(acc, "hop tables", table_init)  # type: ignore[method-assign]
     hops._Locator.step = _timed(acc, "locate", hops._Locator.step)  # type: ignore[method-assign]
+    examined = [0]
+    bad_cells = hops._bad_cells
+
+    def count_bad(b: Any, starts: Any, bad: list, *rest: Any) -> Any:
+        examined[0] += len(bad)
+        return bad_cells(b, starts, bad, *rest)
+
+    hops._bad_cells = count_bad
     rng = np.random.default_rng(args.seed)
     parts = [random_ngon(rng, size) for _ in range(count)]
     total = 0.0
+    pairs = 0
     for k, part in enumerate(parts):
         print(f"part {k + 1}/{count}", file=sys.stderr, flush=True)
         nodes = [(e, p) for p in ("left", "right") for e in part.stable_edges]
         t = time.perf_counter()
         tilt_partitions(part, nodes, sliding_transfer=not args.no_sliding_transfer)
         total += time.perf_counter() - t
+        pairs += len(nodes) * (hops.HOP_GRID + 1)  # the grid's cells, its two ends included
     acc["rest"] = total - sum(acc.values())
     print(f"{count} random {size}-gons, "
           f"{'no ' if args.no_sliding_transfer else ''}sliding transfers: "
@@ -87,6 +97,7 @@ def main() -> None:
     for phase in ("hop tables", "compose", "moving", "locate", "cells", "model cells", "rest"):
         share = 100 * acc[phase] / total
         print(f"  {phase:12s} {1e3 * acc[phase] / count:8.1f} ms  {share:5.1f} %")
+    print(f"(start, cell) pairs examined with the model: {examined[0]} of {pairs}")
 
 
 if __name__ == "__main__":
