@@ -41,6 +41,7 @@ downhill.
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -89,14 +90,20 @@ MOTION_TOL = 1e-7
 CERT_TOL = 1e-6
 
 _SENSE = {1: "ccw", -1: "cw", 0: None}
-_SOLVERS: dict[tuple[int, int, int], PersistentLP] = {}
+#: The persistent LPs of the motion classes, one per shape and thread: a Clarabel solver cannot
+#: be updated by two threads at once, so threads running motion queries side by side (a
+#: parameter sweep in a thread pool, a Dask worker's threads) each keep their own.
+_SOLVERS = threading.local()
 
 
 def _solver(n: int, m_eq: int, m_ub: int) -> PersistentLP:
+    mine: dict[tuple[int, int, int], PersistentLP] | None = getattr(_SOLVERS, "by_shape", None)
+    if mine is None:
+        mine = _SOLVERS.by_shape = {}
     key = (n, m_eq, m_ub)
-    lp = _SOLVERS.get(key)
+    lp = mine.get(key)
     if lp is None:
-        lp = _SOLVERS[key] = PersistentLP(n, m_eq, m_ub, nonneg=False)
+        lp = mine[key] = PersistentLP(n, m_eq, m_ub, nonneg=False)
     return lp
 
 

@@ -230,6 +230,29 @@ def test_angle_outside_two_pi_warns_once(capsys):
     assert code == 0 and err == ""  # within [-2 pi, 2 pi]: no warning
 
 
+def test_warnings_belong_to_their_command_and_threads_keep_their_own(monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+
+    from quasistatic.cli import framework
+
+    framework.warn_angle("--tilt", "45")  # outside a command: nothing to attach it to
+    assert framework._WARNINGS.get() is None
+    written: list[str] = []
+    monkeypatch.setattr(framework, "_write", lambda stream, text: written.append(text))
+
+    def motions(tilt: str) -> int:
+        return quasistatic_main(["motions", "rectangle-3x2", "--edge", "1", "--tilt", tilt,
+                                 "--mu", "0.9"])
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        codes = list(pool.map(motions, ["45", "0.1"] * 4))
+    assert codes == [0] * 8
+    # one warning per command run with --tilt 45, none from the others: no list is shared
+    warnings = [t for t in written if t.startswith("warning:")]
+    assert len(warnings) == 4 and all(w.startswith("warning: --tilt 45 ") for w in warnings)
+    assert framework._WARNINGS.get() is None
+
+
 @pytest.mark.parametrize("main, argv, option", [
     (quasistatic_main, ["tilt", "square", "--edge", "0", "--palm", "left", "--opening", "90"],
      "--opening"),

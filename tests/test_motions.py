@@ -200,3 +200,23 @@ def test_no_certified_class_is_a_solver_error_never_an_empty_answer(monkeypatch)
     monkeypatch.setattr(motions, "feasible_classes", uncertified)
     with pytest.raises(SolverError, match="no class has a margin above MOTION_TOL"):
         motions.feasible_motions(builtin_part("rectangle-3x2"), 0, 0.3, 0.5)
+
+
+def test_motion_queries_from_threads_side_by_side_agree_with_one_by_one():
+    # the motion LPs are kept per thread: a thread pool sweeping tilts gets the sequential answers
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(8)
+    queries = [(e, float(t), float(mu)) for e in RECT.stable_edges
+               for t, mu in zip(rng.uniform(-1.2, 1.2, 12), rng.uniform(0.0, 1.2, 12),
+                                strict=True)]
+
+    def motions(q: tuple[int, float, float]) -> tuple:
+        res = feasible_motions(RECT, *q)
+        return tuple(sorted(res.motions())), res.to_dict()
+
+    alone = [motions(q) for q in queries]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        together = list(pool.map(motions, queries * 3))
+    assert together == alone * 3
+    assert len({m for m, _ in alone}) > 1  # the sweep meets more than one kind of motion

@@ -14,6 +14,7 @@ from quasistatic.palms.partition import (
     batched_tilt,
     closed_form_openings,
     tilt_partition,
+    tilt_partitions,
 )
 from quasistatic.palms.tilt import (
     BALANCE_PROBE,
@@ -167,3 +168,32 @@ def test_symmetric_parts_partition_once_per_orbit(monkeypatch, sliding):
             ends = [x for iv in a for x in (iv.lo, iv.hi)]
             assert ends == pytest.approx([x for iv in b for x in (iv.lo, iv.hi)],
                                          abs=LOCATE_TOL), (name, n)
+
+
+def test_partitions_and_plans_from_threads_side_by_side_agree_with_one_by_one():
+    # the batch arrays (with their partitions) and the executor's geometry are kept for the last
+    # part as one tuple: threads working on different parts never get each other's
+    from concurrent.futures import ThreadPoolExecutor
+
+    from quasistatic.palms.plan import plan
+    from quasistatic.part import Part
+
+    names = ["triangle", "rectangle-3x2", "hexagon", "square"]
+
+    def fresh(name: str) -> Part:
+        p = builtin_part(name)
+        return Part.create(p.vertices, cg=p.cg, name=name)
+
+    def work(name: str) -> tuple:
+        part = fresh(name)
+        nodes = [(e, pl) for pl in ("left", "right") for e in part.stable_edges]
+        runs = tilt_partitions(part, nodes)
+        e = part.stable_edges[0]
+        goal = f"{part.stable_edges[-1]}:any"
+        return ({n: [(iv.lo, iv.hi, iv.to_edge, iv.to_palm) for iv in r] for n, r in runs.items()},
+                plan(part, f"{e}:left", goal).to_dict())
+
+    alone = [work(n) for n in names]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        together = list(pool.map(work, names * 3))
+    assert together == alone * 3

@@ -26,6 +26,7 @@ and the usage errors list them all.
 from __future__ import annotations
 
 import argparse
+import contextvars
 import importlib
 import json
 import math
@@ -135,8 +136,11 @@ ANGLE_WARN_RAD = 2 * math.pi
 
 #: The warnings of the command being run (:func:`warn_angle`): written to stderr, one line each,
 #: before its output; when the command refuses its input instead, they are folded into the one
-#: error line (an opening of 90 was probably meant in degrees: the error says so too).
-_WARNINGS: list[str] = []
+#: error line (an opening of 90 was probably meant in degrees: the error says so too). One list
+#: per :func:`main` call, in a context variable, so that commands run side by side (threads,
+#: tasks) keep their own.
+_WARNINGS: contextvars.ContextVar[list[str] | None] = contextvars.ContextVar("warnings",
+                                                                           default=None)
 
 
 def warn_angle(option: str, value: Any) -> None:
@@ -146,8 +150,9 @@ def warn_angle(option: str, value: Any) -> None:
         x = float(value)
     except (TypeError, ValueError):
         return
-    if math.isfinite(x) and abs(x) > ANGLE_WARN_RAD:
-        _WARNINGS.append(f"{option} {value} rad is outside [-2 pi, 2 pi]; angles are in "
+    pending = _WARNINGS.get()
+    if pending is not None and math.isfinite(x) and abs(x) > ANGLE_WARN_RAD:
+        pending.append(f"{option} {value} rad is outside [-2 pi, 2 pi]; angles are in "
                          f"radians ({x:g} deg would be {math.radians(x):.6g} rad)")
 
 
@@ -250,7 +255,18 @@ def run_cli(
             out.add_argument("--csv", action="store_true",
                              help="print the result as a CSV table (header row first)")
         commands[module.NAME] = module
-    _WARNINGS.clear()
+    warnings: list[str] = []
+    token = _WARNINGS.set(warnings)
+    try:
+        return _run(parser, tokens, prog, commands, warnings)
+    finally:
+        _WARNINGS.reset(token)
+
+
+def _run(parser: argparse.ArgumentParser, tokens: list[str], prog: str, commands: dict[str, Any],
+         warnings: list[str]) -> int:
+    """Parse ``tokens``, run the command and write its output or its one error line (the exit
+    status of :func:`run_cli`)."""
     try:
         args = parser.parse_args(tokens)
         if args.command is None:
@@ -264,21 +280,21 @@ def run_cli(
         else:
             text = module.format_text(result)
     except SolverError as err:
-        for w in _WARNINGS:
+        for w in warnings:
             _write(sys.stderr, f"warning: {w}\n")
         _write(sys.stderr, f"{prog}: solver failure: {err}\n")
         return 1
     except (QuasistaticError, ValueError) as err:
         msg = " ".join(str(err).split())
         line = msg if msg.startswith(prog) else f"{prog}: error: {msg}"
-        _write(sys.stderr, "".join([line, *(f"; note: {w}" for w in _WARNINGS)]) + "\n")
+        _write(sys.stderr, "".join([line, *(f"; note: {w}" for w in warnings)]) + "\n")
         return 2
     except (RecursionError, MemoryError, OverflowError) as err:
         # a safety net: inputs are checked against named limits before they get here
         what = type(err).__name__
         _write(sys.stderr, f"{prog}: error: the input is too large to compute ({what})\n")
         return 2
-    for w in _WARNINGS:
+    for w in warnings:
         _write(sys.stderr, f"warning: {w}\n")
     _write(sys.stdout, text + ("" if text.endswith("\n") else "\n"))
     return 0

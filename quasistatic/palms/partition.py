@@ -654,7 +654,7 @@ def tilt_partitions(part: Part, nodes: Any, *, sliding_transfer: bool = True,
     sliding = bool(sliding_transfer)
     lo_lim = float(min_opening)
     b = _batch_of(part)
-    cache = _CACHE[2]
+    cache = b.cache.setdefault("partitions", {})
     want = [(int(e), str(p)) for e, p in nodes]
     todo = [n for n in dict.fromkeys(want) if (n, sliding, lo_lim) not in cache]
     if todo:
@@ -697,15 +697,20 @@ def _shifted(runs: tuple[Any, ...], offset: int, m: int) -> tuple[Any, ...]:
                           iv.kind) for iv in runs)
 
 
-_CACHE: list[Any] = []
+#: The last part used and its batch arrays (which keep its partitions), as one tuple: read and
+#: replaced whole, so that threads partitioning different parts never mix them up.
+_LAST: tuple[Part, _Batch] | None = None
 
 
 def _batch_of(part: Part) -> _Batch:
     """The batch arrays of ``part`` (kept, with its partitions, for the last part used)."""
-    if _CACHE and _CACHE[0] is part:
-        return _CACHE[1]
-    _CACHE[:] = [part, _Batch(part), {}]
-    return _CACHE[1]
+    global _LAST
+    last = _LAST
+    if last is not None and last[0] is part:
+        return last[1]
+    b = _Batch(part)
+    _LAST = (part, b)
+    return b
 
 
 def _multisection(brackets: list[tuple[int, float, float, Any, Any]], evaluate: Any, q: int,

@@ -132,7 +132,9 @@ def _multi(flats: list[tuple[int, str]]) -> bool:
     return len({f[0] for f in flats}) > 1
 
 
-_GEOMETRY: list[Any] = []
+#: The last part executed and its geometry, as one tuple: read and replaced whole, so that
+#: threads executing different parts never mix them up.
+_GEOMETRY: tuple[Part, Any] | None = None
 
 
 def _geometry(part: Part) -> tuple[_Geometry, list[list[float]], list[list[float]], list[float],
@@ -140,12 +142,14 @@ def _geometry(part: Part) -> tuple[_Geometry, list[list[float]], list[list[float
     """``_Geometry(part)``, ``geo.r``, ``geo.jr``, ``geo.alpha`` as Python lists and the largest
     vertex distance from the CG; kept for the last part (a plan executes one part many times;
     parts are immutable, and the executor only reads these)."""
-    if _GEOMETRY and _GEOMETRY[0] is part:
-        return _GEOMETRY[1]
+    global _GEOMETRY
+    last = _GEOMETRY
+    if last is not None and last[0] is part:
+        return last[1]
     geo = _Geometry(part)
     rl = geo.r.tolist()
     hit = (geo, rl, geo.jr.tolist(), geo.alpha.tolist(), max(math.hypot(x, y) for x, y in rl))
-    _GEOMETRY[:] = [part, hit]
+    _GEOMETRY = (part, hit)
     return hit
 
 
