@@ -130,7 +130,7 @@ def test_every_run_has_the_scalar_model_outcome(n, seed):
     narrow = 0
     for sliding in (True, False):
         nodes = [(e, p) for e in part.stable_edges for p in ("left", "right")]
-        P._CACHE.clear()
+        P._LAST = None  # partition afresh (the cache keeps the last part)
         for (e, p), runs in tilt_partitions(part, nodes, sliding_transfer=sliding).items():
             for iv in runs:
                 x = 0.5 * (iv.lo + iv.hi)
