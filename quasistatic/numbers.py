@@ -102,6 +102,24 @@ def real_number(value: Any, field: str, expected: str, limit: float | None = Non
     return x
 
 
+def is_integer(value: Any) -> bool:
+    """Whether ``value`` is a Python or numpy integer (a bool is not).
+
+    >>> is_integer(3), is_integer(np.int64(3)), is_integer(True), is_integer(3.0)
+    (True, True, False, False)
+    """
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def is_real(value: Any) -> bool:
+    """Whether ``value`` is a Python or numpy integer or float (a bool is not).
+
+    >>> is_real(0.5), is_real(np.float32(0.5)), is_real(False), is_real("0.5")
+    (True, True, False, False)
+    """
+    return isinstance(value, _NUMBER_TYPES) and not isinstance(value, (bool, np.bool_))
+
+
 def whole_number(value: Any, field: str, lo: int = 0) -> int:
     """``value`` (a Python or numpy int, not a bool, float or string) at least ``lo``, as an
     int, else InputError.
@@ -114,7 +132,6 @@ def whole_number(value: Any, field: str, lo: int = 0) -> int:
     ...     print(err)
     trials: got 2.5, expected a whole number >= 1
     """
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or int(
-            value) < lo:
+    if not is_integer(value) or int(value) < lo:
         raise InputError(field, value, f"a whole number >= {lo}")
     return int(value)

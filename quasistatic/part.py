@@ -347,8 +347,8 @@ def part_from_dict(doc: Any, source: str = "part") -> Part:
             source, sorted(unknown), 'only the keys "name", "vertices", "cg", "radius_of_gyration"'
         )
     rho = doc.get("radius_of_gyration")
-    if rho is not None and (isinstance(rho, bool) or not isinstance(rho, (int, float))):
-        raise InputError("part.radius_of_gyration", rho, "a finite number > 0")
+    if rho is not None:
+        rho = real_number(rho, "part.radius_of_gyration", "a finite number > 0")
     name = doc.get("name", "part")
     if not isinstance(name, str):
         raise InputError("part.name", name, "a string")

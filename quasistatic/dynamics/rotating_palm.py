@@ -63,6 +63,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError, SolverError
+from ..numbers import is_real
 from ..wrench import _real
 from .impact import _restitution  # the one restitution check of the impact model
 
@@ -394,7 +395,7 @@ def rotating_palm(
     if start_palm not in _PALMS:
         raise InputError("start_palm", start_palm, '"left" or "right"')
     th0 = _real(theta0, "theta0", "an angle in radians")
-    if palm_length is None or (isinstance(palm_length, (int, float)) and palm_length == math.inf):
+    if palm_length is None or (is_real(palm_length) and palm_length == math.inf):
         length = math.inf
     else:
         length = _real(palm_length, "palm_length", "a palm length > distance")

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError
+from ..numbers import real_number
 from ..palms.graph import Node
 from ..palms.manipulator import check_cone
 from ..palms.plan import Plan, PlanStep, parse_state
@@ -106,8 +107,8 @@ def _step(doc: Any, k: int) -> PlanStep:
     if motion not in _MOTIONS:
         raise InputError(f"steps[{k}].motion", motion, "one of " + ", ".join(_MOTIONS))
     margin = doc.get("margin")
-    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))):
-        raise InputError(f"steps[{k}].margin", margin, "a tilt's opening margin (rad) or null")
+    if margin is not None:
+        margin = real_number(margin, f"steps[{k}].margin", "a tilt's opening margin (rad) or null")
     return PlanStep(str(motion), _cone(doc["start"], f"steps[{k}].start"),
                     _cone(doc["end"], f"steps[{k}].end"),
                     None if margin is None else float(margin))

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError
+from ..numbers import is_integer
 from ..wrench import _real
 from .rotating_palm import (
     WORKED_EXAMPLE,
@@ -189,8 +190,9 @@ def max_palm_speed(
     hi = _speed(speed_max, "speed_max")
     if hi <= lo:
         raise InputError("speed_max", speed_max, f"a speed > speed_min ({lo})")
-    if isinstance(grid, bool) or not isinstance(grid, int) or grid < 2:
+    if not is_integer(grid) or grid < 2:
         raise InputError("grid", grid, "an integer >= 2")
+    grid = int(grid)
     tol_ = _speed(tol, "tol")
     runs = 0
 

@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import InputError
+from ..numbers import is_integer, real_number
 from ..part import Part, require_part
 from .graph import (
     PALMS,
@@ -212,8 +213,9 @@ def parse_state(spec: Any, field_name: str, *, allow_any: bool = False) -> tuple
         edge, palm = spec
         if palm is None and allow_any:
             palm = "any"
-        if isinstance(edge, bool) or not isinstance(edge, int) or not isinstance(palm, str):
+        if not is_integer(edge) or not isinstance(palm, str):
             raise InputError(field_name, spec, expected)
+        edge = int(edge)
     else:
         raise InputError(field_name, spec, expected)
     if palm not in palms:
@@ -584,8 +586,7 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("start", start, "a stable edge (stable edges: "
                          + ", ".join(str(i) for i in part.stable_edges) + ")")
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
-    if (isinstance(margin, bool) or not isinstance(margin, (int, float))
-            or not 0.0 < float(margin) < 0.5 * math.pi):
+    if not 0.0 < real_number(margin, "margin", "a plan margin in (0, pi/2) rad") < 0.5 * math.pi:
         raise InputError("margin", margin, "a plan margin in (0, pi/2) rad")
     margin = float(margin)
     if accept_squeeze is not None and not callable(accept_squeeze):

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError
+from ..numbers import real_number
 from ..part import Part
 from .energy import (
     ANGLE_TOL,
@@ -332,8 +333,10 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     e0 = part.edge(start_edge).index
     p0 = check_palm(start_palm, "start_palm")
     pts = _controls(controls)
-    if isinstance(step, bool) or not isinstance(step, (int, float)) or not 0 < step <= 0.5:
-        raise InputError("step", step, "an increment in (0, 0.5] rad")
+    expected_step = "an increment in (0, 0.5] rad"
+    if not 0 < real_number(step, "step", expected_step) <= 0.5:
+        raise InputError("step", step, expected_step)
+    step = float(step)
     geo, rl, jl, al, radius = _geometry(part)
     tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
     # candidate support vertices for the plain increments: valid for cand_node, openings within
