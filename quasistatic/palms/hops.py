@@ -1441,11 +1441,11 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]],
                ) -> dict[int, list[tuple[float, Any]]]:
     """The model's outcome changes inside cells ``(j, i)`` of start code ``starts[j]`` (its
     located hop changes ``refined[j]``, its outcome keys at the grid ``keys[j]``) whose chain
-    the hops cannot follow
-    (a hop that re-settles without moving). Between the located cuts of the cell's hops the
-    outcome is taken from one batched model tilt in the middle and checked at both ends
-    (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or the last
-    one differs from the cell's end, the change between them is located by multisection.
+    the hops cannot follow (a hop that re-settles without moving). Between the located cuts of
+    the cell's hops the outcome is taken from one batched model tilt in the middle and checked
+    at both ends (2 * FLICKER_WIDTH inside); where two probes in a row differ inside a piece, or
+    the last one differs from the cell's end, the change between them is located by
+    multisection. All cells go in one batch, whichever palm their start is on.
 
     The hops do not decide the chain there (a hop on it depends on more than its node and the
     opening, at an end of the cell or inside), so the located cuts need not be the only openings
