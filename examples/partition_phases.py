@@ -1,9 +1,11 @@
 """Where the exact tilt-outcome partitions spend their time: wall-clock share of each phase.
 
 Run:  PYTHONPATH=. .venv/bin/python examples/partition_phases.py [--size 20] [--parts 20]
-      [--seed 5] [--no-sliding-transfer] [--quick]
+      [--seed 5] [--family ellipse|star|near-regular|round] [--no-sliding-transfer] [--quick]
 
-For ``--parts`` random convex N-gons (those of ``examples/bench_graph.py``), each partitioned
+For ``--parts`` random N-gons of ``--family`` (those of ``examples/bench_graph.py``: ``ellipse``,
+the default, convex N-gons with the CG displaced; ``round``, near-regular N-gons with every edge
+stable, the benchmark's "round 40-gon"; ``star`` and ``near-regular``), each partitioned
 once (every stable state, both palms; :func:`quasistatic.palms.partition.tilt_partitions`), the
 time of each phase of the exact route (``quasistatic/palms/hops.py``) summed over the parts:
 
@@ -29,7 +31,7 @@ from collections import Counter
 from typing import Any
 
 import numpy as np
-from bench_graph import random_ngon
+from bench_graph import polygon_families
 
 import quasistatic.palms.hops as hops
 from quasistatic.palms.partition import tilt_partitions
@@ -59,6 +61,7 @@ def main() -> None:
     ap.add_argument("--size", type=int, default=20, help="N of the random N-gons")
     ap.add_argument("--parts", type=int, default=20)
     ap.add_argument("--seed", type=int, default=5)
+    ap.add_argument("--family", choices=sorted(polygon_families()), default="ellipse")
     ap.add_argument("--no-sliding-transfer", action="store_true")
     ap.add_argument("--quick", action="store_true", help="three 10-gons")
     args = ap.parse_args()
@@ -80,7 +83,8 @@ def main() -> None:
 
     hops._bad_cells = count_bad
     rng = np.random.default_rng(args.seed)
-    parts = [random_ngon(rng, size) for _ in range(count)]
+    make = polygon_families()[args.family]
+    parts = [make(rng, size) for _ in range(count)]
     total = 0.0
     pairs = 0
     for k, part in enumerate(parts):
@@ -91,7 +95,7 @@ def main() -> None:
         total += time.perf_counter() - t
         pairs += len(nodes) * (hops.HOP_GRID + 1)  # the grid's cells, its two ends included
     acc["rest"] = total - sum(acc.values())
-    print(f"{count} random {size}-gons, "
+    print(f"{count} random {size}-gons ({args.family}), "
           f"{'no ' if args.no_sliding_transfer else ''}sliding transfers: "
           f"{1e3 * total / count:.1f} ms per part")
     for phase in ("hop tables", "compose", "moving", "locate", "cells", "model cells", "rest"):
