@@ -212,6 +212,18 @@ class _HopTable:
         return (int(self.next[code, col]), bool(self.crossed[code, col]),
                 bool(self.last[code, col]))
 
+    def jobs(self, pairs: list[tuple[int, int]], xs: list[float]
+             ) -> list[tuple[int, int, float, float, tuple, tuple]]:
+        """The jobs ``(code, col, xs[col], xs[col + 1], hop at col, hop at col + 1)`` of the
+        ``(code, col)`` pairs: :meth:`hop` at both ends of each cell, gathered at once."""
+        if not pairs:
+            return []
+        n, i = np.array(pairs, dtype=np.intp).T
+        ends = [list(zip(self.next[n, c].tolist(), self.crossed[n, c].tolist(),
+                         self.last[n, c].tolist(), strict=True)) for c in (i, i + 1)]
+        return [(a, k, xs[k], xs[k + 1], h0, h1)
+                for (a, k), h0, h1 in zip(pairs, ends[0], ends[1], strict=True)]
+
 
 def _compose(b: _Batch, table: _HopTable, starts: np.ndarray, s: float
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
@@ -930,6 +942,9 @@ class _Locator:
                  groups: list[tuple[_HopTable, float, np.ndarray | None]], forbid: bool) -> None:
         self.b, self.walk, self.xs, self.groups, self.forbid = b, walk, xs, groups, forbid
         self.cf, self.c1, self.c2 = _four_point_contacts(b)
+        # the contacts as Python values (the per-job bookkeeping below reads them one by one)
+        self.c1l, self.c2l = self.c1.tolist(), self.c2.tolist()
+        self.contact = list(zip(self.cf.tolist(), self.c1l, self.c2l, strict=True))
         self.by_cell: dict[int, list[int]] = {}
         for t, i in enumerate((np.searchsorted(xs, self.cf) - 1).tolist()):
             self.by_cell.setdefault(i, []).append(t)
@@ -959,18 +974,23 @@ class _Locator:
 
     def touching(self, j: int, codes: np.ndarray) -> set[int]:
         """The four-point contacts in job j's cell of the breakpoints ``codes`` marks."""
-        c1, c2 = self.c1, self.c2
+        c1, c2 = self.c1l, self.c2l
         return {t for t in self.by_cell.get(self.jobs[j][1], ()) if codes[c1[t]] or codes[c2[t]]}
 
     def add(self, g: int, jobs: list[tuple[int, int, float, float, tuple, tuple]]) -> None:
+        if not jobs:
+            return
         dipping = self.groups[g][2]
-        for job in jobs:
+        n, i = np.array([job[:2] for job in jobs], dtype=np.intp).T
+        rows = self.nears[g][n, i]  # a new array: each job's row is its own
+        dips = [True] * len(jobs) if dipping is None else dipping[n, i].tolist()
+        for job, row, dip in zip(jobs, rows, dips, strict=True):
             j = len(self.jobs)
             self.jobs.append(job)
             self.gid.append(g)
-            self.cand.append(self.nears[g][job[0], job[1]].copy())
-            self.use.append(self.touching(j, self.cand[j]))
-            self.dip.append(True if dipping is None else bool(dipping[job[0], job[1]]))
+            self.cand.append(row)
+            self.use.append(self.touching(j, row))
+            self.dip.append(dip)
             self.passes.append(0)
             self.pending.append(j)
 
@@ -981,9 +1001,9 @@ class _Locator:
         self.pending = []
         if not todo:
             return outs
-        cf, c1, c2 = self.cf, self.c1, self.c2
         s_job = np.array([self.groups[g][1] for g in self.gid], dtype=float)
-        contacts = [sorted([(float(cf[t]), int(c1[t]), int(c2[t])) for t in self.use[j]]
+        contact = self.contact
+        contacts = [sorted([contact[t] for t in self.use[j]]
                            + [(x, c, c) for x, c in
                               self.balance[self.gid[j]].get(jobs[j][1], [])])
                     for j in todo]
@@ -1547,8 +1567,11 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                                                      strict=True)}
         cells = [(j, i) for j in range(starts.size) for i in range(k - 1)
                  if keys[j][i] != keys[j][i + 1] or chain_moves[j, i] or (j, i) in unknown]
-        need = {(int(n), i) for j, i in cells
-                for n in np.flatnonzero((on_chain[j, i] | on_chain[j, i + 1]) & moving[:, i])}
+        need: set[tuple[int, int]] = set()
+        if cells:
+            cj, ci = np.array(cells, dtype=np.intp).T
+            rows, nodes_ = np.nonzero((on_chain[cj, ci] | on_chain[cj, ci + 1]) & moving[:, ci].T)
+            need = set(zip(nodes_.tolist(), ci[rows].tolist(), strict=True))
         palms.append({"mine": mine, "s": s, "table": table, "starts": starts, "keys": keys,
                       "moving": moving, "moving_cols": moving.T.tolist(),  # per column
                       "dipping": dipping, "need": need, "todo": list(cells),
@@ -1559,11 +1582,12 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
     loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid)
     for pm in palms:
         pm["added"] = set()
+    xs_list = xs.tolist()
     for _ in range(4 * b.m + 4 + _CONTACT_PASSES):
         for g, pm in enumerate(palms):
             table = pm["table"]
-            jobs = [(n, i, float(xs[i]), float(xs[i + 1]), table.hop(n, i), table.hop(n, i + 1))
-                    for n, i in sorted(pm["need"] - pm["added"]) if (n, i) not in pm["refined"]]
+            jobs = table.jobs([(n, i) for n, i in sorted(pm["need"] - pm["added"])
+                               if (n, i) not in pm["refined"]], xs_list)
             pm["added"] |= {(job[0], job[1]) for job in jobs}
             loc.add(g, jobs)
         for pm, got in zip(palms, loc.step(), strict=True):
