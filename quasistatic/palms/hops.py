@@ -1007,15 +1007,16 @@ class _Locator:
                            + [(x, c, c) for x, c in
                               self.balance[self.gid[j]].get(jobs[j][1], [])])
                     for j in todo]
+        cand = np.array([self.cand[j] for j in todo])
         res, seen, inside = _locate_pass(
-            b, self.walk, self.xs, [jobs[j] for j in todo], contacts,
-            np.array([self.cand[j] for j in todo]), s_job[todo], self.forbid,
-            np.array([self.dip[j] for j in todo], dtype=bool))
-        for j, r, v, ins in zip(todo, res, seen, inside, strict=True):
+            b, self.walk, self.xs, [jobs[j] for j in todo], contacts, cand, s_job[todo],
+            self.forbid, np.array([self.dip[j] for j in todo], dtype=bool))
+        # the jobs whose pieces stood on breakpoints whose conditions were not solved
+        grew = (np.array(seen) & ~cand).any(axis=1).tolist()
+        for j, r, v, ins, new_codes in zip(todo, res, seen, inside, grew, strict=True):
             self.passes[j] += 1
             extra = self.touching(j, v) - self.use[j]
-            new_codes = v & ~self.cand[j]
-            if extra or new_codes.any():
+            if extra or new_codes:
                 if self.passes[j] >= _CONTACT_PASSES:
                     self.failed.append(j)
                 else:
