@@ -36,6 +36,7 @@ from .partition import (
     _descend,
     _exit_step,
     _free_sides,
+    _half_opening,
     _keys,
     _multisect,
     _multisection,
@@ -45,8 +46,8 @@ from .partition import (
     _resting,
     _stay,
     _stay_from,
-    _stay_parts,
     _stay_terms,
+    _weights,
     _wrap,
     closed_form_openings,
     four_point_contacts,
@@ -144,8 +145,8 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     m2, k = 2 * b.m, phi.size
     if t is None:
         t = _walk_tables(b, phi)
-    d, tol, pa, qa, pb, qb = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
-                                         t["dr_r"], b.size)
+    d, tol, pa, qa, pb, qb, _ = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
+                                            t["dr_r"], b.size)
     shape = (m2, k)
     # the region intervals do not depend on the tilt direction: kept with the tables
     key = "stay_forbid" if forbid else "stay"
@@ -477,7 +478,7 @@ def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
     ``(d, a0, a1, b0, b1, smax_a, smax_b, k)``: the half-opening, the ends of the intervals where
     each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
     the energy weights' denominator."""
-    d, tol, pa, qa, pb, qb, k = _stay_parts(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    d, tol, pa, qa, pb, qb, k = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
     _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
     _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
     smax_a = _sinusoid_max(pa, qa, d) + tol
@@ -517,7 +518,7 @@ def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: Any, forbid: bool,
     values[:, _GAP] = gap
     values[:, _VALID_A] = valid_a
     values[:, _VALID_B] = valid_b
-    return values, nb, np.sin(d + nb) / k, np.sin(d - nb) / k
+    return (values, nb, *_weights(d, k, nb))
 
 
 def _slope_values(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, dl_l: np.ndarray,
@@ -808,7 +809,7 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         fp = ahead(th, cols, np.ones(n, dtype=bool), kr_l, kr_r)
     else:
         fm = fp = np.zeros(n, dtype=bool)
-    *terms, kk = _stay_parts(ph, dl_l, dr_l, dl_r, dr_r, b.size)
+    *terms, kk = _stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size)
     valid, lo, hi = _stay_from(*terms, fm, fp)
     d = terms[0]
     stays, nb, last = _exit_step(valid, lo, hi, d, s)
@@ -816,7 +817,7 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
     nxt[~valid] = _UNSURE
     crossed = np.zeros(n, dtype=bool)
     act = np.flatnonzero(valid & ~stays)
-    c_l, c_r = np.sin(d + nb) / kk, np.sin(d - nb) / kk
+    c_l, c_r = _weights(d, kk, nb)
     cur = codes.copy()
     data = (dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r)
     here = [a[act] for a in data]
@@ -867,9 +868,8 @@ def _walk(b: _Batch, t: dict[str, np.ndarray], start: np.ndarray, cols: np.ndarr
     """The descent of U from the breakpoint of ``start`` at the cone ``(phi, nb)`` on the walk
     tables ``t`` (column ``cols``): (node code it stops at or ``_UNSURE``, sliding transfer
     crossed). Marks ``visited[start, col, code]`` if given."""
-    dg = 0.5 * (math.pi - phi)
-    kk = 2.0 * np.sin(0.5 * phi) * np.sin(dg)
-    c_l, c_r = np.sin(dg + nb) / kk, np.sin(dg - nb) / kk
+    dg, _, kk = _half_opening(phi)
+    c_l, c_r = _weights(dg, kk, nb)
     cur = start.copy()
     cr = np.zeros(start.size, dtype=bool)
     stop = np.full(start.size, -1)

@@ -138,6 +138,23 @@ def _wrap(x: np.ndarray) -> np.ndarray:
     return y
 
 
+def _half_opening(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""The half-opening :math:`d = (\pi - \phi) / 2` of the cone of opening :math:`\phi`,
+    :math:`\sin d`, and the energy weights' denominator :math:`k = 2 \sin(\phi / 2) \sin d`
+    (:func:`_weights`)."""
+    d = 0.5 * (math.pi - phi)
+    sd = np.sin(d)
+    return d, sd, 2.0 * np.sin(0.5 * phi) * sd
+
+
+def _weights(d: np.ndarray, k: np.ndarray, beta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""The energy weights of the two palms at tilt :math:`\beta`:
+    :math:`c_L = \sin(d + \beta) / k`, :math:`c_R = \sin(d - \beta) / k`
+    (:func:`_half_opening`); :math:`U' = c_L d_L + c_R d_R` from the palms' support
+    derivatives."""
+    return np.sin(d + beta) / k, np.sin(d - beta) / k
+
+
 class _Cones:
     """Cone arrays: palm angles, normals, weights (energy._Cone for each column)."""
 
@@ -149,10 +166,8 @@ class _Cones:
         self.psi_r = 0.5 * (math.pi - phi) + beta
         self.nlx, self.nly = np.sin(self.psi_l), -np.cos(self.psi_l)
         self.nrx, self.nry = -np.sin(self.psi_r), np.cos(self.psi_r)
-        delta = 0.5 * (math.pi - phi)
-        k = 2.0 * np.sin(0.5 * phi) * np.sin(delta)
-        self.c_l = np.sin(delta + beta) / k
-        self.c_r = np.sin(delta - beta) / k
+        delta, _, k = _half_opening(phi)
+        self.c_l, self.c_r = _weights(delta, k, beta)
 
     def take(self, idx: np.ndarray) -> _Cones:
         out = _Cones.__new__(_Cones)
@@ -415,19 +430,13 @@ def _bp_data(b: _Batch, code: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, 
 
 def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.ndarray,
                 dr_r: np.ndarray, size: float) -> tuple[np.ndarray, ...]:
-    """The two sinusoids of the region's conditions in beta: ``U'(-) <= 0`` is
+    r"""The two sinusoids of the region's conditions in beta and the energy weights'
+    denominator: ``(d, tol, pa, qa, pb, qb, k)``. ``U'(-) <= 0`` is
     ``pa cos(beta) + qa sin(beta) >= -tol`` and ``U'(+) >= 0`` is ``pb cos + qb sin >= -tol``
-    (``x sin(d + beta) + y sin(d - beta) = (x + y) sin d cos beta + (x - y) cos d sin beta``)."""
-    return _stay_parts(phi, dl_l, dr_l, dl_r, dr_r, size)[:6]
-
-
-def _stay_parts(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.ndarray,
-                dr_r: np.ndarray, size: float) -> tuple[np.ndarray, ...]:
-    r""":func:`_stay_terms` and the energy weights' denominator
-    :math:`k = 2 \sin(\phi / 2) \sin d`: ``(d, tol, pa, qa, pb, qb, k)``."""
-    d = 0.5 * (math.pi - phi)
-    sd, cd = np.sin(d), np.cos(d)
-    k = 2.0 * np.sin(0.5 * phi) * sd
+    (``x sin(d + beta) + y sin(d - beta) = (x + y) sin d cos beta + (x - y) cos d sin beta``;
+    :math:`k = 2 \sin(\phi / 2) \sin d`, :func:`_half_opening`)."""
+    d, sd, k = _half_opening(phi)
+    cd = np.cos(d)
     tol = SLOPE_TOL * size * k
     return (d, tol, -(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, (dr_l + dr_r) * sd,
             (dr_l - dr_r) * cd, k)
@@ -450,7 +459,8 @@ def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
     """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
     th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, code, phi)
     free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
-    return _stay_from(*_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size), free_minus, free_plus)
+    return _stay_from(*_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)[:6], free_minus,
+                      free_plus)
 
 
 def _free_sides(b: _Batch, phi: np.ndarray, th: np.ndarray, below: tuple, above: tuple,
