@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import is_integer
 from quasistatic.part import GEOMETRY_TOL, Part
 from quasistatic.wrench import tangent_of
 
@@ -200,17 +201,17 @@ def _unit2(v: Any, field_name: str) -> np.ndarray:
 
 
 def _vertex(part: Part, k: Any, field_name: str) -> np.ndarray:
-    if (isinstance(k, bool) or not isinstance(k, (int, np.integer))
+    if (not is_integer(k)
             or not 0 <= k < len(part.vertices)):
         raise InputError(field_name, k, f"a vertex index 0..{len(part.vertices) - 1}")
     return np.asarray(part.vertices[int(k)], dtype=float)
 
 
 def _chain(chains: Sequence[RevoluteChain], k: Any, link: Any, where: str) -> RevoluteChain:
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < len(chains):
+    if not is_integer(k) or not 0 <= k < len(chains):
         raise InputError(f"{where}.chain", k, f"a chain index 0..{len(chains) - 1}")
     ch = chains[int(k)]
-    if (isinstance(link, bool) or not isinstance(link, (int, np.integer))
+    if (not is_integer(link)
             or not 0 <= link < len(ch.joints)):
         raise InputError(f"{where}.link", link, f"a link index 0..{len(ch.joints) - 1}")
     return ch

@@ -75,7 +75,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
-from quasistatic.numbers import real_array, real_number
+from quasistatic.numbers import is_integer, real_array, real_number
 from quasistatic.wrench import contact_wrench
 
 __all__ = [
@@ -302,8 +302,7 @@ class ContactSystem:
     geometry_violations: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        if (isinstance(self.dimension, bool) or not isinstance(self.dimension, (int, np.integer))
-                or self.dimension not in (2, 3)):
+        if not is_integer(self.dimension) or self.dimension not in (2, 3):
             raise InputError("dimension", self.dimension, "2 (planar) or 3 (spatial)")
         object.__setattr__(self, "dimension", int(self.dimension))
         contacts = tuple(self.contacts)

@@ -50,7 +50,7 @@ import numpy as np
 
 from .cone import PersistentLP, _lp_highs, contains
 from .errors import InputError, SolverError
-from .numbers import real_number
+from .numbers import is_real, real_number
 from .part import Part, require_part
 from .reuleaux import (
     MotionClass,
@@ -137,7 +137,7 @@ MAX_MU = 1e6
 
 
 def _check_mu(mu: Any) -> float:
-    if isinstance(mu, bool) or not isinstance(mu, (int, float, np.integer, np.floating)):
+    if not is_real(mu):
         raise InputError("mu", mu, "a friction coefficient >= 0")
     try:
         value = float(mu)

@@ -37,7 +37,7 @@ import numpy as np
 
 from .errors import InputError
 from .files import read_json_file
-from .numbers import real_array, real_number
+from .numbers import is_integer, real_array, real_number
 
 __all__ = [
     "Edge",
@@ -246,7 +246,7 @@ class Part:
     def edge(self, i: Any) -> Edge:
         """Edge ``i``, with a precise error for an index out of range."""
         m = len(self.edges)
-        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= int(i) < m:
+        if not is_integer(i) or not 0 <= int(i) < m:
             raise InputError("edge", i, f"an integer edge index in [0, {m - 1}]")
         return self.edges[int(i)]
 

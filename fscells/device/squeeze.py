@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import is_real
 from quasistatic.palms.manipulator import (
     CONTACT_TOL,
     FLAT_TOL,
@@ -78,7 +79,7 @@ CLOSING_SPEED = 1.0
 
 def check_mu(mu: Any, field: str = "mu") -> float:
     """A friction coefficient: a finite number >= 0."""
-    if isinstance(mu, bool) or not isinstance(mu, (int, float, np.integer, np.floating)):
+    if not is_real(mu):
         raise InputError(field, mu, "a friction coefficient >= 0")
     v = float(mu)
     if not math.isfinite(v) or v < 0.0:

@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
-from quasistatic.numbers import real_number
+from quasistatic.numbers import is_integer, real_number
 from quasistatic.wrench import tangent_of
 
 __all__ = [
@@ -129,7 +129,7 @@ class Contact:
     name: str = ""
 
     def __post_init__(self) -> None:
-        if isinstance(self.finger, bool) or not isinstance(self.finger, (int, np.integer)):
+        if not is_integer(self.finger):
             raise InputError("contact.finger", self.finger, "a non-negative integer")
         if self.finger < 0:
             raise InputError("contact.finger", self.finger, "a non-negative integer")
@@ -340,7 +340,7 @@ def friction_cone(
     alpha = real_number(alpha, "alpha", "a friction angle in [0, pi/2)")
     if not 0 <= alpha < np.pi / 2:
         raise InputError("alpha", alpha, "a friction angle in [0, pi/2)")
-    if (isinstance(edges, bool) or not isinstance(edges, (int, np.integer))
+    if (not is_integer(edges)
             or edges < MIN_CONE_EDGES):
         raise InputError("edges", edges, f"an integer >= {MIN_CONE_EDGES}")
     L = int(edges)

@@ -60,6 +60,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import is_integer
 from ..part import Part, require_part
 from ..wrench import _real, as_vec2, tangent_of
 
@@ -392,7 +393,7 @@ class EscapeResult:
 def _edge_and_vertex(part: Part, edge: Any, vertex: Any) -> tuple[int, int, float, float]:
     require_part(part)
     ed = part.edge(edge)
-    if isinstance(vertex, (bool, np.bool_)) or not isinstance(vertex, (int, np.integer)):
+    if not is_integer(vertex):
         raise InputError(
             "vertex",
             vertex,

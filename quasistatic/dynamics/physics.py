@@ -59,6 +59,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..extras import require
+from ..numbers import is_real
 from ..palms.graph import Node, check_mu
 from ..palms.manipulator import (
     check_cone,
@@ -181,7 +182,7 @@ def damping_ratio(restitution: float) -> float:
 
 
 def _check_speed(speed: Any) -> float:
-    if isinstance(speed, bool) or not isinstance(speed, (int, float, np.integer, np.floating)):
+    if not is_real(speed):
         raise InputError("speed", speed, "a palm speed > 0 (rad/s)")
     w = float(speed)
     if not math.isfinite(w) or w <= 0.0 or w > 100.0:
@@ -190,7 +191,7 @@ def _check_speed(speed: Any) -> float:
 
 
 def _check_restitution(e: Any) -> float:
-    if isinstance(e, bool) or not isinstance(e, (int, float, np.integer, np.floating)):
+    if not is_real(e):
         raise InputError("restitution", e, "a restitution coefficient in [0, 1)")
     x = float(e)
     if not math.isfinite(x) or not 0.0 <= x < 1.0:
@@ -199,7 +200,7 @@ def _check_restitution(e: Any) -> float:
 
 
 def _check_damping(rate: Any) -> float:
-    if isinstance(rate, bool) or not isinstance(rate, (int, float, np.integer, np.floating)):
+    if not is_real(rate):
         raise InputError("damping", rate, "a damping rate >= 0 (1/s)")
     x = float(rate)
     if not math.isfinite(x) or not 0.0 <= x <= 1e3:

@@ -56,7 +56,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..extras import require
-from ..numbers import whole_number
+from ..numbers import is_integer, is_real, whole_number
 from ..palms.graph import Node, check_mu
 from ..palms.simulate import execute
 from ..part import Part, require_part
@@ -124,7 +124,7 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     with :math:`k` ``successes`` of :math:`n` ``trials``. ``(0, 0.2775)`` for 0 of 10.
     """
     for name, v in (("successes", successes), ("trials", trials)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        if not is_integer(v):
             raise InputError(name, v, "a whole number")
     k, n = int(successes), int(trials)
     if n < 1 or not 0 <= k <= n:
@@ -330,7 +330,7 @@ class RobustnessResult:
 
 
 def _check_nonneg(name: str, v: Any, limit: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+    if not is_real(v):
         raise InputError(name, v, f"a number in [0, {limit:g}]")
     x = float(v)
     if not math.isfinite(x) or not 0.0 <= x <= limit:

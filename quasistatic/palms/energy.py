@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import is_real
 from ..part import Part
 from .manipulator import (
     FLAT_TOL,
@@ -177,7 +178,7 @@ def _cone(phi: float, beta: float) -> _Cone:
 
 
 def _theta(theta: Any) -> float:
-    if isinstance(theta, bool) or not isinstance(theta, (int, float, np.integer, np.floating)):
+    if not is_real(theta):
         raise InputError("theta", theta, "a finite part orientation (radians)")
     t = float(theta)
     if not math.isfinite(t):

@@ -65,7 +65,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..numbers import real_number
+from ..numbers import is_real, real_number
 from ..part import Part
 
 __all__ = [
@@ -162,7 +162,7 @@ def baseline_tilt(palm: str, phi: float) -> float:
 def check_cone(phi: Any, beta: Any, field: str = "cone") -> tuple[float, float]:
     r"""Validated ``(phi, beta)``: :math:`0 < \phi \le \pi`, :math:`|\beta| \le (\pi-\phi)/2`."""
     p = check_opening(phi, f"{field}.opening")
-    if isinstance(beta, bool) or not isinstance(beta, (int, float, np.integer, np.floating)):
+    if not is_real(beta):
         raise InputError(f"{field}.tilt", beta, "a cone tilt (radians)")
     b = float(beta)
     bm = beta_max(p)

@@ -77,6 +77,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import is_real
 from ..part import Part, require_part
 from .energy import TRACK_TOL, _Cone, _descend, _Geometry, _resting
 from .manipulator import BETA_TOL, beta_max, check_opening, check_palm, other_palm, tilt_sense
@@ -395,8 +396,7 @@ def lemma9_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool
     """
     e = check_stable_edge(part, edge)
     p = check_palm(palm)
-    if isinstance(min_opening, bool) or not isinstance(min_opening, (int, float, np.integer,
-                                                                     np.floating)):
+    if not is_real(min_opening):
         raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
     lo_lim = float(min_opening)
     if not (math.isfinite(lo_lim) and 0.0 <= lo_lim < math.pi):
@@ -421,8 +421,7 @@ def lemma9_intervals(part: Part, edge: Any, palm: Any, *, sliding_transfer: bool
 
 # ------------------------------------------------------------------ the model's own tilt outcome
 def _min_opening(min_opening: Any) -> float:
-    if isinstance(min_opening, bool) or not isinstance(min_opening, (int, float, np.integer,
-                                                                     np.floating)):
+    if not is_real(min_opening):
         raise InputError("min_opening", min_opening, "a minimum opening in [0, pi)")
     lo_lim = float(min_opening)
     if not (math.isfinite(lo_lim) and 0.0 <= lo_lim < math.pi):
