@@ -111,7 +111,7 @@ def _step(doc: Any, k: int) -> PlanStep:
         margin = real_number(margin, f"steps[{k}].margin", "a tilt's opening margin (rad) or null")
     return PlanStep(str(motion), _cone(doc["start"], f"steps[{k}].start"),
                     _cone(doc["end"], f"steps[{k}].end"),
-                    None if margin is None else float(margin))
+                    margin)
 
 
 def _check_nodes(part: Part | None, seq: MotionSequence) -> MotionSequence:

@@ -1473,8 +1473,13 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]],
     where the outcome changes: the cell is also split into :data:`_BAD_PIECES`, and a change
     across such a split is located by multisection too."""
     pieces = []
+    cuts_of: dict[tuple[int, int], list[float]] = {}  # the located cuts, per palm and column
     for j, i in bad:
-        cuts = sorted({c for (n, col), v in refined[j].items() if col == i for c, _ in v})
+        key = (id(refined[j]), i)
+        cuts = cuts_of.get(key)
+        if cuts is None:
+            cuts = cuts_of[key] = sorted({c for (n, col), v in refined[j].items() if col == i
+                                          for c, _ in v})
         a, z = float(xs[i]), float(xs[i + 1])
         pts = [(a, True), *((c, True) for c in cuts), (z, True)]
         extra = [(a + (z - a) * t / _BAD_PIECES, False) for t in range(1, _BAD_PIECES)]

@@ -586,9 +586,11 @@ def plan(part: Part, start: Any, goal: Any, *, sliding_transfer: bool = True,
         raise InputError("start", start, "a stable edge (stable edges: "
                          + ", ".join(str(i) for i in part.stable_edges) + ")")
     phi_min = check_opening(min_opening, "min_opening", allow_zero=True)
-    if not 0.0 < real_number(margin, "margin", "a plan margin in (0, pi/2) rad") < 0.5 * math.pi:
-        raise InputError("margin", margin, "a plan margin in (0, pi/2) rad")
-    margin = float(margin)
+    expected_margin = "a plan margin in (0, pi/2) rad"
+    margin_in = margin
+    margin = real_number(margin, "margin", expected_margin)
+    if not 0.0 < margin < 0.5 * math.pi:
+        raise InputError("margin", margin_in, expected_margin)
     if accept_squeeze is not None and not callable(accept_squeeze):
         raise InputError("accept_squeeze", type(accept_squeeze).__name__,
                          "None or a callable (node, start, end) -> bool")

@@ -334,9 +334,10 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     p0 = check_palm(start_palm, "start_palm")
     pts = _controls(controls)
     expected_step = "an increment in (0, 0.5] rad"
-    if not 0 < real_number(step, "step", expected_step) <= 0.5:
-        raise InputError("step", step, expected_step)
-    step = float(step)
+    step_in = step
+    step = real_number(step, "step", expected_step)
+    if not 0 < step <= 0.5:
+        raise InputError("step", step_in, expected_step)
     geo, rl, jl, al, radius = _geometry(part)
     tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
     # candidate support vertices for the plain increments: valid for cand_node, openings within
