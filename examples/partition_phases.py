@@ -13,7 +13,8 @@ time of each phase of the exact route (``quasistatic/palms/hops.py``) summed ove
 * ``compose``: the chains of hops from each start at the grid openings;
 * ``moving``: which hops may change inside each grid cell (their conditions across the cell);
 * ``locate``: the openings where those hops change (roots of their conditions, one pass per
-  round, and the multisection of the changes no root marks);
+  round, and the multisection of the changes no root marks); the passes per part and the jobs
+  of each part's first pass are printed last;
 * ``cells``: the chains through each cell cut at the located changes;
 * ``model cells``: the cells whose chain the hops cannot follow, examined with the model;
 * ``rest``: the rest (one model tilt per elementary interval, snapping, runs).
@@ -73,7 +74,14 @@ def main() -> None:
         setattr(hops, name, _timed(acc, phase, getattr(hops, name)))
     table_init = hops._HopTable.__init__
     hops._HopTable.__init__ = _timed(acc, "hop tables", table_init)  # type: ignore[method-assign]
-    hops._Locator.step = _timed(acc, "locate", hops._Locator.step)  # type: ignore[method-assign]
+    passes: list[int] = []  # the jobs of each locate pass of the current part
+    step = _timed(acc, "locate", hops._Locator.step)
+
+    def counted_step(self: Any) -> Any:
+        passes.append(len(self.pending))
+        return step(self)
+
+    hops._Locator.step = counted_step  # type: ignore[method-assign]
     examined = [0]
     bad_cells = hops._bad_cells
 
@@ -87,12 +95,15 @@ def main() -> None:
     parts = [make(rng, size) for _ in range(count)]
     total = 0.0
     pairs = 0
+    per_part: list[list[int]] = []
     for k, part in enumerate(parts):
         print(f"part {k + 1}/{count}", file=sys.stderr, flush=True)
         nodes = [(e, p) for p in ("left", "right") for e in part.stable_edges]
+        passes.clear()
         t = time.perf_counter()
         tilt_partitions(part, nodes, sliding_transfer=not args.no_sliding_transfer)
         total += time.perf_counter() - t
+        per_part.append([n for n in passes if n])
         pairs += len(nodes) * (hops.HOP_GRID + 1)  # the grid's cells, its two ends included
     acc["rest"] = total - sum(acc.values())
     print(f"{count} random {size}-gons ({args.family}), "
@@ -102,6 +113,8 @@ def main() -> None:
         share = 100 * acc[phase] / total
         print(f"  {phase:12s} {1e3 * acc[phase] / count:8.1f} ms  {share:5.1f} %")
     print(f"(start, cell) pairs examined with the model: {examined[0]} of {pairs}")
+    print("locate passes per part: " + ", ".join(str(len(n)) for n in per_part)
+          + "; jobs of the first pass: " + ", ".join(str(n[0]) for n in per_part if n))
 
 
 if __name__ == "__main__":
