@@ -11,8 +11,13 @@ from hypothesis import strategies as st
 
 from quasistatic import InputError, Part, builtin_part
 from quasistatic.palms.energy import (
+    ANGLE_TOL,
     SLOPE_TOL,
     _Cone,
+    _Geometry,
+    _is_min,
+    _one_sided,
+    _support,
     breakpoints,
     descend,
     energy_pieces,
@@ -226,3 +231,60 @@ def test_bad_input():
         equilibria(rect, 1.0, 2.0)
     with pytest.raises(InputError):
         resting_node(rect, 0.0, 1.0, 0.0, prefer="middle")
+
+
+def _tied_cases(rng: np.random.Generator) -> list[tuple[_Geometry, tuple[float, float], float]]:
+    """(geometry, palm normal, orientation) on seeded random parts: at random orientations, and
+    at breakpoints (an edge flat on the palm: its two ends tie for the support)."""
+    out = []
+    for _ in range(40):
+        geo = _Geometry(random_part(rng, int(rng.integers(3, 12))))
+        cone = _Cone(*random_cone(rng))
+        e = int(rng.integers(geo.m))
+        for palm, n in (("left", cone.n_l), ("right", cone.n_r)):
+            out.append((geo, n, float(rng.uniform(-math.pi, math.pi))))
+            out.append((geo, n, cone.breakpoint(float(geo.alpha[e]), palm)))
+    return out
+
+
+def test_support_on_floats_and_on_arrays_same_bits(monkeypatch):
+    """The support search of small hulls on Python floats and of large ones on arrays: the same
+    support, one-sided derivatives and active vertices, bit for bit, ties included."""
+    from quasistatic.palms import energy
+
+    cases = _tied_cases(np.random.default_rng(11))
+    floats = [_one_sided(geo, n, t) for geo, n, t in cases]
+    monkeypatch.setattr(energy, "_SCALAR_SUPPORT_MAX", 0)
+    arrays = [_one_sided(geo, n, t) for geo, n, t in cases]
+    assert floats == arrays
+    ties = sum(r[3] != r[4] for r in floats)
+    assert ties >= 40  # every breakpoint case has two active vertices
+    for (geo, n, t), r in zip(cases, floats, strict=True):
+        s, g, dg = _support(geo, n, t)
+        tie = ANGLE_TOL * geo.size
+        assert s == r[0] == g.max()
+        assert min(g[r[3]], g[r[4]]) >= s - tie  # the active vertices are tied with the support
+        assert (dg[r[3]], dg[r[4]]) == (r[1], r[2])
+
+
+def test_executor_rest_probe_is_the_energy_minimum_test():
+    """The executor's fused probe (``simulate._rests_at``) gives ``_is_min``'s verdict at the
+    node's breakpoint, and that breakpoint, bit for bit, on seeded random parts and cones."""
+    from quasistatic.palms.simulate import _rests_at
+
+    rng = np.random.default_rng(12)
+    rests = 0
+    for _ in range(60):
+        geo = _Geometry(random_part(rng, int(rng.integers(3, 12))))
+        phi, beta = random_cone(rng)
+        cone = _Cone(phi, beta)
+        tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
+        for e in range(geo.m):
+            for palm in ("left", "right"):
+                theta = cone.breakpoint(float(geo.alpha[e]), palm)
+                got = _rests_at(geo.rl, geo.jl, geo.jl[e], geo.jl[(e + 1) % geo.m],
+                                palm == "left", float(geo.alpha[e]), tie, tol, phi, beta)
+                assert (got is not None) == _is_min(geo, cone, theta)
+                assert got is None or got == theta
+                rests += got is not None
+    assert rests >= 60

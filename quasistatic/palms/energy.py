@@ -96,7 +96,7 @@ _MAX_PIECES_FACTOR = 4  # descend visits at most this many times 2m breakpoints 
 class _Geometry:
     """Per-part arrays: hull vectors from the CG, their quarter-turns, edge angles."""
 
-    __slots__ = ("r", "jr", "alpha", "m", "size")
+    __slots__ = ("r", "jr", "alpha", "m", "size", "rx", "ry", "jx", "jy", "rl", "jl")
 
     def __init__(self, part: Part) -> None:
         self.r = np.ascontiguousarray(part.hull_vertices - part.cg, dtype=float)
@@ -105,6 +105,11 @@ class _Geometry:
         d = np.roll(self.r, -1, axis=0) - self.r
         self.alpha = np.arctan2(d[:, 1], d[:, 0])
         self.size = part.size
+        # the coordinates as contiguous columns and as Python lists, for the support products
+        # x_k m_x + y_k m_y of _support and _one_sided
+        self.rx, self.ry = self.r[:, 0].copy(), self.r[:, 1].copy()
+        self.jx, self.jy = self.jr[:, 0].copy(), self.jr[:, 1].copy()
+        self.rl, self.jl = self.r.tolist(), self.jr.tolist()
 
 
 class _Cone:
@@ -130,31 +135,61 @@ class _Cone:
         return wrap_angle(self.psi_l + math.pi - alpha if palm == "left" else self.psi_r - alpha)
 
 
+#: Hull size up to which :func:`_one_sided` runs on Python floats (a list of a few dozen
+#: products costs less than the numpy calls' overhead); both forms give the same bits.
+_SCALAR_SUPPORT_MAX = 48
+
+
 def _support(geo: _Geometry, n: tuple[float, float], theta: float
              ) -> tuple[float, np.ndarray, np.ndarray]:
-    """g_k = -n . R(theta) r_k and g_k' for all hull vertices."""
+    r"""g_k = -n . R(theta) r_k and g_k' for all hull vertices.
+
+    Every product is :math:`x_k m_x + y_k m_y` with :math:`m = -R(\theta)^T n`, two roundings
+    and an add, as in the executor's fused probes (``simulate._rests_at``) and the batched
+    tilt (``partition._support_at``): not a matrix product, whose BLAS kernel may fuse the
+    multiply-add and round differently on different machines."""
     c, s = math.cos(theta), math.sin(theta)
-    m = np.array([-(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])])  # -R(theta)^T n
-    g = geo.r @ m
-    dg = geo.jr @ m
+    mx, my = -(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])  # -R(theta)^T n
+    g = geo.rx * mx + geo.ry * my
+    dg = geo.jx * mx + geo.jy * my
     return float(g.max()), g, dg
 
 
 def _one_sided(geo: _Geometry, n: tuple[float, float], theta: float
                ) -> tuple[float, float, float, int, int]:
-    """(s, left derivative, right derivative, active vertex on the left, on the right)."""
+    r"""(s, left derivative, right derivative, active vertex on the left, on the right).
+
+    The support :math:`s = \max_k g_k` (:func:`_support`'s products) and, among the vertices
+    tied with it within ``ANGLE_TOL * size``, the smallest and largest :math:`g_k'` and the
+    first vertex that has each. Small hulls run on Python floats, large ones on arrays: the
+    same operations, so the same bits."""
     c, s = math.cos(theta), math.sin(theta)
-    m = np.array([-(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])])  # -R(theta)^T n
-    g = geo.r @ m
-    k = int(g.argmax())
-    smax = float(g[k])
-    ties = np.flatnonzero(g >= smax - ANGLE_TOL * geo.size)
-    if ties.size == 1:  # one contact vertex: the common case, no tie-breaking needed
-        d = float(geo.jr[k] @ m)
+    mx, my = -(c * n[0] + s * n[1]), -(-s * n[0] + c * n[1])  # -R(theta)^T n
+    tie = ANGLE_TOL * geo.size
+    if geo.m <= _SCALAR_SUPPORT_MAX:
+        g = [x * mx + y * my for x, y in geo.rl]
+        smax = max(g)
+        k = g.index(smax)
+        lim = smax - tie
+        ties = [i for i, v in enumerate(g) if v >= lim]
+        jl = geo.jl
+        if len(ties) == 1:
+            j = jl[k]
+            d = j[0] * mx + j[1] * my
+            return smax, d, d, k, k
+        ds = [jl[i][0] * mx + jl[i][1] * my for i in ties]
+        lo, hi = min(ds), max(ds)
+        return smax, lo, hi, ties[ds.index(lo)], ties[ds.index(hi)]
+    ga = geo.rx * mx + geo.ry * my
+    k = int(ga.argmax())
+    smax = float(ga[k])
+    ta = np.flatnonzero(ga >= smax - tie)
+    if ta.size == 1:  # one contact vertex: the common case, no tie-breaking needed
+        d = float(geo.jx[k] * mx + geo.jy[k] * my)
         return smax, d, d, k, k
-    d = geo.jr[ties] @ m
-    kl, kr = int(ties[int(np.argmin(d))]), int(ties[int(np.argmax(d))])
-    return smax, float(d.min()), float(d.max()), kl, kr
+    da = geo.jx[ta] * mx + geo.jy[ta] * my
+    kl, kr = int(ta[int(np.argmin(da))]), int(ta[int(np.argmax(da))])
+    return smax, float(da.min()), float(da.max()), kl, kr
 
 
 def _slopes(geo: _Geometry, cone: _Cone, theta: float) -> tuple[float, float, float, tuple, tuple]:

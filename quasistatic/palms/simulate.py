@@ -148,8 +148,8 @@ def _geometry(part: Part) -> tuple[_Geometry, list[list[float]], list[list[float
     if last is not None and last[0] is part:
         return last[1]
     geo = _Geometry(part)
-    rl = geo.r.tolist()
-    hit = (geo, rl, geo.jr.tolist(), geo.alpha.tolist(), max(math.hypot(x, y) for x, y in rl))
+    rl = geo.rl
+    hit = (geo, rl, geo.jl, geo.alpha.tolist(), max(math.hypot(x, y) for x, y in rl))
     _GEOMETRY = (part, hit)
     return hit
 
