@@ -202,3 +202,64 @@ def test_shadows_cover_every_node():
     assert s.to_dict()["lo"][0] == pytest.approx(tilt_range(rect, 0, "left", 1.0)[0])
     # the other palm touches vertex 2 of the rectangle at phi = 1 (opposite corner of edge 0)
     assert other_palm_contacts(rect, 0, "left", 1.0) == (2,)
+
+
+def test_region_ends_where_the_minimum_test_fails():
+    """The region interval ends where a one-sided slope crosses the minimum test's tolerance,
+    so 1e-8 rad past an end (the model's first re-settling push) the breakpoint is no longer a
+    minimum: the tilt re-settles there, without growing pushes. (With ends at the slopes' zeros
+    two of these seeded cases stayed minima.)"""
+    from quasistatic.palms.energy import _Cone, _Geometry, _is_min
+    from quasistatic.palms.regions import _stay_interval
+    from quasistatic.palms.tilt import EVENT_STEP
+
+    rng = np.random.default_rng(21)
+    checked = 0
+    for _ in range(60):
+        geo = _Geometry(random_part(rng, int(rng.integers(3, 12))))
+        for phi in rng.uniform(0.05, 3.1, 12).tolist():
+            d = beta_max(phi)
+            for e in range(geo.m):
+                for palm in ("left", "right"):
+                    iv = _stay_interval(geo, e, palm, phi)
+                    if iv is None:
+                        continue
+                    for end, s in ((iv[0], -1.0), (iv[1], 1.0)):
+                        past = end + s * EVENT_STEP
+                        if abs(past) >= d:
+                            continue  # the end of the tilt range, not a region boundary
+                        cone = _Cone(phi, past)
+                        assert not _is_min(geo, cone, cone.breakpoint(float(geo.alpha[e]), palm))
+                        checked += 1
+    assert checked > 5000
+
+
+def test_region_interval_scalar_and_batched_same_bits():
+    """``regions._nonneg_interval`` (the model's) and ``partition._nonneg`` (the exact
+    partition's, per column) give the same interval, bit for bit, on seeded sinusoids: amplitudes
+    below, at and just above the tolerance, crossings near the ends, and nearly closed cones
+    (two crossings inside)."""
+    from quasistatic.palms.partition import _nonneg
+    from quasistatic.palms.regions import _nonneg_interval
+
+    rng = np.random.default_rng(22)
+    n = 4000
+    amp = np.concatenate([rng.uniform(0.0, 2.0, n - 400), rng.uniform(0.5, 2.0, 200) * 1e-10,
+                          np.full(200, 1e-10)])
+    ang = rng.uniform(-math.pi, math.pi, n)
+    p, q = amp * np.cos(ang), amp * np.sin(ang)
+    d = np.concatenate([rng.uniform(0.01, 0.5 * math.pi - 1e-3, n - 100),
+                        np.full(100, 0.5 * math.pi - 1e-11)])
+    tol = np.full(n, 1e-10)
+    valid, lo, hi = _nonneg(p, q, -d, d, tol)
+    for i in range(n):
+        got = _nonneg_interval(float(p[i]), float(q[i]), float(-d[i]), float(d[i]), 1e-10)
+        assert (got is not None) == bool(valid[i])
+        if got is not None:
+            assert got == (lo[i], hi[i])
+    assert n // 2 < valid.sum() < n
+    # coverage: the cases with both crossings of -tol inside (-d, d)
+    r = np.hypot(p, q)
+    w = np.arccos(-1e-10 / np.maximum(r, 1e-10))
+    inside = [np.abs(np.angle(np.exp(1j * (np.arctan2(q, p) + sg * w)))) < d for sg in (-1, 1)]
+    assert (inside[0] & inside[1] & (r > 1e-10)).sum() >= 5

@@ -339,23 +339,33 @@ def _resting(b: _Batch, c: _Cones, theta: np.ndarray, prefer_left: np.ndarray) -
 
 def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """regions._nonneg_interval per column: (valid, lo, hi)."""
-    has = (p != 0.0) | (q != 0.0)
-    z0 = -np.arctan2(p, q)
-    # the zeros are z0 + k pi; [lo, hi] lies inside (-pi/2, pi/2), so only the one there counts
-    zc = z0 - math.pi * np.round(z0 / math.pi)
-    found = has & (lo < zc) & (zc < hi)
-    z = np.where(found, zc, 0.0)
+    """regions._nonneg_interval per column: (valid, lo, hi); the same crossings of -tol
+    (``a -+ arccos(-tol / R)`` shifted by 0 or +-2 pi), the same midpoint tests."""
+    r = np.hypot(p, q)
+    has = r > tol
+    a = np.arctan2(q, p)
+    w = np.arccos(np.where(has, -tol / np.where(has, r, 1.0), 0.0))
+    # each crossing's representative in [-pi, pi] (c, c - 2 pi or c + 2 pi: the values the
+    # scalar loop tries); only that one can lie in (lo, hi), inside (-pi/2, pi/2)
+    za, zb = (c - _TWO_PI * np.round(c / _TWO_PI) for c in (a - w, a + w))
+    ia = has & (lo < za) & (za < hi)
+    ib = has & (lo < zb) & (zb < hi)
+    z1 = np.where(ia & (~ib | (za <= zb)), za, np.where(ib, zb, np.inf))
+    z2 = np.where(ia & ib, np.maximum(za, zb), np.inf)
+    n1, n2 = ia | ib, ia & ib
+    # pieces [lo, e1], [e1, e2], [e2, hi] between the sorted cuts (empty where a cut is missing)
+    e1 = np.where(n1, z1, hi)
+    e2 = np.where(n2, z2, hi)
 
     def f(x: np.ndarray) -> np.ndarray:
         return p * np.cos(x) + q * np.sin(x) >= -tol
 
-    # elementwise, so f at the chosen midpoint is where(found, f(mid_z), f(mid))
-    k1 = f(0.5 * (lo + np.where(found, z, hi)))
-    k2 = found & f(0.5 * (z + hi))
-    out_lo = np.where(k1, lo, z)
-    out_hi = np.where(found, np.where(k2, hi, z), hi)
-    any_keep = k1 | k2
+    k1 = f(0.5 * (lo + e1))
+    k2 = n1 & f(0.5 * (e1 + e2))
+    k3 = n2 & f(0.5 * (e2 + hi)) if n2.any() else n2  # two crossings: nearly closed cones
+    out_lo = np.where(k1, lo, np.where(k2, e1, e2))
+    out_hi = np.where(k3, hi, np.where(k2, e2, e1))
+    any_keep = k1 | k2 | k3
     v_lo, v_hi = f(lo), f(hi)
     out_lo = np.where(any_keep, out_lo, np.where(v_lo, lo, hi))
     out_hi = np.where(any_keep, out_hi, np.where(v_lo, lo, hi))

@@ -113,26 +113,39 @@ def in_region(part: Part, edge: int, palm: str, phi: float, beta: float) -> bool
     return _is_min(geo, cone, cone.breakpoint(float(geo.alpha[e]), pm))
 
 
+_TWO_PI = 2.0 * math.pi
+
+
 def _nonneg_interval(p: float, q: float, lo: float, hi: float, tol: float
                      ) -> tuple[float, float] | None:
-    """Sub-interval of [lo, hi] where p cos(b) + q sin(b) >= -tol (at most one sign change)."""
+    r"""Sub-interval of [lo, hi] where :math:`f(b) = p \cos b + q \sin b \ge -tol` (the hull
+    of the pieces where it holds; ``lo``, ``hi`` in (-pi/2, pi/2)).
+
+    With :math:`f = R \cos(b - a)`, :math:`R = \sqrt{p^2 + q^2}`, :math:`a = atan2(q, p)`,
+    :math:`f = -tol` at :math:`b = a \pm \arccos(-tol / R)` (mod 2 pi); for :math:`R \le tol`
+    it holds everywhere. The interval ends at those crossings, so just past an end
+    :math:`f < -tol`: the minimum test (``energy._is_min``, the same tolerance) fails there."""
     cuts = [lo, hi]
-    if p != 0.0 or q != 0.0:
-        z0 = -math.atan2(p, q)
-        for k in range(-3, 4):
-            z = z0 + k * math.pi
-            if lo < z < hi:
-                cuts.append(z)
+    r = math.hypot(p, q)
+    if r > tol:
+        a = math.atan2(q, p)
+        w = math.acos(-tol / r)
+        for c in (a - w, a + w):
+            for shift in (-_TWO_PI, 0.0, _TWO_PI):
+                z = c + shift
+                if lo < z < hi:
+                    cuts.append(z)
     cuts.sort()
     keep: list[tuple[float, float]] = []
-    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
-        mid = 0.5 * (a + b)
+    for a0, b0 in zip(cuts[:-1], cuts[1:], strict=True):
+        mid = 0.5 * (a0 + b0)
         if p * math.cos(mid) + q * math.sin(mid) >= -tol:
-            keep.append((a, b))
+            keep.append((a0, b0))
     if not keep:
         v = [x for x in (lo, hi) if p * math.cos(x) + q * math.sin(x) >= -tol]
         return (v[0], v[0]) if v else None
     return keep[0][0], keep[-1][1]
+
 
 
 def _stay_interval(geo: _Geometry, edge: int, palm: str, phi: float,
