@@ -950,14 +950,14 @@ class _Locator:
             self.by_cell.setdefault(i, []).append(t)
         self.nears = [grp[0].visited[:, :-1] | grp[0].visited[:, 1:] for grp in groups]
         # Lemma 9's balance openings of the tilting palm (the exit of a node reaches the end),
-        # with the node whose exit it is
-        self.balance: list[dict[int, list[tuple[float, int]]]] = []
+        # with the node whose exit it is, as contacts ``(x, c, c)`` per cell, sorted
+        self.balance: list[dict[int, list[tuple[float, int, int]]]] = []
         for grp in groups:
             bal, bal_code = _balance_openings(b, grp[1])
-            by: dict[int, list[tuple[float, int]]] = {}
+            by: dict[int, list[tuple[float, int, int]]] = {}
             for x, c, i in zip(bal.tolist(), bal_code.tolist(),
                                (np.searchsorted(xs, bal) - 1).tolist(), strict=True):
-                by.setdefault(i, []).append((x, c))
+                by.setdefault(i, []).append((x, c, c))
             self.balance.append(by)
         self.jobs: list[tuple[int, int, float, float, tuple, tuple]] = []
         self.gid: list[int] = []
@@ -974,8 +974,12 @@ class _Locator:
 
     def touching(self, j: int, codes: np.ndarray) -> set[int]:
         """The four-point contacts in job j's cell of the breakpoints ``codes`` marks."""
+        ts = self.by_cell.get(self.jobs[j][1])
+        if not ts:
+            return set()
         c1, c2 = self.c1l, self.c2l
-        return {t for t in self.by_cell.get(self.jobs[j][1], ()) if codes[c1[t]] or codes[c2[t]]}
+        r = codes.tolist()  # Python bools: indexed one by one below
+        return {t for t in ts if r[c1[t]] or r[c2[t]]}
 
     def add(self, g: int, jobs: list[tuple[int, int, float, float, tuple, tuple]]) -> None:
         if not jobs:
@@ -1002,11 +1006,17 @@ class _Locator:
         if not todo:
             return outs
         s_job = np.array([self.groups[g][1] for g in self.gid], dtype=float)
-        contact = self.contact
-        contacts = [sorted([contact[t] for t in self.use[j]]
-                           + [(x, c, c) for x, c in
-                              self.balance[self.gid[j]].get(jobs[j][1], [])])
-                    for j in todo]
+        contact, balance, use, gid = self.contact, self.balance, self.use, self.gid
+        contacts = []
+        for j in todo:
+            bal = balance[gid[j]].get(jobs[j][1], ())
+            if use[j]:
+                cj = [contact[t] for t in use[j]]
+                cj += bal
+                cj.sort()
+            else:
+                cj = list(bal)  # in the order sorted() gives (by opening, then code)
+            contacts.append(cj)
         cand = np.array([self.cand[j] for j in todo])
         res, seen, inside = _locate_pass(
             b, self.walk, self.xs, [jobs[j] for j in todo], contacts, cand, s_job[todo],
@@ -1084,8 +1094,6 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     m2 = 2 * b.m
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     nodes = np.array([job[0] for job in jobs], dtype=np.intp)
-    cuts: list[list[float]] = [[x for x, c1, c2 in cj if c1 != c2 or c1 == job[0]]
-                               for job, cj in zip(jobs, contacts, strict=True)]
     # Each condition is split at the contacts where it may jump: the region conditions of the
     # job's node n at the four-point contacts of n (its support vertex on the other palm
     # changes there) and at its balance openings (its exit reaches the end: the re-settling
@@ -1106,6 +1114,11 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     ct_j = np.repeat(cj, [len(contacts[j]) for j in cj.tolist()])
     ct = np.array([c for j in cj.tolist() for c in contacts[j]], dtype=float).reshape(-1, 3)
     ct_x, ct_1, ct_2 = ct[:, 0], ct[:, 1].astype(np.intp), ct[:, 2].astype(np.intp)
+    # the cuts of each job's pieces: its contacts but the balance openings of other nodes
+    cuts: list[list[float]] = [[] for _ in jobs]
+    cut = (ct_1 != ct_2) | (ct_1 == nodes[ct_j])
+    for j, x in zip(ct_j[cut].tolist(), ct_x[cut].tolist(), strict=True):
+        cuts[j].append(x)
     first_ct = np.zeros(len(jobs) + 1, dtype=np.intp)
     np.add.at(first_ct, ct_j + 1, 1)
     first_ct = np.cumsum(first_ct)
@@ -1206,8 +1219,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     # two sign changes; both are solved like the others
     # in the jobs whose cell _moving found a dip, and in those with a contact inside the cell
     # (a condition jumps there, so the cell's ends do not tell a dip inside a segment)
-    dj = np.array([any(job[2] < c[0] < job[3] for c in cj)
-                   for job, cj in zip(jobs, contacts, strict=True)], dtype=bool)
+    dj = np.zeros(len(jobs), dtype=bool)
+    dj[ct_j[(cell_a[ct_j] < ct_x) & (ct_x < cell_z[ct_j])]] = True
     if dip_jobs is not None:
         dj |= dip_jobs
     else:
@@ -1280,61 +1293,66 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
                 cuts[j] += [x, y]
     # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
-    pts, owner, owner_s = [], [], []
-    plan: list[list[tuple[float, float, list[int], int | None, int | None]]] = []
+    pts: list[float] = []
+    # per job its pieces (a, z, index of the middle, of the probe just inside a, inside z)
+    plan: list[list[tuple[float, float, int, int | None, int | None]]] = []
     first = []  # each job's first point (its points are contiguous)
+    halves = [i + 0.5 for i in range(_SUB_POINTS)]
+    edge_min = 4.0 * _EDGE_PROBE
     for j, job in enumerate(jobs):
+        a_j, z_j = job[2], job[3]
         first.append(len(pts))
         merged: list[float] = []
         for x in sorted(cuts[j]):
-            if job[2] < x < job[3]:
+            if a_j < x < z_j:
                 if merged and x - merged[-1] <= FLICKER_WIDTH:
                     merged[-1] = 0.5 * (merged[-1] + x)
                 else:
                     merged.append(x)
-        ends = [job[2], *merged, job[3]]
+        ends = [a_j, *merged, z_j]
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
-            probe = [p + (q - p) * (i + 0.5) / _SUB_POINTS for i in range(_SUB_POINTS)]
+            mid = len(pts)
+            pts += [p + (q - p) * h / _SUB_POINTS for h in halves]
             ia = iz = None
-            if q - p > 4.0 * _EDGE_PROBE:  # just inside each cut (not the cell's ends)
-                if p != job[2]:
-                    ia = len(pts) + len(probe)
-                    probe.append(p + _EDGE_PROBE)
-                if q != job[3]:
-                    iz = len(pts) + len(probe)
-                    probe.append(q - _EDGE_PROBE)
-            idx = list(range(len(pts), len(pts) + len(probe)))
-            pts += probe
-            owner += [job[0]] * len(probe)
-            owner_s += [float(s_job[j])] * len(probe)
-            subs.append((p, q, idx, ia, iz))
+            if q - p > edge_min:  # just inside each cut (not the cell's ends)
+                if p != a_j:
+                    ia = len(pts)
+                    pts.append(p + _EDGE_PROBE)
+                if q != z_j:
+                    iz = len(pts)
+                    pts.append(q - _EDGE_PROBE)
+            subs.append((p, q, mid, ia, iz))
         plan.append(subs)
+    counts = np.diff(np.array([*first, len(pts)]))
     seen_pts = np.zeros((len(pts), m2), dtype=bool)
-    ks = _point_hop_keys(b, np.array(owner), np.array(pts), np.array(owner_s), forbid, seen_pts)
+    ks = _point_hop_keys(b, np.repeat(nodes, counts), np.array(pts), np.repeat(s_job, counts),
+                         forbid, seen_pts)
     results: list[list[tuple[float, tuple]] | None] = []
     seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
     # a piece whose hop just inside a cut differs from its middle holds a change that no cut
     # marks: its brackets between the two probes, for multisection (:class:`_Locator`)
     inside: list[list[tuple[int, int, float, float, tuple, tuple]]] = []
     for j, job in enumerate(jobs):
-        vals = [ks[sub[2][0]] for sub in plan[j]]
-        inside.append([])
-        if vals[0] != job[4] or vals[-1] != job[5]:
+        subs = plan[j]
+        ins: list[tuple[int, int, float, float, tuple, tuple]] = []
+        inside.append(ins)
+        if ks[subs[0][2]] != job[4] or ks[subs[-1][2]] != job[5]:
             results.append(None)
             continue
         changes = []
         prev = None
-        for t, (p, q, ii, ia, iz) in enumerate(plan[j]):
-            mid = ks[ii[0]]
+        for t, (p, q, im, ia, iz) in enumerate(subs):
+            mid = ks[im]
             ka = mid if ia is None else ks[ia]
             kz = mid if iz is None else ks[iz]
             if t > 0 and ka != prev:
                 changes.append((p, ka))
-            xm = pts[ii[0]]
-            for a, z, k0, k1 in ((p + _EDGE_PROBE, xm, ka, mid), (xm, q - _EDGE_PROBE, mid, kz)):
-                if k0 != k1:
-                    inside[j].append((job[0], job[1], a, z, k0, k1))
+            xm = pts[im]
+            if ka != mid:
+                ins.append((job[0], job[1], p + _EDGE_PROBE, xm, ka, mid))
+            if mid != kz:
+                ins.append((job[0], job[1], xm, q - _EDGE_PROBE, mid, kz))
             prev = kz
         results.append(changes)
     return results, seen, inside
@@ -1669,10 +1687,12 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
 
 def _snap(b: _Batch, runs: list[list[Any]], palm: str) -> list[list[Any]]:
     """Inner run ends moved to a closed-form critical opening within SNAP_TOL."""
+    if len(runs) < 2:
+        return runs
     cf = _closed_forms(b, palm)
-    for r, nxt in zip(runs[:-1], runs[1:], strict=True):
-        c = r[1]
-        i = int(np.searchsorted(cf, c))
+    ends = [r[1] for r in runs[:-1]]  # snapping moves an end and the next start, no other end
+    for r, nxt, c, i in zip(runs[:-1], runs[1:], ends, np.searchsorted(cf, ends).tolist(),
+                            strict=True):
         near = [float(cf[n]) for n in (i - 1, i) if 0 <= n < cf.size
                 and abs(float(cf[n]) - c) <= SNAP_TOL]
         if near:
@@ -1692,26 +1712,18 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
     node a piece's chain reaches as well."""
 
     col_next, col_crossed, col_last, fin = table.columns(i)
-    changes: dict[int, Any] = {}  # node -> its located changes in the cell
-
-    def hop_at(n: int, x: float) -> tuple[int, bool, bool]:
-        ch = changes.get(n)
-        if ch is None:
-            ch = changes[n] = refined.get((n, i), ())
-        val = col_next[n], col_crossed[n], col_last[n]
-        for c, right in ch:
-            if c < x:
-                val = right
-        return val
-
+    ref_get = refined.get  # (node, column) -> its located changes [(opening, hop right of it)]
     key_of: dict[tuple[int, bool], tuple] = {}
     involved: set[int] = set()
     frontier = {start}
     steps = 8 * b.m + 8
     for _ in range(2 * b.m + 2):
         involved |= frontier
-        cuts = sorted({c for n in involved for c, _ in refined.get((n, i), ())})
-        pts = [a, *cuts, z]
+        cut_set: set[float] = set()
+        for n in involved:
+            for c, _ in ref_get((n, i), ()):
+                cut_set.add(c)
+        pts = [a, *sorted(cut_set), z]
         keys = []
         reached: set[int] = set()
         for lo, hi in zip(pts[:-1], pts[1:], strict=True):
@@ -1719,10 +1731,15 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
             node, crossed, final = start, False, None
             for _ in range(steps):
                 reached.add(node)
-                if moving[node] and (node, i) not in refined:
+                ch = ref_get((node, i))
+                if ch is None and moving[node]:
                     need.add((node, i))
                     return False, None
-                nx, cr, last = hop_at(node, x)
+                nx, cr, last = col_next[node], col_crossed[node], col_last[node]
+                if ch:  # the hop at x: the grid column's, or the last located change below x
+                    for c, right in ch:
+                        if c < x:
+                            nx, cr, last = right
                 if nx == _TERMINAL:
                     final = fin[node]
                     break
