@@ -479,8 +479,10 @@ def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
     each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
     the energy weights' denominator."""
     d, tol, pa, qa, pb, qb, k = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
-    _, a0, a1 = _nonneg(pa, qa, -d, d, tol)
-    _, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    n = d.size  # both sinusoids in one call
+    _, x0, x1 = _nonneg(np.concatenate([pa, pb]), np.concatenate([qa, qb]),
+                        np.concatenate([d, d]), np.concatenate([tol, tol]))
+    a0, a1, b0, b1 = x0[:n], x1[:n], x0[n:], x1[n:]
     smax_a = _sinusoid_max(pa, qa, d) + tol
     smax_b = _sinusoid_max(pb, qb, d) + tol
     return d, a0, a1, b0, b1, smax_a, smax_b, k

@@ -260,21 +260,31 @@ def _next_bp_of(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray) 
     return np.where(np.isfinite(best), theta + direction * best, theta + direction * _TWO_PI)
 
 
-def _edge_flat(b: _Batch, c: _Cones, edge: np.ndarray, theta: np.ndarray) -> np.ndarray:
+def _edge_flat(b: _Batch, psi_l: np.ndarray, psi_r: np.ndarray, edge: np.ndarray,
+               theta: np.ndarray) -> np.ndarray:
+    """Whether ``edge`` lies flat on either palm (palm angles ``psi_l``, ``psi_r``) at
+    ``theta``, elementwise (energy._edge_flat_at)."""
     a = b.alpha[edge]
-    bl = _wrap(c.psi_l + math.pi - a)
-    br = _wrap(c.psi_r - a)
+    bl = _wrap(psi_l + math.pi - a)
+    br = _wrap(psi_r - a)
     return (np.abs(_wrap(theta - bl)) <= REST_TOL) | (np.abs(_wrap(theta - br)) <= REST_TOL)
 
 
 def _transfer_ahead(b: _Batch, c: _Cones, theta: np.ndarray, direction: np.ndarray,
                     kl: np.ndarray, kr: np.ndarray) -> np.ndarray:
-    out = (kr == (kl + 1) % b.m) & _edge_flat(b, c, kl, theta)
-    if out.any():
-        i = np.flatnonzero(out)
+    """energy._transfer_ahead per column: the edge kl bridges the hinge (kr follows it), lies
+    flat on a palm at theta, and again at the next breakpoint (tested in that order, each on
+    the columns the previous test kept)."""
+    out = kr == (kl + 1) % b.m
+    i = np.flatnonzero(out)
+    if i.size:
+        flat = _edge_flat(b, c.psi_l[i], c.psi_r[i], kl[i], theta[i])
+        out[i] = flat
+        i = i[flat]
+    if i.size:
         ci = c.take(i)
         nxt = _next_bp_of(b, ci, theta[i], direction[i])
-        out[i] = _edge_flat(b, ci, kl[i], nxt)
+        out[i] = _edge_flat(b, ci.psi_l, ci.psi_r, kl[i], nxt)
     return out
 
 
@@ -337,17 +347,22 @@ def _resting(b: _Batch, c: _Cones, theta: np.ndarray, prefer_left: np.ndarray) -
     return code
 
 
-def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray
+def _nonneg(p: np.ndarray, q: np.ndarray, d: np.ndarray, tol: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """regions._nonneg_interval per column: (valid, lo, hi); the same crossings of -tol
-    (``a -+ arccos(-tol / R)`` shifted by 0 or +-2 pi), the same midpoint tests."""
+    """``regions._nonneg_interval(p, q, -d, d, tol)`` per column: (valid, lo, hi); the same
+    crossings of -tol (``a -+ arccos(-tol / R)`` shifted by 0 or +-2 pi), the same midpoint
+    tests (at the ends ``p cos d -+ q sin d``: cos is even and sin odd, bit for bit)."""
+    lo, hi = -d, d
     r = np.hypot(p, q)
     has = r > tol
     a = np.arctan2(q, p)
     w = np.arccos(np.where(has, -tol / np.where(has, r, 1.0), 0.0))
-    # each crossing's representative in [-pi, pi] (c, c - 2 pi or c + 2 pi: the values the
-    # scalar loop tries); only that one can lie in (lo, hi), inside (-pi/2, pi/2)
-    za, zb = (c - _TWO_PI * np.round(c / _TWO_PI) for c in (a - w, a + w))
+    # each crossing's representative in [-pi, pi] (a - w in (-2 pi, pi/2], a + w in
+    # (-pi/2, 2 pi]: c, c + 2 pi or c - 2 pi, the values the scalar loop tries); only that one
+    # can lie in (lo, hi), inside (-pi/2, pi/2)
+    za, zb = a - w, a + w
+    za = np.where(za < -math.pi, za + _TWO_PI, za)
+    zb = np.where(zb > math.pi, zb - _TWO_PI, zb)
     ia = has & (lo < za) & (za < hi)
     ib = has & (lo < zb) & (zb < hi)
     z1 = np.where(ia & (~ib | (za <= zb)), za, np.where(ib, zb, np.inf))
@@ -366,7 +381,8 @@ def _nonneg(p: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, tol: n
     out_lo = np.where(k1, lo, np.where(k2, e1, e2))
     out_hi = np.where(k3, hi, np.where(k2, e2, e1))
     any_keep = k1 | k2 | k3
-    v_lo, v_hi = f(lo), f(hi)
+    pc, qs = p * np.cos(d), q * np.sin(d)
+    v_lo, v_hi = pc - qs >= -tol, pc + qs >= -tol
     out_lo = np.where(any_keep, out_lo, np.where(v_lo, lo, hi))
     out_hi = np.where(any_keep, out_hi, np.where(v_lo, lo, hi))
     valid = any_keep | v_lo | v_hi
@@ -455,8 +471,10 @@ def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.nd
 def _stay_from(d: np.ndarray, tol: np.ndarray, pa: np.ndarray, qa: np.ndarray, pb: np.ndarray,
                qb: np.ndarray, free_minus: np.ndarray, free_plus: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    va, a0, a1 = _nonneg(pa, qa, -d, d, tol)
-    vb, b0, b1 = _nonneg(pb, qb, -d, d, tol)
+    n = d.size
+    v, x0, x1 = _nonneg(np.concatenate([pa, pb]), np.concatenate([qa, qb]),
+                        np.concatenate([d, d]), np.concatenate([tol, tol]))
+    va, a0, a1, vb, b0, b1 = v[:n], x0[:n], x1[:n], v[n:], x0[n:], x1[n:]
     va, a0, a1 = va | free_minus, np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     vb, b0, b1 = vb | free_plus, np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi = np.maximum(a0, b0), np.minimum(a1, b1)
