@@ -835,25 +835,29 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         plus = np.where(down_plus & down_minus, -dr >= dl, down_plus)
         kl = np.where(plus, e_kr_l, e_kl_l)
         kr = np.where(plus, e_kr_r, e_kl_r)
-        nx, nxt_th, dm = nearest(theta, act, plus)
+        # the next breakpoint of the points that go on (g)
+        g = np.flatnonzero(~done)
+        nx, nxt_th, dm = nearest(theta[g], act[g], plus[g])
         # a sliding transfer ahead: the two support vertices are the ends of one edge (it
         # bridges the hinge), flat at this breakpoint and at the next (tested where they are)
-        ta = (kr == (kl + 1) % b.m) & ~done
+        ta = kr[g] == (kl[g] + 1) % b.m
         if ta.any():
             w = np.flatnonzero(ta)
-            ta[w] = flat(kl[w], theta[w], act[w]) & flat(kl[w], nxt_th[w], act[w])
+            gw = g[w]
+            ta[w] = flat(kl[gw], theta[gw], act[gw]) & flat(kl[gw], nxt_th[w], act[gw])
         if forbid:
-            done |= ta
+            done[g[ta]] = True
+            go = ~ta
         else:
-            crossed[act] |= ta
+            crossed[act[g[ta]]] = True
+            go = np.ones(g.size, dtype=bool)
         fin = act[done]
         nxt[fin] = np.where(cur[fin] == codes[fin], _UNSURE, cur[fin])
-        go = ~done
         # a breakpoint within _COINCIDE_TOL ahead: the model merges them (left to it)
         close = go & (dm <= _COINCIDE_TOL)
-        nxt[act[close]] = _UNSURE
+        nxt[act[g[close]]] = _UNSURE
         go &= ~close
-        act = act[go]
+        act = act[g[go]]
         cur[act] = nx[go]
         if visited is not None:
             visited[act, cur[act]] = True
