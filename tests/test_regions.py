@@ -207,8 +207,8 @@ def test_shadows_cover_every_node():
 def test_region_ends_where_the_minimum_test_fails():
     """The region interval ends where a one-sided slope crosses the minimum test's tolerance,
     so 1e-8 rad past an end (the model's first re-settling push) the breakpoint is no longer a
-    minimum: the tilt re-settles there, without growing pushes. (With ends at the slopes' zeros
-    two of these seeded cases stayed minima.)"""
+    minimum: the tilt re-settles there, without growing pushes. (Ends at the slopes' zeros
+    would leave two of these seeded cases minima.)"""
     from quasistatic.palms.energy import _Cone, _Geometry, _is_min
     from quasistatic.palms.regions import _stay_interval
     from quasistatic.palms.tilt import EVENT_STEP

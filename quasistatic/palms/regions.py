@@ -147,7 +147,6 @@ def _nonneg_interval(p: float, q: float, lo: float, hi: float, tol: float
     return keep[0][0], keep[-1][1]
 
 
-
 def _stay_interval(geo: _Geometry, edge: int, palm: str, phi: float,
                    forbid_transfer: bool = False) -> tuple[float, float] | None:
     """Tilts at which a part at (edge, palm)'s breakpoint stays there (closed form).
