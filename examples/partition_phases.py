@@ -1,7 +1,8 @@
 """Where the exact tilt-outcome partitions spend their time: wall-clock share of each phase.
 
 Run:  PYTHONPATH=. .venv/bin/python examples/partition_phases.py [--size 20] [--parts 20]
-      [--seed 5] [--family ellipse|star|near-regular|round] [--no-sliding-transfer] [--quick]
+      [--seed 5] [--family ellipse|star|near-regular|round] [--no-sliding-transfer]
+      [--grid CELLS] [--quick]
 
 For ``--parts`` random N-gons of ``--family`` (those of ``examples/bench_graph.py``: ``ellipse``,
 the default, convex N-gons with the CG displaced; ``round``, near-regular N-gons with every edge
@@ -20,7 +21,9 @@ time of each phase of the exact route (``quasistatic/palms/hops.py``) summed ove
 * ``rest``: the rest (one model tilt per elementary interval, snapping, runs).
 
 The phases are timed by wrapping the module's functions, which adds a little to each call.
-``--quick``: three 10-gons.
+``--grid``: the hop grid's cells per palm (``hops.HOP_GRID``; the partitions do not depend on
+it, ``examples/grid_check.py``), to compare the work of different grids. ``--quick``: three
+10-gons.
 """
 
 from __future__ import annotations
@@ -64,11 +67,16 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=5)
     ap.add_argument("--family", choices=sorted(polygon_families()), default="ellipse")
     ap.add_argument("--no-sliding-transfer", action="store_true")
+    ap.add_argument("--grid", type=int, default=hops.HOP_GRID, metavar="CELLS",
+                    help=f"hop grid cells per palm (default {hops.HOP_GRID})")
     ap.add_argument("--quick", action="store_true", help="three 10-gons")
     args = ap.parse_args()
     size, count = (10, 3) if args.quick else (args.size, args.parts)
     if size < 3 or count < 1:
         ap.error("--size must be at least 3 and --parts at least 1")
+    if args.grid < 8:
+        ap.error(f"--grid: got {args.grid}, expected at least 8 cells")
+    hops.HOP_GRID = args.grid
     acc: Counter = Counter()
     for name, phase in PHASES.items():
         setattr(hops, name, _timed(acc, phase, getattr(hops, name)))

@@ -292,8 +292,12 @@ def _keys_of(b: _Batch, starts: np.ndarray, final: np.ndarray, crossed: np.ndarr
     return out
 
 
-#: Openings per palm at which the hops of every node are tabulated (one batch for all nodes).
-HOP_GRID = 128
+#: Cells of the grid of openings per palm at whose centres (and both ends of the range) the hops
+#: of every node are tabulated (one batch for all nodes). The partitions do not depend on it
+#: (``examples/grid_check.py``); 96 cells cost less work than 64, 128 or 192 on the benchmark's
+#: 20-gons and round 40-gons (a coarser grid has more changes per cell, a finer one more cells;
+#: ``examples/partition_phases.py --grid``).
+HOP_GRID = 96
 
 
 def _hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: Any, forbid: bool
