@@ -123,7 +123,7 @@ def test_roots_of_smooth_and_kinked_conditions():
 def test_every_run_has_the_scalar_model_outcome(n, seed):
     """Every run of every stable node of a seeded 16- and 20-gon (both device modes) has the
     scalar model tilt's outcome at its midpoint: the runs narrower than the hop grid's cells
-    (pi / 128) that the conditions' roots find are the model's too."""
+    (pi / HOP_GRID) that the conditions' roots find are the model's too."""
     rng = np.random.default_rng(seed)
     part = random_part(rng, n)
     geo = _Geometry(part)
