@@ -459,10 +459,9 @@ def test_hop_changes_by_roots_equal_multisection_of_the_hop(n, sliding):
     walk = H._walk_tables(b, H._clamp(xs))
     for s in (-1.0, 1.0):
         table = H._HopTable(b, H._clamp(xs), s, forbid, walk)
-        jobs = [(c, i, float(xs[i]), float(xs[i + 1]), table.hop(c, i), table.hop(c, i + 1))
-                for c in range(2 * b.m) for i in range(k - 1)
-                if table.hop(c, i) != table.hop(c, i + 1) and min(table.hop(c, i)[0],
-                                                                  table.hop(c, i + 1)[0]) >= 0]
+        jobs = [job for job in table.jobs([(c, i) for c in range(2 * b.m) for i in range(k - 1)],
+                                          xs.tolist())
+                if job[4] != job[5] and min(job[4][0], job[5][0]) >= 0]
         assert jobs
         roots = H._locate_by_roots(b, table, walk, xs, jobs, s, forbid)
         multi = H._multisect_hops(b, jobs, s, forbid, [(j[0], j[1]) for j in jobs])

@@ -251,7 +251,7 @@ def test_region_interval_scalar_and_batched_same_bits():
     d = np.concatenate([rng.uniform(0.01, 0.5 * math.pi - 1e-3, n - 100),
                         np.full(100, 0.5 * math.pi - 1e-11)])
     tol = np.full(n, 1e-10)
-    valid, lo, hi = _nonneg(p, q, d, tol)
+    valid, lo, hi = _nonneg(p, q, d, tol, np.cos(d), np.sin(d))
     for i in range(n):
         got = _nonneg_interval(float(p[i]), float(q[i]), float(-d[i]), float(d[i]), 1e-10)
         assert (got is not None) == bool(valid[i])

@@ -41,7 +41,7 @@ from .partition import (
     _multisect,
     _multisection,
     _next_edges,
-    _nonneg,
+    _nonneg_pair,
     _partitions,
     _resting,
     _stay,
@@ -209,14 +209,10 @@ class _HopTable:
                                      self.last[:, col].tolist(), self.final[:, col].tolist())
         return hit
 
-    def hop(self, code: int, col: int) -> tuple[int, bool, bool]:
-        return (int(self.next[code, col]), bool(self.crossed[code, col]),
-                bool(self.last[code, col]))
-
     def jobs(self, pairs: list[tuple[int, int]], xs: list[float]
              ) -> list[tuple[int, int, float, float, tuple, tuple]]:
         """The jobs ``(code, col, xs[col], xs[col + 1], hop at col, hop at col + 1)`` of the
-        ``(code, col)`` pairs: :meth:`hop` at both ends of each cell, gathered at once."""
+        ``(code, col)`` pairs, each hop ``(next, crossed, last)`` at both ends of the cell."""
         if not pairs:
             return []
         n, i = np.array(pairs, dtype=np.intp).T
@@ -337,11 +333,11 @@ def _multisect_hops(b: _Batch, jobs: list[tuple[int, int, float, float, tuple, t
 _STAY, _LAST, _GAP, _VALID_A, _VALID_B, _DOWN_PLUS, _DOWN_MINUS = range(7)
 
 
-def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """max of ``p cos x + q sin x`` over ``[-d, d]`` (d <= pi / 2)."""
+def _sinusoid_max(p: np.ndarray, q: np.ndarray, d: np.ndarray, cd: np.ndarray, sd: np.ndarray
+                  ) -> np.ndarray:
+    """max of ``p cos x + q sin x`` over ``[-d, d]`` (d <= pi / 2; ``cd, sd = cos d, sin d``)."""
     x0 = np.arctan2(q, p)
     inside = np.abs(x0) <= d
-    cd, sd = np.cos(d), np.sin(d)
     ends = np.maximum(p * cd - q * sd, p * cd + q * sd)
     return np.where(inside, np.hypot(p, q), ends)
 
@@ -483,12 +479,10 @@ def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
     each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
     the energy weights' denominator."""
     d, tol, pa, qa, pb, qb, k = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
-    n = d.size  # both sinusoids in one call
-    _, x0, x1 = _nonneg(np.concatenate([pa, pb]), np.concatenate([qa, qb]),
-                        np.concatenate([d, d]), np.concatenate([tol, tol]))
-    a0, a1, b0, b1 = x0[:n], x1[:n], x0[n:], x1[n:]
-    smax_a = _sinusoid_max(pa, qa, d) + tol
-    smax_b = _sinusoid_max(pb, qb, d) + tol
+    cd, sd = np.cos(d), np.sin(d)
+    _, a0, a1, _, b0, b1 = _nonneg_pair(pa, qa, pb, qb, d, tol, cd, sd)
+    smax_a = _sinusoid_max(pa, qa, d, cd, sd) + tol
+    smax_b = _sinusoid_max(pb, qb, d, cd, sd) + tol
     return d, a0, a1, b0, b1, smax_a, smax_b, k
 
 

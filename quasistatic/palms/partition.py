@@ -347,11 +347,12 @@ def _resting(b: _Batch, c: _Cones, theta: np.ndarray, prefer_left: np.ndarray) -
     return code
 
 
-def _nonneg(p: np.ndarray, q: np.ndarray, d: np.ndarray, tol: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _nonneg(p: np.ndarray, q: np.ndarray, d: np.ndarray, tol: np.ndarray, cd: np.ndarray,
+            sd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``regions._nonneg_interval(p, q, -d, d, tol)`` per column: (valid, lo, hi); the same
     crossings of -tol (``a -+ arccos(-tol / R)`` shifted by 0 or +-2 pi), the same midpoint
-    tests (at the ends ``p cos d -+ q sin d``: cos is even and sin odd, bit for bit)."""
+    tests (at the ends ``p cd -+ q sd`` with ``cd, sd = cos d, sin d``: cos is even and sin
+    odd, bit for bit)."""
     lo, hi = -d, d
     r = np.hypot(p, q)
     has = r > tol
@@ -381,7 +382,7 @@ def _nonneg(p: np.ndarray, q: np.ndarray, d: np.ndarray, tol: np.ndarray
     out_lo = np.where(k1, lo, np.where(k2, e1, e2))
     out_hi = np.where(k3, hi, np.where(k2, e2, e1))
     any_keep = k1 | k2 | k3
-    pc, qs = p * np.cos(d), q * np.sin(d)
+    pc, qs = p * cd, q * sd
     v_lo, v_hi = pc - qs >= -tol, pc + qs >= -tol
     out_lo = np.where(any_keep, out_lo, np.where(v_lo, lo, hi))
     out_hi = np.where(any_keep, out_hi, np.where(v_lo, lo, hi))
@@ -468,13 +469,25 @@ def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.nd
             (dr_l - dr_r) * cd, k)
 
 
+def _nonneg_pair(pa: np.ndarray, qa: np.ndarray, pb: np.ndarray, qb: np.ndarray, d: np.ndarray,
+                 tol: np.ndarray, cd: np.ndarray, sd: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`_nonneg` of a region's two sinusoids (``U'(-) <= 0``: ``pa, qa``; ``U'(+) >= 0``:
+    ``pb, qb``; one half-opening ``d``, ``cd, sd = cos d, sin d``) in one call:
+    ``(valid_a, lo_a, hi_a, valid_b, lo_b, hi_b)``."""
+    n = d.size
+
+    def both(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return np.concatenate([x, y])
+
+    v, x0, x1 = _nonneg(both(pa, pb), both(qa, qb), both(d, d), both(tol, tol), both(cd, cd),
+                        both(sd, sd))
+    return v[:n], x0[:n], x1[:n], v[n:], x0[n:], x1[n:]
+
+
 def _stay_from(d: np.ndarray, tol: np.ndarray, pa: np.ndarray, qa: np.ndarray, pb: np.ndarray,
                qb: np.ndarray, free_minus: np.ndarray, free_plus: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    n = d.size
-    v, x0, x1 = _nonneg(np.concatenate([pa, pb]), np.concatenate([qa, qb]),
-                        np.concatenate([d, d]), np.concatenate([tol, tol]))
-    va, a0, a1, vb, b0, b1 = v[:n], x0[:n], x1[:n], v[n:], x0[n:], x1[n:]
+    va, a0, a1, vb, b0, b1 = _nonneg_pair(pa, qa, pb, qb, d, tol, np.cos(d), np.sin(d))
     va, a0, a1 = va | free_minus, np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     vb, b0, b1 = vb | free_plus, np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi = np.maximum(a0, b0), np.minimum(a1, b1)
