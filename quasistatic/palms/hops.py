@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from itertools import chain
 from typing import Any
 
 import numpy as np
@@ -976,14 +977,20 @@ class _Locator:
         self.failed: list[int] = []
         self.brackets: list[tuple[int, tuple]] = []
 
-    def touching(self, j: int, codes: np.ndarray) -> set[int]:
-        """The four-point contacts in job j's cell of the breakpoints ``codes`` marks."""
-        ts = self.by_cell.get(self.jobs[j][1])
-        if not ts:
-            return set()
-        c1, c2 = self.c1l, self.c2l
-        r = codes.tolist()  # Python bools: indexed one by one below
-        return {t for t in ts if r[c1[t]] or r[c2[t]]}
+    def touching(self, js: Sequence[int], codes: np.ndarray) -> list[set[int]]:
+        """Per job ``js[r]``: the four-point contacts in its cell of the breakpoints that
+        ``codes[r]`` marks."""
+        lists = [self.by_cell.get(self.jobs[j][1], ()) for j in js]
+        counts = [len(ts) for ts in lists]
+        out: list[set[int]] = [set() for _ in js]
+        total = sum(counts)
+        if total:
+            row = np.repeat(np.arange(len(js)), counts)
+            ts = np.fromiter(chain.from_iterable(lists), dtype=np.intp, count=total)
+            hit = codes[row, self.c1[ts]] | codes[row, self.c2[ts]]
+            for r, t in zip(row[hit].tolist(), ts[hit].tolist(), strict=True):
+                out[r].add(t)
+        return out
 
     def add(self, g: int, jobs: list[tuple[int, int, float, float, tuple, tuple]]) -> None:
         if not jobs:
@@ -992,15 +999,15 @@ class _Locator:
         n, i = np.array([job[:2] for job in jobs], dtype=np.intp).T
         rows = self.nears[g][n, i]  # a new array: each job's row is its own
         dips = [True] * len(jobs) if dipping is None else dipping[n, i].tolist()
-        for job, row, dip in zip(jobs, rows, dips, strict=True):
-            j = len(self.jobs)
-            self.jobs.append(job)
-            self.gid.append(g)
-            self.cand.append(row)
-            self.use.append(self.touching(j, row))
-            self.dip.append(dip)
-            self.passes.append(0)
-            self.pending.append(j)
+        first = len(self.jobs)
+        new = range(first, first + len(jobs))
+        self.jobs += jobs
+        self.gid += [g] * len(jobs)
+        self.cand += list(rows)
+        self.use += self.touching(new, rows)
+        self.dip += dips
+        self.passes += [0] * len(jobs)
+        self.pending += new
 
     def step(self) -> list[dict[tuple[int, int], list[tuple[float, tuple]]]]:
         """One pass over the pending jobs; returns the changes of the jobs finished, per group."""
@@ -1026,10 +1033,13 @@ class _Locator:
             b, self.walk, self.xs, [jobs[j] for j in todo], contacts, cand, s_job[todo],
             self.forbid, np.array([self.dip[j] for j in todo], dtype=bool))
         # the jobs whose pieces stood on breakpoints whose conditions were not solved
-        grew = (np.array(seen) & ~cand).any(axis=1).tolist()
-        for j, r, v, ins, new_codes in zip(todo, res, seen, inside, grew, strict=True):
+        seen_rows = np.array(seen)
+        grew = (seen_rows & ~cand).any(axis=1).tolist()
+        touched = self.touching(todo, seen_rows)
+        for j, r, v, ins, new_codes, near in zip(todo, res, seen, inside, grew, touched,
+                                                 strict=True):
             self.passes[j] += 1
-            extra = self.touching(j, v) - self.use[j]
+            extra = near - self.use[j]
             if extra or new_codes:
                 if self.passes[j] >= _CONTACT_PASSES:
                     self.failed.append(j)
@@ -1115,8 +1125,12 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     pj_, pc_ = np.nonzero(cand & free[:, None])
     # the jobs with contacts: each condition split at the contacts that apply to it
     cj = np.flatnonzero(~free)
-    ct_j = np.repeat(cj, [len(contacts[j]) for j in cj.tolist()])
-    ct = np.array([c for j in cj.tolist() for c in contacts[j]], dtype=float).reshape(-1, 3)
+    cj_list = cj.tolist()
+    n_per = [len(contacts[j]) for j in cj_list]
+    ct_j = np.repeat(cj, n_per)
+    n_ct = sum(n_per)
+    ct = np.fromiter(chain.from_iterable(chain.from_iterable(contacts[j] for j in cj_list)),
+                     dtype=float, count=3 * n_ct).reshape(-1, 3)
     ct_x, ct_1, ct_2 = ct[:, 0], ct[:, 1].astype(np.intp), ct[:, 2].astype(np.intp)
     # the cuts of each job's pieces: its contacts but the balance openings of other nodes
     cuts: list[list[float]] = [[] for _ in jobs]
@@ -1301,7 +1315,6 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     # per job its pieces (a, z, index of the middle, of the probe just inside a, inside z)
     plan: list[list[tuple[float, float, int, int | None, int | None]]] = []
     first = []  # each job's first point (its points are contiguous)
-    halves = [i + 0.5 for i in range(_SUB_POINTS)]
     edge_min = 4.0 * _EDGE_PROBE
     for j, job in enumerate(jobs):
         a_j, z_j = job[2], job[3]
@@ -1316,8 +1329,10 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
         ends = [a_j, *merged, z_j]
         subs = []
         for p, q in zip(ends[:-1], ends[1:], strict=True):
+            # between two consecutive cuts every condition keeps its sign (up to a condition
+            # changing sign twice there), so the hop is constant and the middle tells it
             mid = len(pts)
-            pts += [p + (q - p) * h / _SUB_POINTS for h in halves]
+            pts.append(p + (q - p) * 0.5)
             ia = iz = None
             if q - p > edge_min:  # just inside each cut (not the cell's ends)
                 if p != a_j:
@@ -1449,11 +1464,6 @@ def _dip_brackets(b: _Batch, nodes: np.ndarray, cc: np.ndarray, lo: np.ndarray, 
 #: MIN_INTERVAL_WIDTH: beyond the model's flicker at the cut (<= FLICKER_WIDTH), inside any run a
 #: device can hold.
 _EDGE_PROBE = 5e-7
-
-#: Points per sub-cell at which :func:`_locate_by_roots` evaluates the hop: between two
-#: consecutive cuts every condition keeps its sign (up to a condition changing sign twice
-#: there), so the hop is constant and one point, the middle, tells it.
-_SUB_POINTS = 1
 
 
 def _closed_forms(b: _Batch, palm: str) -> np.ndarray:

@@ -125,6 +125,13 @@ class _Batch:
         self.n_sorted = normals[self.n_order]
         self.r0, self.r1 = geo.r[:, 0], geo.r[:, 1]
         self.j0, self.j1 = geo.jr[:, 0], geo.jr[:, 1]
+        # for _support_at: the vertex arrays padded with _WINDOW wrapped entries at both ends
+        # (entry t is vertex (t - _WINDOW) mod m), and the support vertex of each sorted normal
+        # position as a padded index (position m, past the last normal, is position 0)
+        self.vert_w = (np.arange(self.m + 2 * _WINDOW) - _WINDOW) % self.m
+        self.r0w, self.r1w = self.r0[self.vert_w], self.r1[self.vert_w]
+        self.j0w, self.j1w = self.j0[self.vert_w], self.j1[self.vert_w]
+        self.n_order_w = np.append(self.n_order, self.n_order[0]) + _WINDOW
         # the support data of each node's own palm (its edge flat there: a fixed direction)
         self.own = _support_at(self, self.alpha2 - 0.5 * math.pi)
 
@@ -395,6 +402,7 @@ def _nonneg(p: np.ndarray, q: np.ndarray, d: np.ndarray, tol: np.ndarray, cd: np
 #: nearly collinear hull vertices) is resolved over all vertices.
 _WINDOW = 2
 _WINDOW_OFFSETS = np.arange(-_WINDOW, _WINDOW + 1)[:, None]
+_WINDOW_ROWS = np.arange(2 * _WINDOW + 1)[:, None]
 
 
 def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -405,19 +413,22 @@ def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
     normals of edges e - 1 and e), found by bisection on the sorted normals; the tie rule runs on
     the vertices within :data:`_WINDOW` of it."""
     a = _wrap(ang)
-    pos = np.searchsorted(b.n_sorted, a) % b.m
-    e = b.n_order[pos]
-    ks = (e[None, :] + _WINDOW_OFFSETS) % b.m
+    ew = b.n_order_w.take(np.searchsorted(b.n_sorted, a))  # support vertex e, padded: e + W
+    ks = ew[None, :] + _WINDOW_OFFSETS  # padded indices of e - W .. e + W
     ux, uy = np.cos(a), np.sin(a)
-    g = b.r0[ks] * ux + b.r1[ks] * uy
+    g = b.r0w.take(ks) * ux + b.r1w.take(ks) * uy
     smax = g.max(axis=0)
     ties = g >= smax - b.tie
-    d = b.j0[ks] * ux + b.j1[ks] * uy
+    d = b.j0w.take(ks) * ux + b.j1w.take(ks) * uy
     dmin = np.where(ties, d, np.inf)
     dmax = np.where(ties, d, -np.inf)
-    il, ir = dmin.argmin(axis=0), dmax.argmax(axis=0)
     dl, dr = dmin.min(axis=0), dmax.max(axis=0)
-    kl, kr = (e + (il - _WINDOW)) % b.m, (e + (ir - _WINDOW)) % b.m
+    # the first window row attaining each (argmin / argmax along axis 0, which numpy runs
+    # column by column)
+    il = np.where(dmin == dl, _WINDOW_ROWS, _WINDOW_ROWS.size).min(axis=0)
+    ir = np.where(dmax == dr, _WINDOW_ROWS, _WINDOW_ROWS.size).min(axis=0)
+    # vertex e + (i - W) mod m of window row i: padded index e + W + i - W
+    kl, kr = b.vert_w.take(ew + (il - _WINDOW)), b.vert_w.take(ew + (ir - _WINDOW))
     wide = ties[0] | ties[-1]
     if wide.any():
         w = np.flatnonzero(wide)
