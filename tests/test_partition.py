@@ -197,3 +197,48 @@ def test_partitions_and_plans_from_threads_side_by_side_agree_with_one_by_one():
     with ThreadPoolExecutor(max_workers=4) as pool:
         together = list(pool.map(work, names * 3))
     assert together == alone * 3
+
+
+def test_partitions_leave_the_cyclic_garbage_collector_as_they_found_it(monkeypatch):
+    """The partition pauses the cyclic collector while it runs: enabled before means enabled
+    after (also when the partition raises), disabled before means disabled after."""
+    import gc
+
+    import quasistatic.palms.hops as hops_module
+    from quasistatic import Part
+
+    square = builtin_part("square")
+
+    def fresh():
+        return Part.create(square.vertices, name="square")  # partitions are cached per part
+
+    seen = []
+    real = hops_module._hop_partitions
+
+    def spy(*args, **kwargs):
+        seen.append(gc.isenabled())
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(hops_module, "_hop_partitions", spy)
+    was = gc.isenabled()
+    try:
+        gc.enable()
+        part = fresh()
+        tilt_partitions(part, [(part.stable_edges[0], "left")])
+        assert gc.isenabled() and seen == [False]
+        gc.disable()
+        part = fresh()
+        tilt_partitions(part, [(part.stable_edges[0], "left")])
+        assert not gc.isenabled() and seen == [False, False]
+        gc.enable()
+
+        def boom(*args, **kwargs):
+            raise RuntimeError("inside the partition")
+
+        monkeypatch.setattr(hops_module, "_hop_partitions", boom)
+        part = fresh()
+        with pytest.raises(RuntimeError, match="inside the partition"):
+            tilt_partitions(part, [(part.stable_edges[0], "left")])
+        assert gc.isenabled()
+    finally:
+        (gc.enable if was else gc.disable)()

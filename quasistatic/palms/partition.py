@@ -42,7 +42,10 @@ scalar code).
 
 from __future__ import annotations
 
+import gc
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -727,12 +730,32 @@ def tilt_partitions(part: Part, nodes: Any, *, sliding_transfer: bool = True,
         first = [r for r in dict.fromkeys(r for r, _ in rep.values())
                  if (r, sliding, lo_lim) not in cache]
         if first:
-            for n, runs in _hop_partitions(part, b, first, sliding, lo_lim).items():
+            with _cyclic_gc_paused():
+                found = _hop_partitions(part, b, first, sliding, lo_lim)
+            for n, runs in found.items():
                 cache[(n, sliding, lo_lim)] = runs
         for n, (r, off) in rep.items():
             if n != r:
                 cache[(n, sliding, lo_lim)] = _shifted(cache[(r, sliding, lo_lim)], off, b.m)
     return {n: cache[(n, sliding, lo_lim)] for n in want}
+
+
+@contextmanager
+def _cyclic_gc_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector for the block and restore its state after.
+
+    The exact partition allocates a great many small containers (hop keys, pieces, contact
+    tuples), so the collector would walk the whole heap several times per partition (about 3 %
+    of a round 40-gon's instructions); the partition makes no reference cycles that need it
+    (reference counting frees its objects), and a cycle made elsewhere meanwhile is collected
+    once the collector runs again. A collector that was already disabled stays disabled."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _representative(b: _Batch, node: tuple[int, str]) -> tuple[tuple[int, str], int]:
