@@ -571,8 +571,10 @@ _ROOT_ITERATIONS = 20
 
 #: Chandrupatla steps before the brackets still open are located by multisection of their
 #: condition (:data:`_ROOT_POINTS` points per round, each round shrinks a bracket 17-fold):
-#: smooth conditions converge within these steps; a kink would take ~25 bisections.
-_ROOT_FAST = 6
+#: smooth conditions converge within these steps (on six seeded 20-gons of the benchmark about
+#: a quarter of the brackets are still open after six steps, one in six after eight, most of
+#: them at a jump of their condition); a jump would take ~25 bisections.
+_ROOT_FAST = 8
 _ROOT_POINTS = 16
 
 #: Points per multisection round of :func:`_roots` shared by the brackets still open (at least
