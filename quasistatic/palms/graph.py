@@ -402,7 +402,7 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
         raise InputError("method", method, " or ".join(repr(m) for m in METHODS))
 
     states = [Node(i, p) for i in part.stable_edges for p in PALMS]
-    state_set = set(states)
+    state_keys = {(n.edge, n.palm) for n in states}  # (edge, palm): hashed without Python calls
     nodes = []
     for s in states:
         crit, flag = _mu_annotation(part, s.edge, s.palm, mu_f) if annotate else (None, None)
@@ -415,24 +415,25 @@ def transition_graph(part: Part, *, sliding_transfer: bool = True, min_opening: 
                         min_opening=phi_min)  # all nodes in one batch (cached for the loop)
     arcs: list[GraphArc] = []
     for s in states if phi_min < math.pi else ():  # at phi_min = pi no opening is left
-        by_target: dict[Node, list[tuple[float, float]]] = {}
-        slide_of: dict[Node, bool] = {}
+        by_target: dict[tuple[int, str], list[tuple[float, float]]] = {}
+        slide_of: dict[tuple[int, str], bool] = {}
+        own = (s.edge, s.palm)
         for iv in _tilt_intervals(part, s.edge, s.palm, sliding, phi_min, method):
             if iv.to_edge is None:
                 continue
-            target = Node(int(iv.to_edge), str(iv.to_palm))
-            if target not in state_set or target == s:
+            target = (int(iv.to_edge), str(iv.to_palm))
+            if target not in state_keys or target == own:
                 continue
             if bool(iv.sliding_transfer) and not sliding:
                 continue  # defensive: such a device reports these openings as "blocked"
             by_target.setdefault(target, []).append((float(iv.lo), float(iv.hi)))
             slide_of[target] = slide_of.get(target, False) or bool(iv.sliding_transfer)
-        for target in sorted(by_target):
+        for target in sorted(by_target):  # the order of Node (edge, then palm)
             openings = tuple(iv for iv in merge_intervals(by_target[target])
                              if iv[1] - iv[0] >= MIN_INTERVAL_WIDTH)
             if not openings:
                 continue
-            arc = GraphArc(s, target, "cw" if s.palm == "left" else "ccw", openings,
+            arc = GraphArc(s, Node(*target), "cw" if s.palm == "left" else "ccw", openings,
                            slide_of[target])
             arcs.append(arc)
 
@@ -458,33 +459,42 @@ def _strongly_connected_components(
     ...     [1, 2, 3, 4], [(1, 2), (2, 1), (2, 3), (4, 4)]))
     [[1, 2], [3], [4]]
     """
-    succ: dict[Any, list[Any]] = {n: [] for n in nodes}
+    # the search runs on the nodes' positions (each node hashed once, not at every step)
+    position: dict[Any, int] = {}
+    for n in nodes:
+        position.setdefault(n, len(position))
+    labels = list(position)
+    succ: list[list[int]] = [[] for _ in labels]
     for u, v in arcs:
-        if u not in succ or v not in succ:
+        iu, iv = position.get(u), position.get(v)
+        if iu is None or iv is None:
             raise InputError("arcs", (u, v), "arcs between the given nodes")
-        succ[u].append(v)
-    index: dict[Any, int] = {}  # discovery order
-    low: dict[Any, int] = {}  # smallest index reachable through the DFS subtree and one back arc
-    on_stack: set[Any] = set()
-    stack: list[Any] = []
+        succ[iu].append(iv)
+    index = [-1] * len(labels)  # discovery order
+    low = [-1] * len(labels)  # smallest index reachable through the DFS subtree and one back arc
+    on_stack = [False] * len(labels)
+    stack: list[int] = []
     out: list[set[Any]] = []
-    for root in succ:
-        if root in index:
+    count = 0
+    for root in range(len(labels)):
+        if index[root] >= 0:
             continue
-        index[root] = low[root] = len(index)
+        index[root] = low[root] = count
+        count += 1
         stack.append(root)
-        on_stack.add(root)
+        on_stack[root] = True
         work = [(root, iter(succ[root]))]
         while work:
             v, children = work[-1]
             for w in children:
-                if w not in index:
-                    index[w] = low[w] = len(index)
+                if index[w] < 0:
+                    index[w] = low[w] = count
+                    count += 1
                     stack.append(w)
-                    on_stack.add(w)
+                    on_stack[w] = True
                     work.append((w, iter(succ[w])))
                     break
-                if w in on_stack:
+                if on_stack[w]:
                     low[v] = min(low[v], index[w])
             else:
                 work.pop()
@@ -495,8 +505,8 @@ def _strongly_connected_components(
                     comp = set()
                     while True:
                         w = stack.pop()
-                        on_stack.discard(w)
-                        comp.add(w)
+                        on_stack[w] = False
+                        comp.add(labels[w])
                         if w == v:
                             break
                     out.append(comp)

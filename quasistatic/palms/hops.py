@@ -1774,7 +1774,9 @@ def _subcells(b: _Batch, table: _HopTable, refined: dict, start: int, i: int, a:
                 k = key_of[(final, crossed)] = _key_of(b, start, final, crossed)
             keys.append(k)
         frontier = {n for n in reached - involved if (n, i) in refined}
-        if not frontier:
+        if not any(ref_get((n, i)) for n in frontier):
+            # no new node's hop changes in the cell: another round would cut the cell at the
+            # same points and walk the same chains
             break
     found = [(pts[n + 1], keys[n + 1]) for n in range(len(keys) - 1) if keys[n] != keys[n + 1]]
     return True, found
