@@ -946,8 +946,10 @@ class _Locator:
     one bracket as for many); those jobs' changes are returned then."""
 
     def __init__(self, b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
-                 groups: list[tuple[_HopTable, float, np.ndarray | None]], forbid: bool) -> None:
+                 groups: list[tuple[_HopTable, float, np.ndarray | None]], forbid: bool,
+                 inner: tuple[dict, dict] | None = None) -> None:
         self.b, self.walk, self.xs, self.groups, self.forbid = b, walk, xs, groups, forbid
+        self.inner = inner
         self.cf, self.c1, self.c2 = _four_point_contacts(b)
         # the contacts as Python values (the per-job bookkeeping below reads them one by one)
         self.c1l, self.c2l = self.c1.tolist(), self.c2.tolist()
@@ -1033,7 +1035,7 @@ class _Locator:
         cand = np.array([self.cand[j] for j in todo])
         res, seen, inside = _locate_pass(
             b, self.walk, self.xs, [jobs[j] for j in todo], contacts, cand, s_job[todo],
-            self.forbid, np.array([self.dip[j] for j in todo], dtype=bool))
+            self.forbid, np.array([self.dip[j] for j in todo], dtype=bool), self.inner)
         # the jobs whose pieces stood on breakpoints whose conditions were not solved
         seen_rows = np.array(seen)
         grew = (seen_rows & ~cand).any(axis=1).tolist()
@@ -1098,7 +1100,7 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
                  jobs: list[tuple[int, int, float, float, tuple, tuple]],
                  contacts: list[list[tuple[float, int, int]]], cand: np.ndarray, s: Any,
                  forbid: bool,
-                 dip_jobs: np.ndarray | None = None
+                 dip_jobs: np.ndarray | None = None, inner: tuple[dict, dict] | None = None
                  ) -> tuple[list[list[tuple[float, tuple]] | None], list[np.ndarray], list[list]]:
     """One round of :func:`_locate_by_roots` with the given contacts per cell and the
     breakpoints whose conditions are solved (``cand[job, code]``): the changes
@@ -1106,7 +1108,8 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     in the hops at the cell's ends), the codes the pieces' descents stood on, and per job the
     brackets ``(code, col, a, z, hop at a, hop at z)`` of changes that no cut marks (a piece
     whose hop just inside a cut differs from its middle; for :func:`_multisect_hops`). ``s``: the
-    tilt direction, one for all jobs or one per job."""
+    tilt direction, one for all jobs or one per job. ``inner``: the walk tables at
+    :data:`_DIP_STEP` inside each cell's ends, if known (their data serve those points)."""
     m2 = 2 * b.m
     s_job = np.broadcast_to(np.asarray(s, dtype=float), (len(jobs),))
     nodes = np.array([job[0] for job in jobs], dtype=np.intp)
@@ -1185,23 +1188,59 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     reg_seg = np.flatnonzero(seg_code < 0)
     slo_seg = np.flatnonzero(seg_code >= 0)
 
+    # the walk tables that hold openings of a job's cell: its ends (the grid) and the points
+    # _DIP_STEP inside them (``inner``), as (table, its openings, column offset from the cell)
+    job_col = np.array([job[1] for job in jobs], dtype=np.intp)
+    ph_grid = _clamp(xs)
+    on_tables: list[tuple[dict, np.ndarray, int]] = [(walk, ph_grid, 0), (walk, ph_grid, 1)]
+    if inner is not None:
+        in_lo, in_hi = _inner(ph_grid[:-1], ph_grid[1:])
+        on_tables += [(inner[0], in_lo, 0), (inner[1], in_hi, 0)]
+    terms_key = "region_terms_forbid" if forbid else "region_terms"
+
     def values_at(x_pts: np.ndarray, jobs_x: np.ndarray, reg_at: np.ndarray,
                   slope_at: np.ndarray, slope_code: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The conditions of the hops of the jobs ``jobs_x`` at ``x_pts`` (one point per job):
         the region conditions ``(len(reg_at), _DOWN_PLUS)`` at the points ``reg_at``, and
         _DOWN_PLUS and _DOWN_MINUS at the breakpoints ``slope_code`` at the points
-        ``slope_at``; the support data from the walk tables at grid openings, computed at the
-        others."""
+        ``slope_at``; the support data and region terms from the walk tables at the openings
+        they hold (the same values), computed at the others."""
         ph = _clamp(x_pts)
-        region, _, c_l, c_r = _hop_state(b, nodes[jobs_x], ph, s_job[jobs_x], forbid)
-        gcol = np.searchsorted(xs, x_pts[slope_at])
-        on_grid = (gcol < xs.size) & (xs[np.minimum(gcol, xs.size - 1)] == x_pts[slope_at])
+        n_x = nodes[jobs_x]
+        # per point: the table holding its (clamped) opening (-1: none) and the column there
+        which = np.full(ph.size, -1, dtype=np.intp)
+        t_col = np.zeros(ph.size, dtype=np.intp)
+        col_x = job_col[jobs_x]
+        for t, (_, opens, off) in enumerate(on_tables):
+            c = col_x + off
+            hit = (which < 0) & (ph == opens[c])
+            which[hit] = t
+            t_col[hit] = c[hit]
+        terms = [np.empty(ph.size) for _ in range(7)]
+        todo = which < 0
+        for t, (tab, _, _) in enumerate(on_tables):
+            got = tab.get(terms_key)
+            h = np.flatnonzero(which == t)
+            if got is None:
+                todo[h] = True
+            elif h.size:
+                flat = n_x[h] * tab["dl_l"].shape[1] + t_col[h]
+                for dst, src in zip(terms, got, strict=True):
+                    dst[h] = src[flat]
+        o = np.flatnonzero(todo)
+        if o.size:
+            for dst, src in zip(terms, _region_terms(b, n_x[o], ph[o], forbid), strict=True):
+                dst[o] = src
+        region, _, c_l, c_r = _hop_state(b, n_x, ph, s_job[jobs_x], forbid, terms=tuple(terms))
         data = {name: np.empty(slope_at.size) for name in ("dl_l", "dr_l", "dl_r", "dr_r")}
-        g = np.flatnonzero(on_grid)
-        for name in data:
-            data[name][g] = walk[name][slope_code[g], gcol[g]]
-        o = np.flatnonzero(~on_grid)
+        w_s, c_s = which[slope_at], t_col[slope_at]
+        for t, (tab, _, _) in enumerate(on_tables):
+            g = np.flatnonzero(w_s == t)
+            if g.size:
+                for name in data:
+                    data[name][g] = tab[name][slope_code[g], c_s[g]]
+        o = np.flatnonzero(w_s < 0)
         if o.size:
             _, dl_l, dr_l, dl_r, dr_r, *_ = _bp_data(b, slope_code[o], ph[slope_at[o]])
             for name, arr in (("dl_l", dl_l), ("dr_l", dr_l), ("dl_r", dl_r), ("dr_r", dr_r)):
@@ -1619,7 +1658,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                       "bad": set()})
     # both palms' hops located together, one pass per round over the jobs the cells need and
     # those to be done again (fewer, larger batches; a cell waits for the jobs it needs)
-    loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid)
+    loc = _Locator(b, walk, xs, [(pm["table"], pm["s"], pm["dipping"]) for pm in palms], forbid,
+                   inner)
     for pm in palms:
         pm["added"] = set()
     xs_list = xs.tolist()
