@@ -1137,11 +1137,10 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     ct = np.fromiter(chain.from_iterable(chain.from_iterable(contacts[j] for j in cj_list)),
                      dtype=float, count=3 * n_ct).reshape(-1, 3)
     ct_x, ct_1, ct_2 = ct[:, 0], ct[:, 1].astype(np.intp), ct[:, 2].astype(np.intp)
-    # the cuts of each job's pieces: its contacts but the balance openings of other nodes
-    cuts: list[list[float]] = [[] for _ in jobs]
+    # the cuts of each job's pieces (job, opening): its contacts but the balance openings of
+    # other nodes, then the roots below
     cut = (ct_1 != ct_2) | (ct_1 == nodes[ct_j])
-    for j, x in zip(ct_j[cut].tolist(), ct_x[cut].tolist(), strict=True):
-        cuts[j].append(x)
+    cut_parts: list[tuple[np.ndarray, np.ndarray]] = [(ct_j[cut], ct_x[cut])]
     first_ct = np.zeros(len(jobs) + 1, dtype=np.intp)
     np.add.at(first_ct, ct_j + 1, 1)
     first_ct = np.cumsum(first_ct)
@@ -1347,75 +1346,111 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
             return _conditions(b, nn[idx], code[idx], kind[idx], _clamp(x), ss[idx], forbid)
 
         lo_r, hi_r = _roots(fun, r_lo, r_hi, f_lo, f_hi)
-        for j, x, y in zip(sj[seg].tolist(), lo_r.tolist(), hi_r.tolist(), strict=True):
-            cuts[j].append(0.5 * (x + y))
-            if y - x > LOCATE_TOL:  # not converged: the bracket is a sliver of its own
-                cuts[j] += [x, y]
-    # merge cuts within FLICKER_WIDTH, then evaluate every sub-cell
-    pts: list[float] = []
-    # per job its pieces (a, z, index of the middle, of the probe just inside a, inside z)
-    plan: list[list[tuple[float, float, int, int | None, int | None]]] = []
-    first = []  # each job's first point (its points are contiguous)
-    edge_min = 4.0 * _EDGE_PROBE
-    for j, job in enumerate(jobs):
-        a_j, z_j = job[2], job[3]
-        first.append(len(pts))
-        merged: list[float] = []
-        for x in sorted(cuts[j]):
-            if a_j < x < z_j:
-                if merged and x - merged[-1] <= FLICKER_WIDTH:
-                    merged[-1] = 0.5 * (merged[-1] + x)
-                else:
-                    merged.append(x)
-        ends = [a_j, *merged, z_j]
-        subs = []
-        for p, q in zip(ends[:-1], ends[1:], strict=True):
-            # between two consecutive cuts every condition keeps its sign (up to a condition
-            # changing sign twice there), so the hop is constant and the middle tells it
-            mid = len(pts)
-            pts.append(p + (q - p) * 0.5)
-            ia = iz = None
-            if q - p > edge_min:  # just inside each cut (not the cell's ends)
-                if p != a_j:
-                    ia = len(pts)
-                    pts.append(p + _EDGE_PROBE)
-                if q != z_j:
-                    iz = len(pts)
-                    pts.append(q - _EDGE_PROBE)
-            subs.append((p, q, mid, ia, iz))
-        plan.append(subs)
-    counts = np.diff(np.array([*first, len(pts)]))
-    seen_pts = np.zeros((len(pts), m2), dtype=bool)
-    ks = _point_hop_keys(b, np.repeat(nodes, counts), np.array(pts), np.repeat(s_job, counts),
-                         forbid, seen_pts)
-    results: list[list[tuple[float, tuple]] | None] = []
+        # each root's middle cuts; a bracket not converged is a sliver of its own
+        wide = np.flatnonzero(hi_r - lo_r > LOCATE_TOL)
+        cut_parts += [(sj[seg], 0.5 * (lo_r + hi_r)), (sj[seg][wide], lo_r[wide]),
+                      (sj[seg][wide], hi_r[wide])]
+    cut_j, cut_x = _merged_cuts(np.concatenate([c[0] for c in cut_parts]),
+                                np.concatenate([c[1] for c in cut_parts]), cell_a, cell_z)
+    # the pieces between a job's cell ends and its cuts (in order, job by job): between two
+    # consecutive cuts every condition keeps its sign (up to a condition changing sign twice
+    # there), so the hop is constant and the middle tells it; just inside each cut (not the
+    # cell's ends) the hop is evaluated too
+    n_jobs = len(jobs)
+    n_cut = np.bincount(cut_j, minlength=n_jobs)
+    n_piece = n_cut + 1
+    piece_first = np.cumsum(n_piece) - n_piece
+    ends_first = piece_first + np.arange(n_jobs)  # the ends of job j: a, its cuts, z
+    ends = np.empty(int(n_piece.sum()) + n_jobs)
+    ends[ends_first] = cell_a
+    ends[ends_first + n_piece] = cell_z
+    cut_first = np.cumsum(n_cut) - n_cut
+    ends[ends_first[cut_j] + 1 + np.arange(cut_j.size) - cut_first[cut_j]] = cut_x
+    piece_job = np.repeat(np.arange(n_jobs), n_piece)
+    at = ends_first[piece_job] + np.arange(piece_job.size) - piece_first[piece_job]
+    p_, q_ = ends[at], ends[at + 1]
+    wide_piece = q_ - p_ > 4.0 * _EDGE_PROBE
+    has_a = wide_piece & (p_ != cell_a[piece_job])
+    has_z = wide_piece & (q_ != cell_z[piece_job])
+    n_pts = 1 + has_a.astype(np.intp) + has_z
+    im = np.cumsum(n_pts) - n_pts  # the middle's point, then the probes inside a and z
+    ia, iz = im + 1, im + 1 + has_a
+    pts = np.empty(int(n_pts.sum()))
+    pts[im] = p_ + (q_ - p_) * 0.5
+    pts[ia[has_a]] = p_[has_a] + _EDGE_PROBE
+    pts[iz[has_z]] = q_[has_z] - _EDGE_PROBE
+    first = im[piece_first]  # each job's first point (its points are contiguous)
+    counts = np.add.reduceat(n_pts, piece_first)
+    seen_pts = np.zeros((pts.size, m2), dtype=bool)
+    ks = _point_hop_keys(b, np.repeat(nodes, counts), pts, np.repeat(s_job, counts), forbid,
+                         seen_pts)
     seen = list(np.logical_or.reduceat(seen_pts, first, axis=0))
+    # the hops as integers (equal keys, equal integers)
+    ids: dict[tuple, int] = {}
+    kid = np.array([ids.setdefault(k, len(ids)) for k in ks], dtype=np.intp)
+    k_mid = kid[im]
+    k_a = np.where(has_a, kid[np.where(has_a, ia, im)], k_mid)
+    k_z = np.where(has_z, kid[np.where(has_z, iz, im)], k_mid)
+    last_piece = piece_first + n_cut
+    job_ok = ((k_mid[piece_first] == np.array([ids.get(job[4], -1) for job in jobs]))
+              & (k_mid[last_piece] == np.array([ids.get(job[5], -1) for job in jobs])))
+    ok_piece = job_ok[piece_job]
+    # a change at a cut: the hop just inside it differs from the one just inside the cut on
+    # the other side (the previous piece's)
+    changed = np.zeros(piece_job.size, dtype=bool)
+    changed[1:] = (k_a[1:] != k_z[:-1]) & (piece_job[1:] == piece_job[:-1])
+    changed &= ok_piece
+    results: list[list[tuple[float, tuple]] | None] = [
+        [] if good else None for good in job_ok.tolist()]
+    at_a = np.where(has_a, ia, im)
+    for g, x, i_a in zip(np.flatnonzero(changed).tolist(), p_[changed].tolist(),
+                         at_a[changed].tolist(), strict=True):
+        results[piece_job[g]].append((x, ks[i_a]))
     # a piece whose hop just inside a cut differs from its middle holds a change that no cut
     # marks: its brackets between the two probes, for multisection (:class:`_Locator`)
-    inside: list[list[tuple[int, int, float, float, tuple, tuple]]] = []
-    for j, job in enumerate(jobs):
-        subs = plan[j]
-        ins: list[tuple[int, int, float, float, tuple, tuple]] = []
-        inside.append(ins)
-        if ks[subs[0][2]] != job[4] or ks[subs[-1][2]] != job[5]:
-            results.append(None)
-            continue
-        changes = []
-        prev = None
-        for t, (p, q, im, ia, iz) in enumerate(subs):
-            mid = ks[im]
-            ka = mid if ia is None else ks[ia]
-            kz = mid if iz is None else ks[iz]
-            if t > 0 and ka != prev:
-                changes.append((p, ka))
-            xm = pts[im]
-            if ka != mid:
-                ins.append((job[0], job[1], p + _EDGE_PROBE, xm, ka, mid))
-            if mid != kz:
-                ins.append((job[0], job[1], xm, q - _EDGE_PROBE, mid, kz))
-            prev = kz
-        results.append(changes)
+    inside: list[list[tuple[int, int, float, float, tuple, tuple]]] = [[] for _ in jobs]
+    at_z = np.where(has_z, iz, im)
+    in_a = ok_piece & (k_a != k_mid)
+    in_z = ok_piece & (k_mid != k_z)
+    for g in np.flatnonzero(in_a | in_z).tolist():
+        job = jobs[piece_job[g]]
+        ins = inside[piece_job[g]]
+        xm = float(pts[im[g]])
+        if in_a[g]:
+            ins.append((job[0], job[1], float(p_[g]) + _EDGE_PROBE, xm, ks[at_a[g]], ks[im[g]]))
+        if in_z[g]:
+            ins.append((job[0], job[1], xm, float(q_[g]) - _EDGE_PROBE, ks[im[g]], ks[at_z[g]]))
     return results, seen, inside
+
+
+def _merged_cuts(cut_j: np.ndarray, cut_x: np.ndarray, cell_a: np.ndarray, cell_z: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The cuts ``(job, opening)`` inside their job's cell ``(cell_a, cell_z)``, sorted by job
+    and opening, a cut within FLICKER_WIDTH of the previous one kept merged into it (their
+    running midpoint: the model's flicker at one critical opening)."""
+    inside = (cell_a[cut_j] < cut_x) & (cut_x < cell_z[cut_j])
+    cut_j, cut_x = cut_j[inside], cut_x[inside]
+    order = np.lexsort((cut_x, cut_j))
+    cut_j, cut_x = cut_j[order], cut_x[order]
+    close = (cut_j[1:] == cut_j[:-1]) & (cut_x[1:] - cut_x[:-1] <= FLICKER_WIDTH)
+    if not close.any():
+        return cut_j, cut_x
+    # the jobs with close cuts, one by one (a running midpoint; rare)
+    slow = np.unique(cut_j[1:][close])
+    keep = ~np.isin(cut_j, slow)
+    out_j, out_x = [cut_j[keep]], [cut_x[keep]]
+    for j in slow.tolist():
+        merged: list[float] = []
+        for x in cut_x[cut_j == j].tolist():
+            if merged and x - merged[-1] <= FLICKER_WIDTH:
+                merged[-1] = 0.5 * (merged[-1] + x)
+            else:
+                merged.append(x)
+        out_j.append(np.full(len(merged), j, dtype=np.intp))
+        out_x.append(np.array(merged))
+    cut_j, cut_x = np.concatenate(out_j), np.concatenate(out_x)
+    order = np.lexsort((cut_x, cut_j))
+    return cut_j[order], cut_x[order]
 
 
 def _unique_points(job: np.ndarray, *xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, list]:
