@@ -476,3 +476,39 @@ def test_hop_changes_by_roots_equal_multisection_of_the_hop(n, sliding):
                 a = [h for c, h in roots[key] if c < x]
                 z = [h for c, h in multi[key] if c < x]
                 assert (a[-1] if a else job[4]) == (z[-1] if z else job[4]), (key, x)
+
+
+def test_merged_cuts_equal_the_running_midpoint_rule_job_by_job():
+    """The cuts of a pass, merged for all jobs at once (``hops._merged_cuts``), equal the rule
+    applied to each job's sorted cuts in turn: cuts outside the cell dropped, a cut within
+    FLICKER_WIDTH of the last kept one merged into their midpoint (which may bring the next
+    cut within reach), duplicates included."""
+    rng = np.random.default_rng(3)
+    w = H.FLICKER_WIDTH
+    for _ in range(200):
+        n_jobs = int(rng.integers(1, 6))
+        cell_a = rng.uniform(0.0, 1.0, n_jobs)
+        cell_z = cell_a + rng.uniform(1e-6, 0.05, n_jobs)
+        cut_j, cut_x = [], []
+        for j in range(n_jobs):
+            base = rng.uniform(cell_a[j] - 0.01, cell_z[j] + 0.01, int(rng.integers(0, 6)))
+            # clusters of cuts a fraction of FLICKER_WIDTH apart, chains just over it, repeats
+            near = [x + w * np.array([0.4, 0.8, 1.3]) for x in base[:2]]
+            xs = np.concatenate([base, *near, base[:1]])
+            cut_j += [j] * xs.size
+            cut_x += xs.tolist()
+        got_j, got_x = H._merged_cuts(np.array(cut_j, dtype=np.intp), np.array(cut_x),
+                                      cell_a, cell_z)
+        want_j, want_x = [], []
+        for j in range(n_jobs):
+            merged: list[float] = []
+            for x in sorted(x for jj, x in zip(cut_j, cut_x, strict=True) if jj == j):
+                if cell_a[j] < x < cell_z[j]:
+                    if merged and x - merged[-1] <= w:
+                        merged[-1] = 0.5 * (merged[-1] + x)
+                    else:
+                        merged.append(x)
+            want_j += [j] * len(merged)
+            want_x += merged
+        assert got_j.tolist() == want_j
+        assert got_x.tolist() == want_x
