@@ -512,3 +512,37 @@ def test_merged_cuts_equal_the_running_midpoint_rule_job_by_job():
             want_x += merged
         assert got_j.tolist() == want_j
         assert got_x.tolist() == want_x
+
+
+@pytest.mark.parametrize("grid", [80, 96])
+def test_grid_clear_of_closed_forms_and_no_fallback_on_the_regular_64_gon(monkeypatch, grid):
+    """The regular 64-gon's four-point contacts lie at odd multiples of pi / 64 (pi / 32 apart
+    from 3 pi / 64 on), on centres of an 80- and a 96-cell grid. Hops tabulated right at a
+    contact are the model's decision there, not the cells' on either side: the grid moves such
+    centres off the closed-form openings, and every run then passes the model check at its
+    midpoint (no node falls back to the batched model route), in both device modes."""
+    from quasistatic import Part
+
+    monkeypatch.setattr(H, "HOP_GRID", grid)
+    ang = 2 * math.pi * np.arange(64) / 64
+    part = Part.create(np.c_[np.cos(ang), np.sin(ang)], name="regular 64-gon")
+    b = P._Batch(part)
+    xs = H._hop_grid(b, 0.0)
+    cf = np.concatenate([H._closed_forms(b, "left"), H._closed_forms(b, "right")])
+    naive = (np.arange(grid) + 0.5) * math.pi / grid
+    assert np.min(np.abs(naive[:, None] - cf[None, :])) < 1e-12  # the plain grid hits them
+    assert np.min(np.abs(xs[1:-1, None] - cf[None, :])) >= H.GRID_CLEARANCE
+    assert np.all(np.diff(xs) > 0.0)
+
+    def no_fallback(*args, **kwargs):
+        raise AssertionError("a node fell back to the batched model route")
+
+    monkeypatch.setattr(H, "_partitions", no_fallback)
+    geo = _Geometry(part)
+    for sliding in (True, False):
+        P._LAST = None
+        runs = tilt_partitions(part, [(0, "left"), (0, "right")], sliding_transfer=sliding)
+        for (e, p), rr in runs.items():
+            for iv in rr[:: max(1, len(rr) // 12)]:  # a sample of runs against the scalar model
+                want = _tilt_key(_model_tilt(geo, e, p, 0.5 * (iv.lo + iv.hi), not sliding), p)
+                assert (iv.to_edge, iv.to_palm, iv.kind) == want

@@ -54,7 +54,7 @@ from .partition import (
     four_point_contacts,
 )
 
-__all__ = ["HOP_GRID", "FLICKER_WIDTH"]
+__all__ = ["HOP_GRID", "FLICKER_WIDTH", "GRID_CLEARANCE"]
 
 #: Hop values besides a node code: the part stays on its node to the end of the tilt; the hop
 #: depends on more than (node, opening) (the part was not inside its region interval, or a
@@ -1637,10 +1637,7 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
 
     forbid = not sliding
     out: dict[tuple[int, str], tuple[Any, ...]] = {}
-    width = math.pi - lo_lim
-    # the grid with both ends of [phi_min, pi] (evaluated at the model's limits there)
-    xs = np.concatenate([[lo_lim], lo_lim + (np.arange(HOP_GRID) + 0.5) * (width / HOP_GRID),
-                         [math.pi]])
+    xs = _hop_grid(b, lo_lim)
     k = xs.size
     pending: list[tuple[tuple[int, str], list[list[Any]]]] = []
     # the walk tables do not depend on the device mode: kept per part and grid (with the terms
@@ -1774,6 +1771,42 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         for n, runs in zip(redo, _partitions(part, b, redo, sliding, lo_lim), strict=True):
             out[n] = runs
     return out
+
+
+#: A grid opening closer than this (rad) to a closed-form critical opening is moved off it
+#: (:func:`_hop_grid`): right at a critical opening the model decides by its own tolerances (a
+#: four-point contact, where the hops of several nodes change at once), so the hops tabulated
+#: there would not be the hops of the cells on either side. Many times FLICKER_WIDTH.
+GRID_CLEARANCE = 1e-5
+
+
+def _hop_grid(b: _Batch, lo_lim: float) -> np.ndarray:
+    """The openings at which the hops are tabulated: both ends of ``[lo_lim, pi]`` (evaluated
+    at the model's limits there) and the centres of :data:`HOP_GRID` equal cells, a centre
+    within :data:`GRID_CLEARANCE` of a closed-form critical opening of either palm moved off it
+    by a quarter (or an eighth) of a cell. Symmetric parts put their critical openings on
+    simple fractions of pi (the regular 64-gon's four-point contacts at odd multiples of
+    pi / 64, centres of a 96-cell grid among them); other parts almost never need a move, and
+    the partitions do not depend on the grid (``examples/grid_check.py``)."""
+    cell = (math.pi - lo_lim) / HOP_GRID
+    mids = lo_lim + (np.arange(HOP_GRID) + 0.5) * cell
+    cf = np.unique(np.concatenate([_closed_forms(b, "left"), _closed_forms(b, "right")]))
+
+    def clearance(x: np.ndarray) -> np.ndarray:
+        i = np.searchsorted(cf, x)
+        below, above = cf[np.maximum(i - 1, 0)], cf[np.minimum(i, cf.size - 1)]
+        return np.minimum(np.abs(x - below), np.abs(x - above))
+
+    if cf.size:
+        bad = np.flatnonzero(clearance(mids) < GRID_CLEARANCE)
+        for frac in (0.25, -0.25, 0.125, -0.125):
+            if bad.size == 0:
+                break
+            moved = lo_lim + (bad + 0.5 + frac) * cell
+            ok = clearance(moved) >= GRID_CLEARANCE
+            mids[bad[ok]] = moved[ok]
+            bad = bad[~ok]
+    return np.concatenate([[lo_lim], mids, [math.pi]])
 
 
 def _snap(b: _Batch, runs: list[list[Any]], palm: str) -> list[list[Any]]:
