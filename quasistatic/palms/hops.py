@@ -745,8 +745,10 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
     cf, c1, c2 = _four_point_contacts(b)
     cell = np.searchsorted(xs, cf) - 1
     ok = (cell >= 0) & (cell < k - 1)
-    for i, a, z in zip(cell[ok].tolist(), c1[ok].tolist(), c2[ok].tolist(), strict=True):
-        out[:, i] |= near[:, i, a] | near[:, i, z]
+    i, a, z = cell[ok], c1[ok], c2[ok]
+    # per contact, the nodes whose chain visits one of its breakpoints; OR-ed into its cell
+    # (several contacts may share a cell)
+    np.logical_or.at(out.T, i, (near[:, i, a] | near[:, i, z]).T)
     return out, dipping
 
 
