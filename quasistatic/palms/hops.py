@@ -953,9 +953,9 @@ class _Locator:
         self.b, self.walk, self.xs, self.groups, self.forbid = b, walk, xs, groups, forbid
         self.inner = inner
         self.cf, self.c1, self.c2 = _four_point_contacts(b)
-        # the contacts as Python values (the per-job bookkeeping below reads them one by one)
-        self.c1l, self.c2l = self.c1.tolist(), self.c2.tolist()
-        self.contact = list(zip(self.cf.tolist(), self.c1l, self.c2l, strict=True))
+        # the contacts as Python tuples (opening, code, code): a job's contact list is made of them
+        self.contact = list(zip(self.cf.tolist(), self.c1.tolist(), self.c2.tolist(),
+                                strict=True))
         self.by_cell: dict[int, list[int]] = {}
         for t, i in enumerate((np.searchsorted(xs, self.cf) - 1).tolist()):
             self.by_cell.setdefault(i, []).append(t)

@@ -426,8 +426,8 @@ def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
     dmin = np.where(ties, d, np.inf)
     dmax = np.where(ties, d, -np.inf)
     dl, dr = dmin.min(axis=0), dmax.max(axis=0)
-    # the first window row attaining each (argmin / argmax along axis 0, which numpy runs
-    # column by column)
+    # the first window row attaining each: argmin / argmax along axis 0, which numpy would run
+    # column by column
     il = np.where(dmin == dl, _WINDOW_ROWS, _WINDOW_ROWS.size).min(axis=0)
     ir = np.where(dmax == dr, _WINDOW_ROWS, _WINDOW_ROWS.size).min(axis=0)
     # vertex e + (i - W) mod m of window row i: padded index e + W + i - W
@@ -746,8 +746,9 @@ def _cyclic_gc_paused() -> Iterator[None]:
 
     The exact partition allocates a great many small containers (hop keys, pieces, contact
     tuples), so the collector would walk the whole heap several times per partition (about 3 %
-    of a round 40-gon's instructions); the partition makes no reference cycles that need it
-    (reference counting frees its objects), and a cycle made elsewhere meanwhile is collected
+    of a round 40-gon's instructions); the partition makes no reference cycles (reference
+    counting frees its objects: a collection right after the partitions of seven parts, both
+    device modes, finds nothing unreachable), and a cycle made elsewhere meanwhile is collected
     once the collector runs again. A collector that was already disabled stays disabled."""
     was_enabled = gc.isenabled()
     gc.disable()
