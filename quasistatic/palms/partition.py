@@ -747,7 +747,7 @@ def _cyclic_gc_paused() -> Iterator[None]:
     The exact partition allocates a great many small containers (hop keys, pieces, contact
     tuples), so the collector would walk the whole heap several times per partition (about 3 %
     of a round 40-gon's instructions); the partition makes no reference cycles (reference
-    counting frees its objects: a collection right after the partitions of seven parts, both
+    counting frees its objects: a collection right after the partitions of three parts, both
     device modes, finds nothing unreachable), and a cycle made elsewhere meanwhile is collected
     once the collector runs again. A collector that was already disabled stays disabled."""
     was_enabled = gc.isenabled()
