@@ -18,9 +18,10 @@ every polygon has N edges, some of them unstable; the 40-gons are the "near-roun
   plans not found.
 
 Then: a round 40-gon with >= 30 stable states (exact graph), the growth of the medians with N
-(least-squares exponent of time ~ N^k), and the Lemma 9 route's growth on round all-stable
-N-gons against their number of arcs. Progress goes to stderr (tqdm if installed). ``--quick``:
-N = 5, 10, one part, a few plans, a round 12-gon (seconds on an idle machine).
+(least-squares exponent of time ~ N^k), the Lemma 9 route's growth on round all-stable
+N-gons against their number of arcs, and the exact graph of regular 20-, 40- and 64-gons.
+Progress goes to stderr (tqdm if installed). ``--quick``: N = 5, 10, one part, a few plans, a
+round 12-gon and a regular 12-gon (seconds on an idle machine).
 """
 
 from __future__ import annotations
@@ -116,13 +117,21 @@ def round_ngon(rng: np.random.Generator, n: int, jitter: float = 0.15) -> Part:
     return Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"round-{n}-gon")
 
 
+def regular_ngon(rng: np.random.Generator, n: int) -> Part:
+    """The regular n-gon on the unit circle, uniform density (``rng`` unused: one shape per n),
+    every edge stable and its critical openings at simple fractions of pi."""
+    ang = 2 * math.pi * np.arange(n) / n
+    return Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"regular-{n}-gon")
+
+
 def polygon_families() -> dict[str, Any]:
-    """The random polygon families of the grid and dense checks, by name: ``ellipse``
+    """The polygon families of the grid and dense checks, by name: ``ellipse``
     (:func:`random_ngon`), ``star`` (``quasistatic.palms.sampling.random_part``, star-shaped,
     mostly non-convex, the CG moved toward the hull), ``near-regular`` (its
-    ``random_polygon``) and ``round`` (:func:`round_ngon`); each is called as ``f(rng, n)``."""
+    ``random_polygon``), ``round`` (:func:`round_ngon`) and ``regular`` (:func:`regular_ngon`,
+    not random); each is called as ``f(rng, n)``."""
     return {"ellipse": random_ngon, "star": random_part, "near-regular": random_polygon,
-            "round": round_ngon}
+            "round": round_ngon, "regular": regular_ngon}
 
 
 def polygon_size(text: str) -> int:
@@ -265,6 +274,12 @@ def main() -> None:
         f"N={n}: {c} arcs {t:.1f} ms"
         for n, c, t in zip(sizes, arcs, times, strict=True))
         + f"; t ~ arcs^{growth(arcs, times):.2f}")
+    # regular N-gons: every node partitioned once per orbit of the rotation group
+    regular = []
+    for n in ([12] if a.quick else [20, 40, 64]):
+        runs = [_ms(lambda n=n: transition_graph(regular_ngon(rr, n)))[0] for _ in range(3)]
+        regular.append(f"N={n}: {statistics.median(runs):.1f} ms")
+    print("exact graph of regular N-gons (median of 3 fresh parts): " + ", ".join(regular))
 
 
 if __name__ == "__main__":

@@ -1,20 +1,20 @@
 """Dense check of the exact partition against the model tilt.
 
 Run:  .venv/bin/python examples/dense_check.py [--seed 11] [--parts 12] [--openings 4096]
-      [--min-opening 0] [--family ellipse|star|near-regular|round] [--bench-sizes | --size N]
-      [--quick]
+      [--min-opening 0] [--family ellipse|star|near-regular|round|regular]
+      [--bench-sizes | --size N] [--quick]
 
 For ``--parts`` random N-gons (N drawn in 5..30, or with ``--bench-sizes`` N = 5, 8, 12, 16,
 20, 20, 25, 30 in turn, the parts of ``examples/grid_check.py``, or all ``--size``; ``--family``:
 ``ellipse``, the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the star-shaped,
 mostly non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG moved toward the
 hull; ``near-regular``, its ``random_polygon``; ``round``, the near-round ``round_ngon`` of
-``examples/bench_graph.py``), every stable node and both device modes: the
-batched model tilt (``partition.batched_tilt``'s decisions, equal to the scalar model tilt) at
-``--openings`` evenly spaced openings in (``--min-opening``, pi), compared with the exact
-partition's outcome there. Openings within 1e-6 rad of a partition end (the model's flicker at
-a critical opening) are skipped. Prints each disagreement and the totals; exit status 1 if
-there is any.
+``examples/bench_graph.py``; ``regular``, the exact regular N-gon), every stable node and both
+device modes: the batched model tilt (``partition.batched_tilt``'s decisions, equal to the
+scalar model tilt) at ``--openings`` evenly spaced openings in (``--min-opening``, pi), compared
+with the exact partition's outcome there. Openings within 1e-6 rad of a partition end (the
+model's flicker at a critical opening) are skipped. Prints each disagreement and the totals;
+exit status 1 if there is any.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Grid check of the exact partition: the same partitions whatever the hop grid.
 
 Run:  .venv/bin/python examples/grid_check.py [--seed 7] [--parts 24] [--grids 64,96,128,192]
-      [--family ellipse|star|near-regular|round] [--size N] [--quick]
+      [--family ellipse|star|near-regular|round|regular] [--size N] [--quick]
 
 The hop grid (``quasistatic.palms.hops.HOP_GRID`` openings per palm) only decides where the
 exact partition looks for the critical openings: the cells it examines, where the dip test
@@ -9,7 +9,8 @@ reads the conditions. The partitions must not depend on it. For ``--parts`` rand
 (``--family``: ``ellipse``, the ``random_ngon`` of ``examples/bench_graph.py``; ``star``, the
 star-shaped, mostly non-convex ``random_part`` of ``quasistatic.palms.sampling`` with its CG
 moved toward the hull; ``near-regular``, its ``random_polygon``; ``round``, the near-round
-``round_ngon`` of ``examples/bench_graph.py``, every edge stable or nearly; N = 5, 8, 12, 16,
+``round_ngon`` of ``examples/bench_graph.py``, every edge stable or nearly; ``regular``, the
+exact regular N-gon; N = 5, 8, 12, 16,
 20, 20, 25, 30 in turn, or ``--size``), every stable node, both device modes and minimum
 openings 0 and 0.5, the partitions are computed at every grid of ``--grids`` and compared with
 the first: an opening where two grids give different outcomes (outside 1e-6 rad of an end, the

@@ -1,12 +1,13 @@
 """Where the exact tilt-outcome partitions spend their time: wall-clock share of each phase.
 
 Run:  PYTHONPATH=. .venv/bin/python examples/partition_phases.py [--size 20] [--parts 20]
-      [--seed 5] [--family ellipse|star|near-regular|round] [--no-sliding-transfer]
-      [--grid CELLS] [--quick]
+      [--seed 5] [--family ellipse|star|near-regular|round|regular] [--no-sliding-transfer]
+      [--grid CELLS] [--clearance RAD] [--quick]
 
 For ``--parts`` random N-gons of ``--family`` (those of ``examples/bench_graph.py``: ``ellipse``,
 the default, convex N-gons with the CG displaced; ``round``, near-regular N-gons with every edge
-stable, the benchmark's "round 40-gon"; ``star`` and ``near-regular``), each partitioned
+stable, the benchmark's "round 40-gon"; ``star``, ``near-regular``, and ``regular``, the exact
+regular N-gon, one shape per N), each partitioned
 once (every stable state, both palms; :func:`quasistatic.palms.partition.tilt_partitions`), the
 time of each phase of the exact route (``quasistatic/palms/hops.py``) summed over the parts:
 
@@ -18,12 +19,15 @@ time of each phase of the exact route (``quasistatic/palms/hops.py``) summed ove
   of each part's first pass are printed last;
 * ``cells``: the chains through each cell cut at the located changes;
 * ``model cells``: the cells whose chain the hops cannot follow, examined with the model;
-* ``rest``: the rest (one model tilt per elementary interval, snapping, runs).
+* ``rest``: the rest (one model tilt per elementary interval, snapping, runs, and the nodes
+  whose runs fail that check, partitioned again by the batched model route: counted on the
+  last line).
 
 The phases are timed by wrapping the module's functions, which adds a little to each call.
 ``--grid``: the hop grid's cells per palm (``hops.HOP_GRID``; the partitions do not depend on
-it, ``examples/grid_check.py``), to compare the work of different grids. ``--quick``: three
-10-gons.
+it, ``examples/grid_check.py``), to compare the work of different grids. ``--clearance``: the
+distance the grid's centres keep from the closed-form critical openings
+(``hops.GRID_CLEARANCE``; 0 for the plain grid). ``--quick``: three 10-gons.
 """
 
 from __future__ import annotations
@@ -69,6 +73,9 @@ def main() -> None:
     ap.add_argument("--no-sliding-transfer", action="store_true")
     ap.add_argument("--grid", type=int, default=hops.HOP_GRID, metavar="CELLS",
                     help=f"hop grid cells per palm (default {hops.HOP_GRID})")
+    ap.add_argument("--clearance", type=float, default=hops.GRID_CLEARANCE, metavar="RAD",
+                    help="distance of the grid's centres from the closed-form critical openings "
+                         f"(default {hops.GRID_CLEARANCE:g}; 0: the plain grid)")
     ap.add_argument("--quick", action="store_true", help="three 10-gons")
     args = ap.parse_args()
     size, count = (10, 3) if args.quick else (args.size, args.parts)
@@ -76,7 +83,10 @@ def main() -> None:
         ap.error("--size must be at least 3 and --parts at least 1")
     if args.grid < 8:
         ap.error(f"--grid: got {args.grid}, expected at least 8 cells")
+    if not args.clearance >= 0.0:
+        ap.error(f"--clearance: got {args.clearance}, expected a distance >= 0 (rad)")
     hops.HOP_GRID = args.grid
+    hops.GRID_CLEARANCE = args.clearance
     acc: Counter = Counter()
     for name, phase in PHASES.items():
         setattr(hops, name, _timed(acc, phase, getattr(hops, name)))
@@ -98,6 +108,22 @@ def main() -> None:
         return bad_cells(b, starts, bad, *rest)
 
     hops._bad_cells = count_bad
+    fallback = [0]
+    batched_route = hops._partitions
+
+    def count_fallback(part: Any, b: Any, redo: list, *rest: Any) -> Any:
+        fallback[0] += len(redo)
+        return batched_route(part, b, redo, *rest)
+
+    hops._partitions = count_fallback
+    partitioned = [0]  # nodes partitioned (one per orbit of the part's rotation group)
+    hop_partitions = hops._hop_partitions
+
+    def count_nodes(part: Any, b: Any, nodes: list, *rest: Any) -> Any:
+        partitioned[0] += len(nodes)
+        return hop_partitions(part, b, nodes, *rest)
+
+    hops._hop_partitions = count_nodes
     rng = np.random.default_rng(args.seed)
     make = polygon_families()[args.family]
     parts = [make(rng, size) for _ in range(count)]
@@ -120,7 +146,9 @@ def main() -> None:
     for phase in ("hop tables", "compose", "moving", "locate", "cells", "model cells", "rest"):
         share = 100 * acc[phase] / total
         print(f"  {phase:12s} {1e3 * acc[phase] / count:8.1f} ms  {share:5.1f} %")
-    print(f"(start, cell) pairs examined with the model: {examined[0]} of {pairs}")
+    print(f"(start, cell) pairs examined with the model: {examined[0]} of {pairs}; nodes "
+          f"partitioned by the batched model route (a run failed the model check): "
+          f"{fallback[0]} of {partitioned[0]}")
     print("locate passes per part: " + ", ".join(str(len(n)) for n in per_part)
           + "; jobs of the first pass: " + ", ".join(str(n[0]) for n in per_part if n))
 
