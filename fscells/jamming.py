@@ -66,6 +66,7 @@ import numpy as np
 
 from quasistatic.cone import solve_lp
 from quasistatic.errors import InputError
+from quasistatic.numbers import is_integer
 
 from .fscell import FrictionMatrices
 from .kinematics import constraint_matrices, is_nonsingular, null_space, selection_matrix
@@ -204,7 +205,7 @@ def jamming_lp(M: Any, n_free: int = 0, method: str = "clarabel") -> JammingTest
     if not np.all(np.isfinite(M)):
         raise InputError("M", M.tolist(), "finite entries")
     rows, cols = M.shape
-    if isinstance(n_free, bool) or int(n_free) != n_free or not 0 <= n_free <= cols:
+    if not is_integer(n_free) or not 0 <= n_free <= cols:
         raise InputError("n_free", n_free, f"an integer in [0, {cols}] (the c_y columns of M)")
     n_free = int(n_free)
     if rows == 0:

@@ -221,3 +221,17 @@ def test_flows_array_layout():
         assert p.position[1] == pytest.approx((i - 1) * d.extent)
         assert F[i, j] == p.flow["y"]
     assert F[0].tolist() == [1, 1, 1] and F[-1].tolist() == [-1, -1, -1]
+
+
+@pytest.mark.parametrize("value", ["2", None, 2.0, float("nan"), float("inf"), True, 0])
+def test_whole_number_inputs_refuse_other_types_by_name(value):
+    """The links of an enveloping grasp and the sampling counts of the transition test take
+    whole numbers (Python or numpy ints): a string, None, a float (even 2.0), nan, inf or a bool
+    is refused with an InputError naming the field, not a TypeError or OverflowError."""
+    with pytest.raises(InputError, match="links"):
+        EnvelopingGrasp(sphere(), links=value)
+    pipe = VirtualPipe(0.1, -0.1, 0.1)
+    g = EnvelopingGrasp(tsuzumi(r=0.1), links=np.int64(2))  # numpy ints are whole numbers
+    for field in ("rings", "angles", "heights"):
+        with pytest.raises(InputError, match=field):
+            transition_stability(g, pipe, **{field: value})

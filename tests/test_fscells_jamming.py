@@ -300,3 +300,15 @@ def test_corollary2_and_adjugate_reject_non_numbers():
         corollary2_no_jam([["a", 1.0]])
     with pytest.raises(InputError, match="M"):
         adjugate([["a", 1.0], [0.0, 1.0]])
+
+
+@pytest.mark.parametrize("n_free", ["1", None, 1.0, float("nan"), float("inf"), True])
+def test_jamming_lp_n_free_refuses_other_types_by_name(n_free):
+    """``n_free`` is a whole number (a Python or numpy int): a string, None, a float (even
+    1.0), nan, inf or a bool gets an InputError naming it, not a TypeError or OverflowError."""
+    with pytest.raises(InputError, match="n_free"):
+        jamming_lp([[1.0, -1.0]], n_free=n_free)
+    # a numpy int is a whole number: the same test as with the Python int
+    as_numpy, as_int = jamming_lp([[1e-3, -1.0]], n_free=np.int64(1)), jamming_lp([[1e-3, -1.0]],
+                                                                                  n_free=1)
+    assert as_numpy.feasible and as_numpy.to_dict() == as_int.to_dict()

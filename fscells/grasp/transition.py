@@ -32,6 +32,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from quasistatic.errors import InputError
+from quasistatic.numbers import is_integer
 
 from .grasp import Hand
 from .sliding import FORCE_TOL, METHODS, bounds_many, bounds_stacked, combine_orientations
@@ -156,7 +157,7 @@ def _samples(pipe: VirtualPipe, rings: int, angles: int, heights: int, sections:
 
 
 def _check_int(value: Any, name: str, low: int) -> int:
-    if isinstance(value, bool) or int(value) != value or value < low:
+    if not is_integer(value) or value < low:
         raise InputError(name, value, f"an integer >= {low}")
     return int(value)
 
