@@ -546,3 +546,41 @@ def test_grid_clear_of_closed_forms_and_no_fallback_on_the_regular_64_gon(monkey
             for iv in rr[:: max(1, len(rr) // 12)]:  # a sample of runs against the scalar model
                 want = _tilt_key(_model_tilt(geo, e, p, 0.5 * (iv.lo + iv.hi), not sliding), p)
                 assert (iv.to_edge, iv.to_palm, iv.kind) == want
+
+
+def test_support_vertex_taken_alone_equals_the_window_tie_rule():
+    """``partition._support_at`` takes the support vertex found by angle alone where its g
+    exceeds both neighbours' beyond the tie tolerance (plus a margin): the one-sided derivatives
+    and vertices equal, bit for bit, those of the window tie rule (``_support_window``) at every
+    direction: random ones, edge normals and directions 1e-13 to 1e-6 rad off them (ties),
+    on seeded random, regular and nearly degenerate polygons (a vertex 1e-10 off an edge's
+    line)."""
+    from quasistatic import Part
+
+    rng = np.random.default_rng(8)
+    parts = [random_part(rng, int(rng.integers(3, 31))) for _ in range(30)]
+    for n in (3, 4, 6, 17, 64):
+        ang = 2 * math.pi * np.arange(n) / n
+        parts.append(Part.create(np.c_[np.cos(ang), np.sin(ang)], name=f"regular {n}-gon"))
+    parts.append(Part.create([[0.0, 0.0], [1.0, 0.0], [2.0, 1e-10], [1.0, 1.0]], name="flat"))
+    offsets = np.array([0.0, 1e-13, -1e-13, 1e-10, -1e-10, 1e-9, -1e-9, 3e-9, -3e-9, 1e-6, -1e-6])
+    alone = window = 0
+    for part in parts:
+        b = P._Batch(part)
+        ang = np.concatenate([rng.uniform(-3 * math.pi, 3 * math.pi, 500),
+                              (b.n_sorted[:, None] + offsets[None, :]).ravel(),
+                              (b.n_sorted[:, None] + offsets[None, :]).ravel() + 2 * math.pi])
+        got = P._support_at(b, ang)
+        a = P._wrap(ang)
+        ew = b.n_order_w.take(np.searchsorted(b.n_sorted, a))
+        want = P._support_window(b, ew, np.cos(a), np.sin(a))
+        for x, y in zip(got, want, strict=True):
+            assert np.array_equal(x, y), part.name
+        ux, uy = np.cos(a), np.sin(a)
+        g_e = b.r0w.take(ew) * ux + b.r1w.take(ew) * uy
+        g_nb = np.maximum(b.r0w.take(ew - 1) * ux + b.r1w.take(ew - 1) * uy,
+                          b.r0w.take(ew + 1) * ux + b.r1w.take(ew + 1) * uy)
+        by_window = g_e - g_nb <= b.tie + P._ALONE_MARGIN * b.size
+        window += int(by_window.sum())
+        alone += int((~by_window).sum())
+    assert alone > window > 0  # both routes taken

@@ -408,17 +408,46 @@ _WINDOW_OFFSETS = np.arange(-_WINDOW, _WINDOW + 1)[:, None]
 _WINDOW_ROWS = np.arange(2 * _WINDOW + 1)[:, None]
 
 
+#: Margin (x the part's size) by which the support vertex found by angle must exceed both its
+#: neighbours' g, beyond the tie tolerance, for :func:`_support_at` to take it alone: far above
+#: the round-off of g (a few ulp of the size), so that the whole window would find no other
+#: vertex within the tie either (along a convex hull g is unimodal: the vertices two steps away
+#: are below the larger neighbour).
+_ALONE_MARGIN = 1e-12
+
+
 def _support_at(b: _Batch, ang: np.ndarray) -> tuple[np.ndarray, ...]:
     r"""``energy._one_sided`` for the direction :math:`u(A)` in the part frame (``ang`` = A):
     ``(dl, dr, kl, kr)`` of :math:`g_k = r_k \cdot u(A)`, :math:`d_k = (J r_k) \cdot u(A)`.
 
     The support vertex is the one whose normal cone holds A (vertex e lies between the outward
-    normals of edges e - 1 and e), found by bisection on the sorted normals; the tie rule runs on
-    the vertices within :data:`_WINDOW` of it."""
+    normals of edges e - 1 and e), found by bisection on the sorted normals. Where its g exceeds
+    both neighbours' by more than the tie tolerance (plus :data:`_ALONE_MARGIN`), no other
+    vertex is within the tie and both one-sided derivatives are vertex e's; elsewhere the tie
+    rule runs on the vertices within :data:`_WINDOW` of it (:func:`_support_window`)."""
     a = _wrap(ang)
     ew = b.n_order_w.take(np.searchsorted(b.n_sorted, a))  # support vertex e, padded: e + W
-    ks = ew[None, :] + _WINDOW_OFFSETS  # padded indices of e - W .. e + W
     ux, uy = np.cos(a), np.sin(a)
+    g_e = b.r0w.take(ew) * ux + b.r1w.take(ew) * uy
+    g_nb = np.maximum(b.r0w.take(ew - 1) * ux + b.r1w.take(ew - 1) * uy,
+                      b.r0w.take(ew + 1) * ux + b.r1w.take(ew + 1) * uy)
+    near = np.flatnonzero(g_e - g_nb <= b.tie + _ALONE_MARGIN * b.size)
+    dl = b.j0w.take(ew) * ux + b.j1w.take(ew) * uy
+    dr = dl.copy()
+    kl = b.vert_w.take(ew)
+    kr = kl.copy()
+    if near.size:
+        dl[near], dr[near], kl[near], kr[near] = _support_window(b, ew[near], ux[near],
+                                                                 uy[near])
+    return dl, dr, kl, kr
+
+
+def _support_window(b: _Batch, ew: np.ndarray, ux: np.ndarray, uy: np.ndarray
+                    ) -> tuple[np.ndarray, ...]:
+    """:func:`_support_at` by the tie rule of ``energy._one_sided`` on the vertices within
+    :data:`_WINDOW` of the support vertex (padded index ``ew``) for the directions ``(ux,
+    uy)``; a tie reaching the window's end is resolved over all vertices."""
+    ks = ew[None, :] + _WINDOW_OFFSETS  # padded indices of e - W .. e + W
     g = b.r0w.take(ks) * ux + b.r1w.take(ks) * uy
     smax = g.max(axis=0)
     ties = g >= smax - b.tie
