@@ -64,6 +64,14 @@ def _timed(acc: Counter, phase: str, f: Any) -> Any:
     return g
 
 
+def _counted(count: list[int], f: Any) -> Any:
+    """``f``, adding the length of its third positional argument (a list) to ``count[0]``."""
+    def g(*args: Any) -> Any:
+        count[0] += len(args[2])
+        return f(*args)
+    return g
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=20, help="N of the random N-gons")
@@ -100,30 +108,13 @@ def main() -> None:
         return step(self)
 
     hops._Locator.step = counted_step  # type: ignore[method-assign]
-    examined = [0]
-    bad_cells = hops._bad_cells
-
-    def count_bad(b: Any, starts: Any, bad: list, *rest: Any) -> Any:
-        examined[0] += len(bad)
-        return bad_cells(b, starts, bad, *rest)
-
-    hops._bad_cells = count_bad
-    fallback = [0]
-    batched_route = hops._partitions
-
-    def count_fallback(part: Any, b: Any, redo: list, *rest: Any) -> Any:
-        fallback[0] += len(redo)
-        return batched_route(part, b, redo, *rest)
-
-    hops._partitions = count_fallback
-    partitioned = [0]  # nodes partitioned (one per orbit of the part's rotation group)
-    hop_partitions = hops._hop_partitions
-
-    def count_nodes(part: Any, b: Any, nodes: list, *rest: Any) -> Any:
-        partitioned[0] += len(nodes)
-        return hop_partitions(part, b, nodes, *rest)
-
-    hops._hop_partitions = count_nodes
+    # (start, cell) pairs examined with the model, nodes partitioned again by the batched model
+    # route, nodes partitioned (one per orbit of the part's rotation group): the length of each
+    # function's third argument
+    examined, fallback, partitioned = [0], [0], [0]
+    hops._bad_cells = _counted(examined, hops._bad_cells)
+    hops._partitions = _counted(fallback, hops._partitions)
+    hops._hop_partitions = _counted(partitioned, hops._hop_partitions)
     rng = np.random.default_rng(args.seed)
     make = polygon_families()[args.family]
     parts = [make(rng, size) for _ in range(count)]
