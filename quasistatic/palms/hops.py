@@ -146,8 +146,8 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
     m2, k = 2 * b.m, phi.size
     if t is None:
         t = _walk_tables(b, phi)
-    d, tol, pa, qa, pb, qb, _ = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"],
-                                            t["dr_r"], b.size)
+    terms = _stay_terms(phi[None, :], t["dl_l"], t["dr_l"], t["dl_r"], t["dr_r"], b.size)
+    d = terms.d
     shape = (m2, k)
     # the region intervals do not depend on the tilt direction: kept with the tables
     key = "stay_forbid" if forbid else "stay"
@@ -156,9 +156,9 @@ def _table_hops(b: _Batch, phi: np.ndarray, s: float, forbid: bool,
             free_minus, free_plus = t["ta_m"], t["ta_p"]
         else:
             free_minus = free_plus = np.zeros((m2, k), dtype=bool)
-        t[key] = tuple(a.reshape(shape) for a in _stay_from(
-            *(np.broadcast_to(x, shape).ravel() for x in (d, tol, pa, qa, pb, qb)),
-            free_minus.ravel(), free_plus.ravel()))
+        flat_terms = type(terms)(*(np.broadcast_to(x, shape).ravel() for x in terms))
+        t[key] = tuple(a.reshape(shape) for a in _stay_from(flat_terms, free_minus.ravel(),
+                                                             free_plus.ravel()))
     valid, lo, hi = t[key]
     stays, nb, last = _exit_step(valid, lo, hi, np.broadcast_to(d, shape), s)
     nxt = np.full(shape, _TERMINAL)
@@ -479,12 +479,12 @@ def _region_base(b: _Batch, phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray,
     ``(d, a0, a1, b0, b1, smax_a, smax_b, k)``: the half-opening, the ends of the intervals where
     each one-sided slope condition holds, each sinusoid's largest value plus its tolerance, and
     the energy weights' denominator."""
-    d, tol, pa, qa, pb, qb, k = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
-    cd, sd = np.cos(d), np.sin(d)
-    _, a0, a1, _, b0, b1 = _nonneg_pair(pa, qa, pb, qb, d, tol, cd, sd)
-    smax_a = _sinusoid_max(pa, qa, d, cd, sd) + tol
-    smax_b = _sinusoid_max(pb, qb, d, cd, sd) + tol
-    return d, a0, a1, b0, b1, smax_a, smax_b, k
+    t = _stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)
+    d, tol, cd, sd = t.d, t.tol, t.cd, t.sd
+    _, a0, a1, _, b0, b1 = _nonneg_pair(t.pa, t.qa, t.pb, t.qb, d, tol, cd, sd)
+    smax_a = _sinusoid_max(t.pa, t.qa, d, cd, sd) + tol
+    smax_b = _sinusoid_max(t.pb, t.qb, d, cd, sd) + tol
+    return d, a0, a1, b0, b1, smax_a, smax_b, t.k
 
 
 def _hop_state(b: _Batch, n: np.ndarray, phi: np.ndarray, s: Any, forbid: bool,
@@ -814,9 +814,9 @@ def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forb
         fp = ahead(th, cols, np.ones(n, dtype=bool), kr_l, kr_r)
     else:
         fm = fp = np.zeros(n, dtype=bool)
-    *terms, kk = _stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size)
-    valid, lo, hi = _stay_from(*terms, fm, fp)
-    d = terms[0]
+    terms = _stay_terms(ph, dl_l, dr_l, dl_r, dr_r, b.size)
+    valid, lo, hi = _stay_from(terms, fm, fp)
+    d, kk = terms.d, terms.k
     stays, nb, last = _exit_step(valid, lo, hi, d, s)
     nxt = np.full(n, _TERMINAL)
     nxt[~valid] = _UNSURE

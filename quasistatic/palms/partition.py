@@ -46,7 +46,7 @@ import gc
 import math
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -115,8 +115,10 @@ class _Batch:
         self.cache: dict[Any, Any] = {}
         self.geo = geo
         self.m = geo.m
-        self.rx, self.ry = geo.r[:, 0][:, None], geo.r[:, 1][:, None]
-        self.jx, self.jy = geo.jr[:, 0][:, None], geo.jr[:, 1][:, None]
+        # the coordinates as (m, 1) columns (views of the geometry's), for the products with
+        # rows of directions
+        self.rx, self.ry = geo.rx[:, None], geo.ry[:, None]
+        self.jx, self.jy = geo.jx[:, None], geo.jy[:, None]
         self.alpha = geo.alpha
         self.alpha2 = np.concatenate([geo.alpha, geo.alpha])
         self.size = geo.size
@@ -126,14 +128,12 @@ class _Batch:
         normals = _wrap(geo.alpha - 0.5 * math.pi)  # outward normal of edge e (vertex e to e + 1)
         self.n_order = np.argsort(normals, kind="stable")
         self.n_sorted = normals[self.n_order]
-        self.r0, self.r1 = geo.r[:, 0], geo.r[:, 1]
-        self.j0, self.j1 = geo.jr[:, 0], geo.jr[:, 1]
         # for _support_at: the vertex arrays padded with _WINDOW wrapped entries at both ends
         # (entry t is vertex (t - _WINDOW) mod m), and the support vertex of each sorted normal
         # position as a padded index (position m, past the last normal, is position 0)
         self.vert_w = (np.arange(self.m + 2 * _WINDOW) - _WINDOW) % self.m
-        self.r0w, self.r1w = self.r0[self.vert_w], self.r1[self.vert_w]
-        self.j0w, self.j1w = self.j0[self.vert_w], self.j1[self.vert_w]
+        self.r0w, self.r1w = geo.rx[self.vert_w], geo.ry[self.vert_w]
+        self.j0w, self.j1w = geo.jx[self.vert_w], geo.jy[self.vert_w]
         self.n_order_w = np.append(self.n_order, self.n_order[0]) + _WINDOW
         # the support data of each node's own palm (its edge flat there: a fixed direction)
         self.own = _support_at(self, self.alpha2 - 0.5 * math.pi)
@@ -498,18 +498,34 @@ def _bp_data(b: _Batch, code: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, 
     return th, dl_l, dr_l, dl_r, dr_r, kl_l, kr_l, kl_r, kr_r
 
 
+class _StayTerms(NamedTuple):
+    """:func:`_stay_terms`: the half-opening ``d``, the slope tolerance ``tol``, the two
+    sinusoids ``(pa, qa)``, ``(pb, qb)``, the energy weights' denominator ``k`` and
+    ``cd, sd = cos d, sin d``."""
+
+    d: np.ndarray
+    tol: np.ndarray
+    pa: np.ndarray
+    qa: np.ndarray
+    pb: np.ndarray
+    qb: np.ndarray
+    k: np.ndarray
+    cd: np.ndarray
+    sd: np.ndarray
+
+
 def _stay_terms(phi: np.ndarray, dl_l: np.ndarray, dr_l: np.ndarray, dl_r: np.ndarray,
-                dr_r: np.ndarray, size: float) -> tuple[np.ndarray, ...]:
+                dr_r: np.ndarray, size: float) -> _StayTerms:
     r"""The two sinusoids of the region's conditions in beta and the energy weights'
-    denominator: ``(d, tol, pa, qa, pb, qb, k)``. ``U'(-) <= 0`` is
+    denominator (:class:`_StayTerms`). ``U'(-) <= 0`` is
     ``pa cos(beta) + qa sin(beta) >= -tol`` and ``U'(+) >= 0`` is ``pb cos + qb sin >= -tol``
     (``x sin(d + beta) + y sin(d - beta) = (x + y) sin d cos beta + (x - y) cos d sin beta``;
     :math:`k = 2 \sin(\phi / 2) \sin d`, :func:`_half_opening`)."""
     d, sd, k = _half_opening(phi)
     cd = np.cos(d)
     tol = SLOPE_TOL * size * k
-    return (d, tol, -(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, (dr_l + dr_r) * sd,
-            (dr_l - dr_r) * cd, k)
+    return _StayTerms(d, tol, -(dl_l + dl_r) * sd, -(dl_l - dl_r) * cd, (dr_l + dr_r) * sd,
+                      (dr_l - dr_r) * cd, k, cd, sd)
 
 
 def _nonneg_pair(pa: np.ndarray, qa: np.ndarray, pb: np.ndarray, qb: np.ndarray, d: np.ndarray,
@@ -527,10 +543,12 @@ def _nonneg_pair(pa: np.ndarray, qa: np.ndarray, pb: np.ndarray, qb: np.ndarray,
     return v[:n], x0[:n], x1[:n], v[n:], x0[n:], x1[n:]
 
 
-def _stay_from(d: np.ndarray, tol: np.ndarray, pa: np.ndarray, qa: np.ndarray, pb: np.ndarray,
-               qb: np.ndarray, free_minus: np.ndarray, free_plus: np.ndarray
+def _stay_from(t: _StayTerms, free_minus: np.ndarray, free_plus: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    va, a0, a1, vb, b0, b1 = _nonneg_pair(pa, qa, pb, qb, d, tol, np.cos(d), np.sin(d))
+    """The region interval ``(valid, lo, hi)`` from its terms ``t``; a free side (a blocked
+    sliding transfer ahead) imposes no slope condition."""
+    d = t.d
+    va, a0, a1, vb, b0, b1 = _nonneg_pair(t.pa, t.qa, t.pb, t.qb, d, t.tol, t.cd, t.sd)
     va, a0, a1 = va | free_minus, np.where(free_minus, -d, a0), np.where(free_minus, d, a1)
     vb, b0, b1 = vb | free_plus, np.where(free_plus, -d, b0), np.where(free_plus, d, b1)
     lo, hi = np.maximum(a0, b0), np.minimum(a1, b1)
@@ -543,8 +561,7 @@ def _stay(b: _Batch, code: np.ndarray, phi: np.ndarray, forbid: bool
     """regions._stay_interval per column (openings below pi - FLAT_TOL): (valid, lo, hi)."""
     th, dl_l, dr_l, dl_r, dr_r, bl_l, ab_l, bl_r, ab_r = _bp_data(b, code, phi)
     free_minus, free_plus = _free_sides(b, phi, th, (bl_l, bl_r), (ab_l, ab_r), forbid)
-    return _stay_from(*_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size)[:6], free_minus,
-                      free_plus)
+    return _stay_from(_stay_terms(phi, dl_l, dr_l, dl_r, dr_r, b.size), free_minus, free_plus)
 
 
 def _free_sides(b: _Batch, phi: np.ndarray, th: np.ndarray, below: tuple, above: tuple,
