@@ -138,18 +138,16 @@ def _multi(flats: list[tuple[int, str]]) -> bool:
 _GEOMETRY: tuple[Part, Any] | None = None
 
 
-def _geometry(part: Part) -> tuple[_Geometry, list[list[float]], list[list[float]], list[float],
-                                   float]:
-    """``_Geometry(part)``, ``geo.r``, ``geo.jr``, ``geo.alpha`` as Python lists and the largest
-    vertex distance from the CG; kept for the last part (a plan executes one part many times;
-    parts are immutable, and the executor only reads these)."""
+def _geometry(part: Part) -> tuple[_Geometry, list[float], float]:
+    """``_Geometry(part)`` (its ``rl``, ``jl``: the hull vectors as Python lists), ``geo.alpha``
+    as a Python list and the largest vertex distance from the CG; kept for the last part (a plan
+    executes one part many times; parts are immutable, and the executor only reads these)."""
     global _GEOMETRY
     last = _GEOMETRY
     if last is not None and last[0] is part:
         return last[1]
     geo = _Geometry(part)
-    rl = geo.rl
-    hit = (geo, rl, geo.jl, geo.alpha.tolist(), max(math.hypot(x, y) for x, y in rl))
+    hit = (geo, geo.alpha.tolist(), max(math.hypot(x, y) for x, y in geo.rl))
     _GEOMETRY = (part, hit)
     return hit
 
@@ -338,7 +336,8 @@ def execute(part: Part, start_edge: Any, start_palm: Any, controls: Sequence[Any
     step = real_number(step, "step", expected_step)
     if not 0 < step <= 0.5:
         raise InputError("step", step_in, expected_step)
-    geo, rl, jl, al, radius = _geometry(part)
+    geo, al, radius = _geometry(part)
+    rl, jl = geo.rl, geo.jl
     tie, tol = ANGLE_TOL * geo.size, SLOPE_TOL * geo.size
     # candidate support vertices for the plain increments: valid for cand_node, openings within
     # _SUPPORT_WINDOW of cand_phi
