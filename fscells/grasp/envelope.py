@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from quasistatic.errors import InputError
-from quasistatic.numbers import is_integer, real_array, real_number
+from quasistatic.numbers import real_array, real_number, whole_number
 from quasistatic.part import COORDINATE_LIMIT
 
 from .grasp import Contact, Hand, _cone3, _cross3, friction_cone
@@ -252,9 +252,7 @@ class EnvelopingGrasp:
             raise InputError("object", self.obj, "an AxisymmetricObject (sphere or tsuzumi)")
         object.__setattr__(self, "link_length", _positive(self.link_length, "link_length"))
         object.__setattr__(self, "spacing", _positive(self.spacing, "spacing"))
-        if not is_integer(self.links) or self.links < 1:
-            raise InputError("links", self.links, "an integer >= 1")
-        object.__setattr__(self, "links", int(self.links))
+        object.__setattr__(self, "links", whole_number(self.links, "links", 1))
         zp = self.link_length / 2 if self.palm_height is None else self.palm_height
         object.__setattr__(self, "palm_height", _positive(zp, "palm_height"))
         b = self.obj.max_radius if self.base_offset is None else self.base_offset

@@ -32,7 +32,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from quasistatic.errors import InputError
-from quasistatic.numbers import is_integer
+from quasistatic.numbers import whole_number
 
 from .grasp import Hand
 from .sliding import FORCE_TOL, METHODS, bounds_many, bounds_stacked, combine_orientations
@@ -156,12 +156,6 @@ def _samples(pipe: VirtualPipe, rings: int, angles: int, heights: int, sections:
     return out
 
 
-def _check_int(value: Any, name: str, low: int) -> int:
-    if not is_integer(value) or value < low:
-        raise InputError(name, value, f"an integer >= {low}")
-    return int(value)
-
-
 def transition_stability(
     model: _Model,
     pipe: VirtualPipe,
@@ -194,9 +188,9 @@ def transition_stability(
         raise InputError("sections", sections, '"start" or "all"')
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
-    rings = _check_int(rings, "rings", 1)
-    angles = _check_int(angles, "angles", 3)
-    heights = _check_int(heights, "heights", 2)
+    rings = whole_number(rings, "rings", 1)
+    angles = whole_number(angles, "angles", 3)
+    heights = whole_number(heights, "heights", 2)
     samples = _samples(pipe, rings, angles, heights, sections)
     g6 = np.concatenate([np.asarray(model.gravity, dtype=float), np.zeros(3)])
     tau = np.asarray(model.torques, dtype=float).reshape(-1)
