@@ -211,3 +211,28 @@ def test_jam_openings_and_the_predicate_agree_with_single_squeezes_and_walks():
                 if ok:
                     assert w.jamming_possible is not True
     assert rejected >= 1
+
+
+def _verdict_text(x):
+    return "-" if x is None else ("yes" if x else "no") if isinstance(x, bool) else f"{x:.6g}"
+
+
+def test_squeeze_text_line_matches_the_json_also_for_null_verdicts(capsys):
+    """The text report's verdict line says what the JSON says, and "-" where the JSON has null:
+    an opening squeeze (no first-order verdict), a part at the hinge (degenerate, no jamming
+    verdict) and a closing squeeze stable for every mu up to MU_JAM_MAX (no mu_jam)."""
+    nulls = set()
+    for opening in ("0.6", "1.2", "2.0", "2.6"):
+        for kind in ((), ("--opening-squeeze",)):
+            argv = ["squeeze", "rectangle-3x2", "--edge", "0", "--palm", "left", "--opening",
+                    opening, "--mu", "0.3", *kind]
+            code, text, err = run(capsys, *argv)
+            assert code == 0 and err == ""
+            code, out, _ = run(capsys, *argv, "--json")
+            doc = json.loads(out)
+            keys = ("first_order_stable", "jamming_possible", "mu_jam")
+            nulls |= {k for k in keys if doc[k] is None}
+            assert (f"first-order stable: {_verdict_text(doc['first_order_stable'])}; jamming "
+                    f"possible: {_verdict_text(doc['jamming_possible'])}; mu_jam: "
+                    f"{_verdict_text(doc['mu_jam'])}\n") in text
+    assert nulls == {"first_order_stable", "jamming_possible", "mu_jam"}

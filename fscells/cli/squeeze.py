@@ -48,9 +48,13 @@ def run(args: argparse.Namespace) -> SqueezeResult:
     return result
 
 
-def _v(x: object) -> str:
-    return {True: "yes", False: "no", None: "-"}.get(x, f"{x:.6g}") if not isinstance(
-        x, float) else f"{x:.6g}"
+def _v(x: bool | float | None) -> str:
+    """A verdict or a number of the text report: yes, no, - (none), or six digits."""
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    return f"{x:.6g}"
 
 
 def format_text(r: SqueezeResult) -> str:
