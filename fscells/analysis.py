@@ -359,11 +359,14 @@ def format_report(report: FSCellReport) -> str:
 
 def _unit_planned_velocities(system: ContactSystem) -> ContactSystem:
     """``system`` with its planned joint velocities divided by the largest magnitude among them."""
-    top = max((abs(j.velocity) for j in system.joints if j.mode == "position"), default=0.0)
+    # a position joint always has its planned velocity (Joint checks it)
+    planned = [(j.name, j.velocity) for j in system.joints
+               if j.mode == "position" and j.velocity is not None]
+    top = max((abs(v) for _, v in planned), default=0.0)
     if top in (0.0, 1.0):
         return system
-    return system.with_joints({j.name: Joint(j.name, "position", velocity=j.velocity / top)
-                               for j in system.joints if j.mode == "position"})
+    return system.with_joints({name: Joint(name, "position", velocity=v / top)
+                               for name, v in planned})
 
 
 def _no_velocity():

@@ -55,7 +55,7 @@ __all__ = ["homing_squeezed_states", "annotate_homing", "JamAwareHoming", "jam_a
 
 
 def homing_squeezed_states(part: Part, sequence: HomingSequence
-                           ) -> tuple[tuple[tuple[Node | None, ...], ...], ...]:
+                           ) -> tuple[tuple[Node | None, ...], ...]:
     """Per step of ``sequence``, the states its squeeze presses against the rising palm.
 
     One tuple per state the part may be in before the step (``sequence.starts`` for the first

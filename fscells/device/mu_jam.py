@@ -360,8 +360,8 @@ def mu_jam_batch(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any, u: Any | None =
     width = hi - lo
     valid = width > ROOT_TOL * mu_max
     mid = np.where(valid, 0.5 * (lo + hi), 0.5 * mu_max)
-    ex = [x[..., None] for x in args]
-    stable, _ = classify(*ex, mid)
+    a_, b_, r_, g_, s_, c_, u_ = (x[..., None] for x in args)
+    stable, _ = classify(a_, b_, r_, g_, s_, c_, u_, mid)
     bad = valid & ~stable  # intervals where the squeeze is not FS
     first = np.argmax(bad, axis=-1)
     any_bad = np.any(bad, axis=-1)
@@ -372,5 +372,6 @@ def mu_jam_batch(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any, u: Any | None =
 def mu_jam(config: SqueezeConfiguration) -> float | None:
     """mu_jam of one non-degenerate closing squeeze (None: stable for every mu up to
     MU_JAM_MAX; 0: not stable even as mu -> 0+)."""
-    v = float(mu_jam_batch(*canonical_arrays([config]))[0])
+    a, b, r, g, s, c = canonical_arrays([config])
+    v = float(mu_jam_batch(a, b, r, g, s, c)[0])
     return None if math.isnan(v) else v

@@ -114,6 +114,11 @@ def _velocity3(value: Any, field: str) -> np.ndarray:
     return v
 
 
+def _triple(v: Any) -> tuple[float, float, float]:
+    """A 3-vector as a tuple of Python floats."""
+    return float(v[0]), float(v[1]), float(v[2])
+
+
 def cspace_normal(lever: float, gamma: float, rho: float) -> np.ndarray:
     r"""The unit cspace contact normal :math:`\hat n` of eq. (2.10)/(6.2), contact frame.
 
@@ -280,8 +285,8 @@ def vertex_impact(
     speed = float(np.linalg.norm(v))
     if vn >= -GRAZING_TOL * max(1.0, speed):
         zero = (0.0, 0.0, 0.0)
-        vt = tuple(float(x) for x in v)
-        return ImpactResult(vt, vt, tuple(n.tolist()), zero, e, m, l_, g, r, False, None, 1.0)
+        vt = _triple(v)
+        return ImpactResult(vt, vt, _triple(n), zero, e, m, l_, g, r, False, None, 1.0)
     dv = -(1.0 + e) * vn * n
     after = v + dv
     # eq. 2.4: m dv_t = P_t, m dv_n = P_n, m rho^2 d(omega) = P_omega (dv[2] = rho d(omega)).
@@ -289,10 +294,10 @@ def vertex_impact(
     ratio = float(after @ after) / float(v @ v)
     alpha = math.atan2(float(np.linalg.norm(v - vn * n)), -vn)
     return ImpactResult(
-        tuple(float(x) for x in v),
-        tuple(float(x) for x in after),
-        tuple(n.tolist()),
-        tuple(float(x) for x in impulse),
+        _triple(v),
+        _triple(after),
+        _triple(n),
+        _triple(impulse),
         e,
         m,
         l_,

@@ -389,7 +389,7 @@ def robustness_study(part: Part, sequence: MotionSequence, trials: int,
                          f"at most MAX_LEVELS = {MAX_LEVELS} RMS errors")
     levels = [_check_nonneg("calibration_rms", x, 45.0) for x in levels]
     m = check_mu(mu)
-    options = dict(engine=engine, mu=0.0 if m is None else float(m),
+    options: dict[str, Any] = dict(engine=engine, mu=0.0 if m is None else float(m),
                    speed=_check_positive_speed(speed),
                    cg_error=_check_nonneg("cg_error", cg_error, 0.5),
                    mu_error=_check_nonneg("mu_error", mu_error, 10.0),

@@ -278,6 +278,14 @@ def hinge_transfer_speed(
 # -- input checks -------------------------------------------------------------------------------
 
 
+def _event(fun: Any, terminal: bool, direction: int) -> None:
+    """Mark ``fun`` as an event of :func:`scipy.integrate.solve_ivp`, which reads these two
+    attributes: ``terminal`` stops the integration at a root, ``direction`` is the sign of the
+    crossings that count (0: both)."""
+    fun.terminal = terminal
+    fun.direction = direction
+
+
 def _nonneg(value: Any, field: str) -> float:
     x = _real(value, field, "a finite number >= 0")
     if x < 0:
@@ -459,7 +467,7 @@ def rotating_palm(
                 def ev(t_, y, p_=p_):
                     return leave(t_, y, p_)
 
-                ev.terminal, ev.direction = True, 1
+                _event(ev, True, 1)
                 evs.append(ev)
             ready = [p_ for p_ in _PALMS if leave(t, None, p_) > 0.0]
             if ready:
@@ -503,7 +511,7 @@ def rotating_palm(
                 lam = cone.normal(palm, t_, 0.0, w)
                 return abs(f) - m * max(lam, 0.0)
 
-            slip_start.terminal, slip_start.direction = True, 1
+            _event(slip_start, True, 1)
             sol = solve_ivp(
                 lambda t_, y: [0.0], (t, t_stop), [0.0], events=[slip_start], rtol=RTOL, atol=atol
             )
@@ -534,25 +542,25 @@ def rotating_palm(
         def ev_hinge(t_, y):
             return y[0]
 
-        ev_hinge.terminal, ev_hinge.direction = True, -1
+        _event(ev_hinge, True, -1)
 
         def ev_stop(t_, y, d=d):
             # d * sd falls through -v_rest: a root at the phase's own start (sd = 0) is not one
             return d * y[1] + v_rest
 
-        ev_stop.terminal, ev_stop.direction = True, -1
+        _event(ev_stop, True, -1)
 
         def ev_lift(t_, y, palm=palm, w=w):
             return cone.normal(palm, t_, y[1], w)
 
-        ev_lift.terminal, ev_lift.direction = False, -1
+        _event(ev_lift, False, -1)
         events = [ev_hinge, ev_stop, ev_lift]
         if math.isfinite(length):
 
             def ev_off(t_, y):
                 return y[0] - length
 
-            ev_off.terminal, ev_off.direction = True, 1
+            _event(ev_off, True, 1)
             events.append(ev_off)
         sol = solve_ivp(
             rhs, (t, t_stop), [s, sd], events=events, rtol=RTOL, atol=atol, method="DOP853"

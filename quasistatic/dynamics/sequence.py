@@ -152,7 +152,8 @@ def sequence_from_dict(doc: Any, part: Part | None = None, source: str = "plan")
     if not starts:
         raise InputError(f"{source}.start", None, 'a start state ("start", "path" or "starts")')
     if "goal" in doc:
-        goals = () if doc["goal"] is None else (parse_node(doc["goal"], f"{source}.goal"),)
+        goals: tuple[Node, ...] = (() if doc["goal"] is None else
+                                   (parse_node(doc["goal"], f"{source}.goal"),))
     else:
         goals = path[-1:] if path else final
     seq = MotionSequence(tuple(_step(s, k) for k, s in enumerate(steps)), starts[0],

@@ -541,9 +541,10 @@ def _walk_slopes(b: _Batch, c_l: np.ndarray, c_r: np.ndarray, walk: dict[str, An
 
 
 def _conditions(b: _Batch, n: np.ndarray, c: np.ndarray, kind: np.ndarray, phi: np.ndarray,
-                s: float, forbid: bool) -> np.ndarray:
+                s: Any, forbid: bool) -> np.ndarray:
     """Condition ``kind`` (:func:`_hop_state`, :func:`_slope_values` at breakpoint ``c``) of
-    the hop of node ``n`` at opening ``phi``, elementwise."""
+    the hop of node ``n`` at opening ``phi``, elementwise (tilt direction ``s``: one for all, or
+    one per element)."""
     region = kind < _DOWN_PLUS
     i = np.flatnonzero(~region)
     size = phi.size
@@ -584,7 +585,7 @@ _ROOT_BUDGET = 512
 
 
 def _roots(fun: Any, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
-           ) -> np.ndarray:
+           ) -> tuple[np.ndarray, np.ndarray]:
     """Vectorized bracketing root finder (Chandrupatla's method: inverse quadratic steps where
     they are safe, bisection elsewhere): a sign change of ``fun(x, idx)`` in each
     ``[lo, hi]`` (``flo``, ``fhi`` of opposite signs), to LOCATE_TOL where it converges within
@@ -756,7 +757,7 @@ def _moving(b: _Batch, table: _HopTable, walk: dict[str, np.ndarray], xs: np.nda
 _PALM_FIRST = np.array([0, 1])
 
 
-def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: float, forbid: bool,
+def _point_hop_keys(b: _Batch, codes: np.ndarray, xs: np.ndarray, s: Any, forbid: bool,
                     visited: np.ndarray | None = None) -> list[tuple[int, bool, bool]]:
     """:func:`_hop_keys` of node ``codes[i]`` at opening ``xs[i]`` (the same decisions as
     :func:`_hops`): the region interval from the node's breakpoint data, then the descent of U
@@ -1417,11 +1418,13 @@ def _locate_pass(b: _Batch, walk: dict[str, np.ndarray], xs: np.ndarray,
     for g in np.flatnonzero(in_a | in_z).tolist():
         job = jobs[piece_job[g]]
         ins = inside[piece_job[g]]
-        xm = float(pts[im[g]])
+        x_mid = float(pts[im[g]])
         if in_a[g]:
-            ins.append((job[0], job[1], float(p_[g]) + _EDGE_PROBE, xm, ks[at_a[g]], ks[im[g]]))
+            ins.append((job[0], job[1], float(p_[g]) + _EDGE_PROBE, x_mid, ks[at_a[g]],
+                        ks[im[g]]))
         if in_z[g]:
-            ins.append((job[0], job[1], xm, float(q_[g]) - _EDGE_PROBE, ks[im[g]], ks[at_z[g]]))
+            ins.append((job[0], job[1], x_mid, float(q_[g]) - _EDGE_PROBE, ks[im[g]],
+                        ks[at_z[g]]))
     return results, seen, inside
 
 
@@ -1608,19 +1611,19 @@ def _bad_cells(b: _Batch, starts: np.ndarray, bad: list[tuple[int, int]],
     brackets: list[tuple[int, float, float, Any, Any]] = []
     last: dict[tuple[int, int], tuple[float, Any]] = {}
     for t, (j, i, p, _, real) in enumerate(pieces):
-        mid, a, z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
+        k_mid, k_a, k_z = pk[3 * t], pk[3 * t + 1], pk[3 * t + 2]
         xm, xa, xz = probe[3 * t], probe[3 * t + 1], probe[3 * t + 2]
         x_left, left = last.get((j, i), (float(xs[i]), keys[j][i]))
-        if a != left:
+        if k_a != left:
             if real:
-                out.setdefault(j, []).append((p, a))
+                out.setdefault(j, []).append((p, k_a))
             else:
-                brackets.append((j, x_left, float(xa), left, a))
-        if mid != a:
-            brackets.append((j, float(xa), float(xm), a, mid))
-        if z != mid:
-            brackets.append((j, float(xm), float(xz), mid, z))
-        last[(j, i)] = (float(xz), z)
+                brackets.append((j, x_left, float(xa), left, k_a))
+        if k_mid != k_a:
+            brackets.append((j, float(xa), float(xm), k_a, k_mid))
+        if k_z != k_mid:
+            brackets.append((j, float(xm), float(xz), k_mid, k_z))
+        last[(j, i)] = (float(xz), k_z)
     for (j, i), (x, key) in last.items():
         if key != keys[j][i + 1]:
             brackets.append((j, x, float(xs[i + 1]), key, keys[j][i + 1]))
@@ -1649,7 +1652,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
         tables = b.cache[("walk", lo_lim)] = (
             _walk_tables(b, _clamp(xs)), tuple(_walk_tables(b, ph)
                                                for ph in _inner(_clamp(xs[:-1]), _clamp(xs[1:]))))
-    walk, inner = tables
+    walk, (inner_lo, inner_hi) = tables
+    inner = (inner_lo, inner_hi)
     palms: list[dict[str, Any]] = []
     for palm in ("left", "right"):
         mine = [n for n in nodes if n[1] == palm]
@@ -1729,10 +1733,10 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                for j, i in sorted(pm["bad"] | set(pm["todo"]))]
     if bad_all:
         owner = [(pm, j) for pm in palms for j in range(pm["starts"].size)]
-        found = _bad_cells(b, np.concatenate([pm["starts"] for pm in palms]), bad_all,
-                           [pm["refined"] for pm, _ in owner], xs,
-                           [pm["keys"][j] for pm, j in owner], forbid)
-        for jg, changes in found.items():
+        by_start = _bad_cells(b, np.concatenate([pm["starts"] for pm in palms]), bad_all,
+                              [pm["refined"] for pm, _ in owner], xs,
+                              [pm["keys"][j] for pm, j in owner], forbid)
+        for jg, changes in by_start.items():
             pm, j = owner[jg]
             pm["ends"][j] += changes
     for pm in palms:
@@ -1770,8 +1774,8 @@ def _hop_partitions(part: Part, b: _Batch, nodes: list[tuple[int, str]], sliding
                 out[n] = ()
     redo = [n for n in nodes if not out.get(n)]
     if redo:
-        for n, runs in zip(redo, _partitions(part, b, redo, sliding, lo_lim), strict=True):
-            out[n] = runs
+        for n, redone in zip(redo, _partitions(part, b, redo, sliding, lo_lim), strict=True):
+            out[n] = redone
     return out
 
 

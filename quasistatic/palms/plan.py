@@ -430,10 +430,14 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
     must be accepted by it: the openings are the first candidates (in order) whose squeezes it
     accepts (:func:`_accepted_choice`), and a replacement opening must keep them accepted.
     """
-    arcs = [graph.arc(path[k], path[k + 1]) for k in range(len(path) - 1)]
+    arcs: list[GraphArc] = []
+    for k in range(len(path) - 1):
+        got = graph.arc(path[k], path[k + 1])
+        if got is None:  # the path comes from a search of this graph
+            raise InputError("path", f"{path[k]} -> {path[k + 1]}", "an arc of the graph")
+        arcs.append(got)
     cands: list[list[float]] = []
     for arc in arcs:
-        assert arc is not None
         cands.append(candidate_openings(arc, cands[-1][0] if cands else None, margin,
                                         PREDICATE_CANDIDATES if accept is not None else 0))
         if not cands[-1]:
