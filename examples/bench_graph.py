@@ -1,6 +1,7 @@
 """Benchmark: the exact transition graph, the Lemma 9 and model routes, and validated plans.
 
 Run:  .venv/bin/python examples/bench_graph.py [--seed 0] [--parts 3] [--plans 10] [--quick]
+                                                [--baseline REV]
       .venv/bin/python examples/bench_graph.py --theorems 40 [--method exact|lemma9|model]
 
 For N = 5, 10, ..., 60 (N random points on an ellipse with axes 1 and 1..2, the CG displaced, so
@@ -11,6 +12,12 @@ every polygon has N edges, some of them unstable; the 40-gons are the "near-roun
 * ``lemma9 ms``: ``transition_graph(part, method="lemma9")`` (the thesis's closed form);
 * ``model ms``: ``transition_graph(part, method="model")`` -- the model's outcomes by probing and
   bisection, the model route the exact one replaces (for N <= ``--model-max-n``), and the ratio;
+* ``base ms`` (only with ``--baseline REV``): the model route of git revision ``REV`` of this
+  repository on the very same parts (for N <= ``--model-max-n``), and its ratio to the exact
+  route. The revision is extracted with ``git archive`` into a temporary directory and timed in
+  one subprocess per N (``PYTHONPATH`` set to that directory, a warm-up call first), so the
+  exact route is compared with the model route as it was then, not with today's model route,
+  which shares the exact route's executor;
 * ``l9 diff``: Lemma 9's disagreement with the exact route, the fraction of all (node, opening)
   pairs where the arcs differ (``lemma9_differences``, measure of openings over nodes x pi);
 * ``plan ms`` / ``max``: median / worst validated plan on the prebuilt exact graph, random start
@@ -27,12 +34,18 @@ round 12-gon and a regular 12-gon (seconds on an idle machine).
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
 import math
 import os
+import shutil
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
-from typing import Any
+from pathlib import Path
+from typing import Any, NoReturn
 
 import networkx as nx
 import numpy as np
@@ -172,6 +185,101 @@ def disagreement(part, g) -> float:
     return sum(x.hi - x.lo for x in d) / (len(g.nodes) * math.pi) if g.nodes else 0.0
 
 
+#: The runner of ``--baseline``: reads ``{"parts": [{"vertices", "cg", "radius_of_gyration"}]}``
+#: as JSON on stdin, builds the parts with the revision's ``Part.create``, times its model route
+#: per part after one warm-up call and writes the milliseconds as a JSON list on stdout.
+BASELINE_RUNNER = """\
+import inspect, json, os, sys, time
+
+root = os.path.realpath(os.environ["PYTHONPATH"])
+# An editable install's finder would fill in modules the revision lacks from another checkout.
+sys.meta_path[:] = [f for f in sys.meta_path if "__editable__" not in f.__module__]
+from quasistatic.part import Part
+
+if os.path.exists(os.path.join(root, "quasistatic", "palms", "graph.py")):
+    from quasistatic.palms.graph import transition_graph
+else:
+    from quasistatic.graph import transition_graph
+
+def check_origin():
+    for name, mod in list(sys.modules.items()):
+        where = getattr(mod, "__file__", None) or root + os.sep
+        inside = os.path.realpath(where).startswith(root + os.sep)
+        if name.split(".")[0] in ("quasistatic", "fscells") and not inside:
+            raise SystemExit(f"{name} imported from {where}, not from {root}")
+
+check_origin()
+with_rho = "radius_of_gyration" in inspect.signature(Part.create).parameters
+parts = []
+for p in json.load(sys.stdin)["parts"]:
+    kw = {"radius_of_gyration": p["radius_of_gyration"]} if with_rho else {}
+    parts.append(Part.create(p["vertices"], cg=p["cg"], **kw))
+transition_graph(parts[0], method="model")  # warm-up
+ms = []
+for part in parts:
+    t0 = time.perf_counter()
+    transition_graph(part, method="model")
+    ms.append(1e3 * (time.perf_counter() - t0))
+check_origin()
+json.dump(ms, sys.stdout)
+"""
+
+
+def _fail(message: str) -> NoReturn:
+    print(f"{Path(sys.argv[0]).name}: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def extract_revision(rev: str, dest: str) -> None:
+    """Extract revision ``rev`` of the repository holding this script into ``dest``
+    (``git archive | tar -x``); one line on stderr and exit status 2 if that is impossible."""
+    root = Path(__file__).resolve().parent.parent
+    if shutil.which("git") is None:
+        _fail(f"--baseline {rev}: git not found")
+    if shutil.which("tar") is None:
+        _fail(f"--baseline {rev}: tar not found")
+    git = ["git", "-C", str(root)]
+    if subprocess.run([*git, "rev-parse", "--git-dir"], capture_output=True).returncode:
+        _fail(f"--baseline {rev}: {root} is not a git checkout")
+    found = subprocess.run([*git, "rev-parse", "--verify", "--quiet", "--end-of-options",
+                            f"{rev}^{{commit}}"], capture_output=True, text=True)
+    if found.returncode or rev.startswith("-"):
+        _fail(f"--baseline {rev}: no such revision in {root}")
+    archive = subprocess.Popen([*git, "archive", found.stdout.strip()], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE)
+    untar = subprocess.run(["tar", "-x", "-C", dest], stdin=archive.stdout, capture_output=True)
+    archive.stdout.close()
+    err = archive.stderr.read().decode(errors="replace")
+    archive.stderr.close()
+    if archive.wait() or untar.returncode:
+        lines = (err + untar.stderr.decode(errors="replace")).strip().splitlines()
+        _fail(f"--baseline {rev}: extraction failed: {lines[-1] if lines else '?'}")
+
+
+def time_baseline(rev: str, root: str, parts: list[Part]) -> list[float]:
+    """The model route's milliseconds per part at revision ``rev`` (extracted in ``root``), in
+    one subprocess; one line on stderr and exit status 2 if it fails."""
+    runner = os.path.join(root, "_bench_graph_baseline.py")
+    if not os.path.exists(runner):
+        with open(runner, "w") as f:
+            f.write(BASELINE_RUNNER)
+    data = {"parts": [{"vertices": p.vertices.tolist(), "cg": [float(c) for c in p.cg],
+                       "radius_of_gyration": float(p.radius_of_gyration)} for p in parts]}
+    env = {**os.environ, "PYTHONPATH": root}
+    res = subprocess.run([sys.executable, runner], input=json.dumps(data), text=True,
+                         capture_output=True, env=env, cwd=root)
+    if res.returncode:
+        lines = res.stderr.strip().splitlines()
+        _fail(f"--baseline {rev}: the runner failed: {lines[-1] if lines else '?'}")
+    try:
+        ms = json.loads(res.stdout)
+    except json.JSONDecodeError:
+        _fail(f"--baseline {rev}: the runner wrote no timings: {res.stdout.strip()[-200:]!r}")
+    if len(ms) != len(parts):
+        _fail(f"--baseline {rev}: the runner timed {len(ms)} of {len(parts)} parts")
+    return [float(t) for t in ms]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
@@ -185,10 +293,23 @@ def main() -> None:
                     help="instead of timing: check the orientability theorems on COUNT polygons")
     ap.add_argument("--method", choices=("exact", "lemma9", "model"), default="exact",
                     help="tilt outcomes for --theorems")
+    ap.add_argument("--baseline", metavar="REV", default=None,
+                    help="also time the model route of git revision REV on the same parts")
     a = ap.parse_args()
     if a.theorems:
         theorem_check(a.theorems, a.method, a.seed)
         return
+    with contextlib.ExitStack() as stack:
+        base_root = None
+        if a.baseline is not None:
+            base_root = stack.enter_context(tempfile.TemporaryDirectory(prefix="bench-graph-"))
+            extract_revision(a.baseline, base_root)
+        run(a, base_root)
+
+
+def run(a: argparse.Namespace, base_root: str | None) -> None:
+    """The timings of the module docstring; with ``base_root`` (``--baseline``) also the model
+    route of the revision extracted there."""
     from quasistatic.palms.plan import OPENING_MARGIN
 
     ns = [5, 10] if a.quick else list(range(5, a.max_n + 1, 5))
@@ -199,15 +320,18 @@ def main() -> None:
     print(f"machine: {os.cpu_count()} cores, load average {load:.1f} at the start (other jobs "
           "running: absolute times are pessimistic, ratios are from the same run)")
     bar = _progress(len(ns) * parts_per_n)
+    base_head = f" {'base ms':>9} {'ratio':>6}" if base_root else ""
     print(f"{'N':>3} {'states':>6} {'arcs':>5} {'exact ms':>9} {'lemma9 ms':>9} "
-          f"{'model ms':>9} {'ratio':>6} {'l9 diff':>7} {'plan ms':>8} {'max':>7} {'failed':>6}")
-    rows = {}
+          f"{'model ms':>9} {'ratio':>6}{base_head} {'l9 diff':>7} {'plan ms':>8} {'max':>7} "
+          f"{'failed':>6}")
+    rows, base_rows = {}, {}
     transition_graph(random_ngon(np.random.default_rng(99), 5))  # warm-up: imports, mu_crit
     for n in ns:
         e_ms, l_ms, m_ms, p_ms, dis = [], [], [], [], []
-        failed, n_states, n_arcs = 0, [], []
+        failed, n_states, n_arcs, parts = 0, [], [], []
         for _ in range(parts_per_n):
             part = random_ngon(rng, n)
+            parts.append(part)
             t, g = _ms(lambda part=part: transition_graph(part))
             e_ms.append(t)
             n_states.append(len(g.nodes))
@@ -232,9 +356,15 @@ def main() -> None:
         pm = med(p_ms) if p_ms else float("nan")
         px = max(p_ms) if p_ms else float("nan")
         rows[n] = (em, lm, mm, pm, px, failed)
+        base_col = ""
+        if base_root:
+            bm = float("nan")
+            if n <= model_max:
+                bm = base_rows[n] = med(time_baseline(a.baseline, base_root, parts))
+            base_col = f" {bm:>9.1f} {bm / em:>6.1f}"
         print(f"{n:>3} {med(n_states):>6.0f} {med(n_arcs):>5.0f} {em:>9.1f} {lm:>9.1f} "
-              f"{mm:>9.1f} {mm / em:>6.1f} {100 * med(dis):>6.2f}% {pm:>8.2f} {px:>7.1f} "
-              f"{failed:>6}", flush=True)
+              f"{mm:>9.1f} {mm / em:>6.1f}{base_col} {100 * med(dis):>6.2f}% {pm:>8.2f} "
+              f"{px:>7.1f} {failed:>6}", flush=True)
     if bar is not None:
         bar.close()
     # a round 40-gon with >= 30 stable states
@@ -260,6 +390,10 @@ def main() -> None:
     if ratios:
         print(f"model route / exact route (same parts, same run): {min(ratios):.1f}x to "
               f"{max(ratios):.1f}x (target >= 60x)")
+    base_ratios = [base_rows[n] / rows[n][0] for n in sorted(base_rows)]
+    if base_ratios:
+        print(f"model route at {a.baseline} / exact route (same parts, same run): "
+              f"{min(base_ratios):.1f}x to {max(base_ratios):.1f}x (target >= 60x)")
     print(f"plans not found although the exact graph has a path with margins >= "
           f"{OPENING_MARGIN} rad: {sum(r[5] for r in rows.values())}")
     # the Lemma 9 route's growth with the number of arcs (round all-stable N-gons)
