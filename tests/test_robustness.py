@@ -174,3 +174,18 @@ def test_study_size_limits_name_the_constant():
         robustness_study(RECT, SEQ, MAX_TRIALS + 1, [1.0], workers=0)
     with pytest.raises(InputError, match="MAX_LEVELS"):
         robustness_study(RECT, SEQ, 5, [1.0] * (MAX_LEVELS + 1), workers=0)
+
+
+def test_an_empty_plan_succeeds_in_every_trial(capsys):
+    """Start = goal: the plan has no step, the device does not move the part, and every trial
+    ends in the goal whatever the errors; the CLI reports it like any other study."""
+    empty = sequence_from_plan(plan(RECT, "0:left", "0:left"), RECT)
+    errors = draw_errors(np.random.default_rng(0), RECT, 9.0, mu=0.2, speed=1.0)[0]
+    assert empty.steps == () and actual_path(errors, []) == []
+    r = robustness_study(RECT, empty, 5, [0.0, 9.0], workers=0, seed=3)
+    assert [lv.successes for lv in r.levels] == [5, 5]
+    code, out, err = run(["robustness", "square", "--start", "1:right", "--goal", "1:right",
+                          "--trials", "3", "--calibration-rms", "6", "--workers", "0", "--json"],
+                         capsys)
+    assert code == 0 and err == ""
+    assert [lv["successes"] for lv in json.loads(out)["levels"]] == [3]

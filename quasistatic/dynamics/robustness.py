@@ -206,12 +206,14 @@ def actual_path(errors: DeviceErrors, controls: Sequence[tuple[float, float]]
     horizontal (:math:`\psi_L > \pi`, :math:`\psi_R < 0`) by less than :math:`\arctan\mu`
     holds the part like a horizontal palm (clamped, with the crossing points inserted so the
     clamped path is exact); by more, or a cone closing below ``MIN_TRIAL_OPENING``, the trial
-    is lost: None.
+    is lost: None. No controls (an empty plan) reach no cone: ``[]``.
     """
     slack = math.atan(errors.mu)
     pts = [(errors.palm("left", a), errors.palm("right", b))
            for a, b in (_palms(c) for c in controls)]
     out: list[tuple[float, float]] = []
+    if not pts:
+        return out
 
     def add(pl: float, pr: float) -> bool:
         if pl - math.pi > slack + 1e-12 or -pr > slack + 1e-12:
@@ -249,6 +251,8 @@ def run_trial(part: Part, sequence: MotionSequence, rms_deg: float, seed: int, t
                                     mu_error=mu_error, speed_error=speed_error)
     if len(sequence.starts) > 1:  # a homing sequence: any start state, drawn last
         sequence = sequence.with_start(sequence.starts[int(rng.integers(len(sequence.starts)))])
+    if not sequence.steps:  # an empty plan (start = goal): the device does not move the part
+        return sequence.reached(sequence.start)
     if engine == "mujoco":
         return _mujoco_trial(true_part, sequence, errors)
     path = actual_path(errors, controls_of(sequence.steps))
