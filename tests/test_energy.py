@@ -288,3 +288,24 @@ def test_executor_rest_probe_is_the_energy_minimum_test():
                 assert got is None or got == theta
                 rests += got is not None
     assert rests >= 60
+
+
+#: A cone an executor's squeeze reached with the built-in triangle rotated by 0.01 rad: opening
+#: pi/3 + 0.99999524e-9, so the triangle's edges lie flush on both palms to within the
+#: opening's excess, and each palm's breakpoint has the other palm's one just under ANGLE_TOL
+#: away. The support's tie rule still tells the two apart, so the sliver between them is a piece
+#: of U (its lower end the minimum); the breakpoint step skips it.
+SLIVER_CONE = (1.04719755219655, -1.0471975506966216)
+SLIVER_STARTS = (-2.1043951013932425, 2.084395103393148, -0.009999999000047666)
+
+
+@pytest.mark.parametrize("theta0", SLIVER_STARTS)
+def test_descent_visits_a_sliver_between_breakpoints_just_within_angle_tol(theta0):
+    part = builtin_part("triangle").transformed(angle=0.01)
+    phi, beta = SLIVER_CONE
+    theta = descend(part, theta0, phi, beta)
+    assert is_local_minimum(part, theta, phi, beta)
+    u = potential_energy(part, np.linspace(theta - 1e-3, theta + 1e-3, 2001), phi, beta)
+    u_min = potential_energy(part, theta, phi, beta)
+    assert u_min <= potential_energy(part, theta0, phi, beta)
+    assert u.min() >= u_min - 1e-12  # nothing lower around it: a minimum of U, not a stop

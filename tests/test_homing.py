@@ -512,3 +512,16 @@ def test_home_refuses_parts_beyond_max_graph_edges():
                         for k in range(n)], name=f"regular-{n}")
     with pytest.raises(InputError, match="MAX_GRAPH_EDGES"):
         home(part)
+
+
+@pytest.mark.parametrize("angle", [0.003 + 2.0 * math.pi * k / 80 for k in (0, 5, 17, 41)])
+def test_homing_the_rotated_triangle_is_homing_the_triangle(angle):
+    """Rotating a part changes no homing sequence: the triangle, rotated, is homed by as many
+    motions into as many final states. Its sequences tilt from the flat pose at pi, where the
+    descent meets breakpoints of the two palms just within ANGLE_TOL of each other
+    (``tests/test_energy.py``)."""
+    tri = builtin_part("triangle")
+    ref, got = home(tri), home(tri.transformed(angle=angle))
+    assert got.found and ref.found
+    assert (len(got.motions), len(got.final), got.symmetry) == (
+        len(ref.motions), len(ref.final), ref.symmetry)

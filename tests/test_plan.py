@@ -18,6 +18,7 @@ from quasistatic.palms.manipulator import baseline_tilt
 from quasistatic.palms.plan import (
     NARROW_MARGIN_FRACTION,
     OPENING_MARGIN,
+    VALIDATION_STEP,
     beta_max,
     candidate_openings,
     parse_state,
@@ -434,3 +435,28 @@ def test_squeeze_predicate_reroutes_plans_on_random_polygons():
                     changed += 1
                     assert p.openings != p0.openings or p.path != p0.path
     assert changed >= 3
+
+
+@pytest.mark.parametrize("angle", [0.01 + 2.0 * math.pi * k / 36 for k in range(4)])
+def test_plans_of_the_rotated_triangle_are_those_of_the_triangle(angle):
+    """Rotating a part changes no plan: every plan between two states of the equilateral
+    triangle, rotated, is found with the same path and reaches its goal when executed. Its
+    plans squeeze through the opening pi/3 at which two edges lie flush on both palms, where the
+    descent meets breakpoints of the two palms just within ANGLE_TOL of each other
+    (``tests/test_energy.py``)."""
+    tri = builtin_part("triangle")
+    rot = tri.transformed(angle=angle)
+    states = [f"{e}:{p}" for e in tri.stable_edges for p in ("left", "right")]
+    for sliding in (True, False):
+        for s in states:
+            for t in states:
+                if s == t:
+                    continue
+                ref = plan(tri, s, t, sliding_transfer=sliding)
+                got = plan(rot, s, t, sliding_transfer=sliding)
+                assert got.found == ref.found and got.path == ref.path
+                if got.found:  # executed as the planner validates it
+                    res = execute(rot, got.path[0].edge, got.path[0].palm,
+                                  controls=got.controls, sliding_transfer=sliding,
+                                  step=VALIDATION_STEP)
+                    assert Node(*res.final) == got.path[-1]

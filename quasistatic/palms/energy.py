@@ -385,17 +385,24 @@ def equilibria(part: Part, phi: float, beta: float) -> Equilibria:
     return Equilibria(cone.phi, cone.beta, st, tuple(sorted(unstable)), nodes)
 
 
-def _next_breakpoint(bps: np.ndarray, theta: float, direction: int) -> float:
-    """The nearest breakpoint strictly beyond theta (by ANGLE_TOL) in the given direction."""
+#: The descent's fallback step rule (rad): a breakpoint beyond this is the next one even within
+#: ANGLE_TOL. Far above the round-off of a breakpoint reached by a step (~1e-14 at unwrapped
+#: orientations of a few turns), far below ANGLE_TOL.
+SLIVER_TOL = 1e-12
+
+
+def _next_breakpoint(bps: np.ndarray, theta: float, direction: int, skip: float = ANGLE_TOL
+                     ) -> float:
+    """The nearest breakpoint strictly beyond theta (by ``skip``) in the given direction."""
     d = np.mod(direction * (bps - theta), 2.0 * math.pi)
-    d = d[d > ANGLE_TOL]
+    d = d[d > skip]
     if d.size == 0:
         return theta + direction * 2.0 * math.pi
     return theta + direction * float(d.min())
 
 
 def _transfer_ahead(geo: _Geometry, cone: _Cone, bps: np.ndarray, theta: float, direction: int,
-                    kl: int, kr: int) -> bool:
+                    kl: int, kr: int, skip: float = ANGLE_TOL) -> bool:
     """Whether the piece ahead is a sliding transfer of edge ``kl`` across the hinge.
 
     That piece has the edge's first vertex on the left palm and its second on the right palm
@@ -404,7 +411,7 @@ def _transfer_ahead(geo: _Geometry, cone: _Cone, bps: np.ndarray, theta: float, 
     """
     if kr != (kl + 1) % geo.m or not _edge_flat_at(geo, cone, kl, theta):
         return False
-    return _edge_flat_at(geo, cone, kl, _next_breakpoint(bps, theta, direction))
+    return _edge_flat_at(geo, cone, kl, _next_breakpoint(bps, theta, direction, skip))
 
 
 def _descend(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool = False
@@ -418,7 +425,34 @@ def _descend_to(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool
                 ) -> tuple[float, bool, float | None]:
     """:func:`_descend`, and the unwrapped orientation where it found ``_is_min`` true (None if
     it stopped elsewhere): when that equals the returned orientation, ``_is_min`` there is True
-    without recomputing it (the same slopes of the same arguments)."""
+    without recomputing it (the same slopes of the same arguments).
+
+    The descent steps from breakpoint to breakpoint, skipping those within ANGLE_TOL ahead
+    (coincident ones). Two breakpoints of different palms can lie just within ANGLE_TOL of each
+    other while the support's tie rule (``ANGLE_TOL * size`` on the support values) still tells
+    them apart, so the slopes see the sliver between them as a piece that the step then skips:
+    near such a pair (a regular part whose edges lie almost flush on both palms) the descent can
+    jump over the sliver's minimum again and again. A descent that finds no minimum within its
+    budget of pieces is therefore done again stepping to every breakpoint beyond
+    :data:`SLIVER_TOL`, which visits the sliver."""
+    try:
+        return _descend_pieces(geo, cone, theta, forbid_transfer, ANGLE_TOL)
+    except _NoMinimum:
+        pass
+    try:
+        return _descend_pieces(geo, cone, theta, forbid_transfer, SLIVER_TOL)
+    except _NoMinimum as err:
+        raise InputError("theta", theta, "an orientation from which U descends to a minimum"
+                         ) from err
+
+
+class _NoMinimum(Exception):
+    """A descent that found no minimum within its budget of pieces (internal)."""
+
+
+def _descend_pieces(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool,
+                    skip: float) -> tuple[float, bool, float | None]:
+    """:func:`_descend_to` with breakpoints within ``skip`` ahead skipped."""
     bps = _breakpoints(geo, cone)
     tol = SLOPE_TOL * geo.size
     m = geo.m
@@ -435,12 +469,12 @@ def _descend_to(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool
         else:
             return wrap_angle(theta), crossed, (theta if dl <= tol and dr >= -tol else None)
         kl, kr = above if direction > 0 else below
-        if _transfer_ahead(geo, cone, bps, theta, direction, kl, kr):
+        if _transfer_ahead(geo, cone, bps, theta, direction, kl, kr, skip):
             if forbid_transfer:
                 # the device's obstruction at the hinge holds the part (no sliding transfer)
                 return wrap_angle(theta), crossed, None
             crossed = True
-        nxt = _next_breakpoint(bps, theta, direction)
+        nxt = _next_breakpoint(bps, theta, direction, skip)
         # Appendix A: no interior minimum on a piece (kept as a guard against degenerate input)
         du = dr if direction > 0 else dl
         a = u * math.cos(theta) - du * math.sin(theta)
@@ -449,7 +483,7 @@ def _descend_to(geo: _Geometry, cone: _Cone, theta: float, forbid_transfer: bool
         if stop is not None:
             return wrap_angle(stop), crossed, None
         theta = nxt
-    raise InputError("theta", theta, "an orientation from which U descends to a minimum")
+    raise _NoMinimum
 
 
 def _edge_flat_at(geo: _Geometry, cone: _Cone, edge: int, theta: float) -> bool:
