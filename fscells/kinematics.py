@@ -42,6 +42,7 @@ from .system import ContactSystem
 
 __all__ = [
     "SINGULAR_TOL",
+    "SLIDE_TOL",
     "SPEED_TOL",
     "ConstraintRow",
     "constraint_rows",
@@ -68,10 +69,18 @@ __all__ = [
 #: x = 3/4 +- 1e-9 the example's W_Amu has sigma_min / sigma_max ~ 1e-9).
 SINGULAR_TOL = 1e-10
 
-#: Relative threshold on a sliding speed |v_i| (relative to the size of the terms w^T q_dot and
-#: j theta_dot that make it up): below it the contact is not sliding under the plan (the terms
-#: cancel to round-off, ~1e-16 relative).
+#: Relative threshold on a separation speed (relative to the size of the terms w^T q_dot and
+#: j theta_dot that make it up): below it a breaking contact does not separate under the plan
+#: (the terms cancel to round-off, ~1e-16 relative).
 SPEED_TOL = 1e-9
+
+#: Relative threshold on a sliding speed |v_i| (relative to the largest of the terms w^T q_dot
+#: and j theta_dot of the contact's components, the normal one included: the speeds at the
+#: contact): below it the contact is not sliding under the plan. A tangential speed that is zero
+#: by the geometry (a squeeze's far contact at phi = pi/2) is ~1e-16 of the contact's speeds;
+#: 1e-12 keeps four orders of margin, the threshold of the symbolic route's sliding sign
+#: (:func:`fscells.device.mu_jam.slide_sign`), so that the two routes agree there.
+SLIDE_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -290,14 +299,18 @@ def sliding_directions(system: ContactSystem,
             q, th = velocities.q_dot, velocities.theta_dot
             terms = []
             comps = []
-            for comp in tang:
+            # the terms of every component, the normal's too, set the contact's speed scale: a
+            # tangential speed that is zero by the geometry (its own terms round-off) is judged
+            # against the speeds at the contact, not against its own round-off
+            for comp in system.components:
                 a = float(system.W(comp)[:, i] @ q)
                 b = float(system.J(comp)[i, :] @ th)
-                comps.append(a - b)
+                if comp in tang:
+                    comps.append(a - b)
                 terms.append(abs(a) + abs(b))
             vel = np.array(comps)
             scale = max(terms)
-            moving = bool(np.linalg.norm(vel) > SPEED_TOL * scale and scale > 0)
+            moving = bool(np.linalg.norm(vel) > SLIDE_TOL * scale and scale > 0)
         computed = vel / np.linalg.norm(vel) if (vel is not None and moving) else None
         vtuple = None if vel is None else tuple(float(v) for v in vel)
         if c.sliding is not None:

@@ -320,3 +320,21 @@ def test_squeeze_walk_counts_configurations_and_takes_the_worst():
     assert (w.closing, w.first_order_stable, w.jamming_possible) == (False, None, False)
     w = squeeze_walk(rect, 0, "right", 2.5, 2.0, 0.5)       # at the hinge throughout
     assert w.configurations == 1 and w.first_order_stable is None and w.mu_jam is None
+
+
+def test_the_far_contact_at_a_right_angle_does_not_slide_in_every_frame():
+    """At phi = pi/2 the touching vertex's sliding speed along the rising palm is zero by the
+    geometry, and round-off of ~1e-16 must not decide whether it slides: scaled and mirrored
+    parts get the verdict of the symbolic route (u = 0: not first-order stable, mu_jam = 0).
+    1e-11 rad off the right angle it slides in both routes."""
+    pent = Part.create([[0, 0], [2, 0], [2.5, 1], [1, 2], [-0.5, 1]])
+    hexagon = builtin_part("hexagon")
+    cases = [(pent.transformed(scale=k), 1, "right") for k in (1.0, 1.5, 3.0)]
+    cases += [(hexagon, 0, "left"), (hexagon, 0, "right"), (hexagon.mirrored(), 0, "left")]
+    for part, edge, palm in cases:
+        for phi in (math.pi / 2, math.pi / 2 - 1e-14, math.pi / 2 + 1e-14):
+            r = squeeze(part, edge, palm, phi, 0.5)
+            assert (r.first_order_stable, r.mu_jam) == (False, 0.0)
+    for k in (1.0, 1.5, 3.0):
+        r = squeeze(pent.transformed(scale=k), 1, "right", math.pi / 2 - 1e-11, 0.5)
+        assert r.first_order_stable is True and r.mu_jam == pytest.approx(1.0, abs=1e-9)

@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from ..fscell import FORCE_TOL
+from ..kinematics import SLIDE_TOL
 from .squeeze import MU_JAM_MAX, SqueezeConfiguration
 
 __all__ = [
@@ -287,7 +288,7 @@ def slide_sign(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any) -> np.ndarray:
     d = lambdified()
     v = d.f_slide(a, b, r, g, s, c)[..., 0]
     scale = np.abs(np.asarray(r, dtype=float)) / np.maximum(np.abs(s), np.finfo(float).tiny)
-    return np.where(np.abs(v) <= 1e-12 * scale, 0.0, np.sign(v))
+    return np.where(np.abs(v) <= SLIDE_TOL * scale, 0.0, np.sign(v))
 
 
 def classify(a: Any, b: Any, r: Any, g: Any, s: Any, c: Any, u: Any, mu: Any
