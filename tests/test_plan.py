@@ -271,10 +271,11 @@ def test_candidate_openings_keep_the_margin():
 
 
 def _fake_model(part, refuse=lambda phi: False):
-    """A stand-in model: a tilt follows the graph's arc at that opening unless refused."""
+    """A stand-in model: a tilt follows the graph's arc at that opening unless refused (at any
+    execution step)."""
     g = transition_graph(part)
 
-    def fake_execute(p, node, controls, sliding_transfer=True):
+    def fake_execute(p, node, controls, sliding_transfer=True, step=None):
         here = node
         visited = [node]
         for (f0, b0), (f1, b1) in zip(controls, controls[1:], strict=False):
@@ -315,7 +316,7 @@ def test_tilts_through_transient_rests_are_valid(monkeypatch):
     sq = builtin_part("square")
     step_model = _fake_model(sq)
 
-    def via_rest(part, node, controls, sliding_transfer=True):
+    def via_rest(part, node, controls, sliding_transfer=True, step=None):
         final, visited = step_model(part, node, controls, sliding_transfer)
         return final, (visited[0], Node(3, "left"), *visited[1:])
 
@@ -333,7 +334,7 @@ def test_whole_plan_revalidation(monkeypatch):
     sq = builtin_part("square")
     step_model = _fake_model(sq)
 
-    def flaky(part, node, controls, sliding_transfer=True):
+    def flaky(part, node, controls, sliding_transfer=True, step=None):
         final, visited = step_model(part, node, controls, sliding_transfer)
         if len(controls) > 3:  # the whole-plan replay of a multi-step plan
             return Node(3, "left"), visited
@@ -443,7 +444,8 @@ def test_plans_of_the_rotated_triangle_are_those_of_the_triangle(angle):
     triangle, rotated, is found with the same path and reaches its goal when executed. Its
     plans squeeze through the opening pi/3 at which two edges lie flush on both palms, where the
     descent meets breakpoints of the two palms just within ANGLE_TOL of each other
-    (``tests/test_energy.py``)."""
+    (``tests/test_energy.py``), and where the part is wedged: a plan tilting there is also
+    validated at the executor's default step (``WEDGE_TOL``)."""
     tri = builtin_part("triangle")
     rot = tri.transformed(angle=angle)
     states = [f"{e}:{p}" for e in tri.stable_edges for p in ("left", "right")]
@@ -455,8 +457,9 @@ def test_plans_of_the_rotated_triangle_are_those_of_the_triangle(angle):
                 ref = plan(tri, s, t, sliding_transfer=sliding)
                 got = plan(rot, s, t, sliding_transfer=sliding)
                 assert got.found == ref.found and got.path == ref.path
-                if got.found:  # executed as the planner validates it
-                    res = execute(rot, got.path[0].edge, got.path[0].palm,
-                                  controls=got.controls, sliding_transfer=sliding,
-                                  step=VALIDATION_STEP)
-                    assert Node(*res.final) == got.path[-1]
+                if got.found:  # as the planner validates it, and at the default step
+                    for step in (VALIDATION_STEP, 0.01):
+                        res = execute(rot, got.path[0].edge, got.path[0].palm,
+                                      controls=got.controls, sliding_transfer=sliding,
+                                      step=step)
+                        assert Node(*res.final) == got.path[-1]

@@ -115,6 +115,14 @@ ANGLE_MATCH_TOL = 1e-12
 #: executor's default (examples/bench_graph.py measures the plan time).
 VALIDATION_STEP = 0.05
 
+#: A tilt opening this close (rad) to one of the part's four-point contacts (two edges flush on
+#: the two palms: a regular part wedged in the cone, e.g. the triangle at pi/3) is where the
+#: state the part is labelled with rests on round-off, and the outcome may depend on the
+#: execution's increment: a plan with such an opening is also executed at the executor's default
+#: step, and an opening that fails there is replaced like one the validation refuses. The
+#: widest-margin openings hit four-point contacts to round-off (~1e-15); 1e-6 is SNAP_TOL.
+WEDGE_TOL = 1e-6
+
 
 # ---------------------------------------------------------------------------------- records
 @dataclass(frozen=True)
@@ -304,12 +312,14 @@ def _segment_fields(seg: Any) -> tuple[str, tuple[float, float], tuple[float, fl
 
 
 def _execute(part: Part, node: Node, controls: Sequence[tuple[float, float]],
-             sliding_transfer: bool = True) -> tuple[Node | None, tuple[Node, ...]]:
-    """Run ``controls`` from ``node`` in the frictionless model; (final state, visited states)."""
+             sliding_transfer: bool = True, step: float = VALIDATION_STEP
+             ) -> tuple[Node | None, tuple[Node, ...]]:
+    """Run ``controls`` from ``node`` in the frictionless model at increments of ``step``;
+    (final state, visited states)."""
     from .simulate import execute
 
     res = execute(part, node.edge, node.palm, controls=list(controls),
-                  sliding_transfer=sliding_transfer, step=VALIDATION_STEP)
+                  sliding_transfer=sliding_transfer, step=step)
     final = _as_node(res.final)
     visited = tuple(n for n in (_as_node(v) for v in res.visited) if n is not None)
     return final, visited
@@ -403,6 +413,24 @@ def _step_ok(part: Part, graph: TransitionGraph, path: Sequence[Node], openings:
     return _step_run(part, graph, path, openings, k, phi)[0] == path[k + 1]
 
 
+def _wedge_failure(part: Part, graph: TransitionGraph, path: Sequence[Node],
+                   openings: Sequence[float], controls: Sequence[tuple[float, float]]
+                   ) -> tuple[int, tuple[Node, ...]] | None:
+    """The first tilt at a four-point contact (:data:`WEDGE_TOL`) when the plan, executed at
+    the executor's default step, does not end in its goal (with what it visited); None if no
+    opening is at one or the plan ends in its goal there too."""
+    from .energy import _Geometry
+    from .partition import four_point_contacts
+    from .simulate import STEP
+
+    wedges = four_point_contacts(_Geometry(part).alpha)[0].tolist()
+    at = [k for k, phi in enumerate(openings) if any(abs(w - phi) <= WEDGE_TOL for w in wedges)]
+    if not at:
+        return None
+    final, visited = _execute(part, path[0], controls, graph.sliding_transfer, STEP)
+    return None if final == path[-1] else (at[0], visited)
+
+
 def _first_failing_step(part: Part, graph: TransitionGraph, path: Sequence[Node],
                         openings: Sequence[float]) -> tuple[int, tuple[Node, ...]] | None:
     """The first step that does not end in its path state when executed alone (with what it
@@ -458,13 +486,18 @@ def _validated(part: Part, graph: TransitionGraph, path: Sequence[Node],
         controls = [steps[0].start] + [s.end for s in steps]
         final, visited = _execute(part, path[0], controls, graph.sliding_transfer)
         seen = _dedup(visited)
-        if final == path[-1] and seen == tuple(path):
-            return steps, openings
-        # the tilts may pass transient rests: each step must end in its path state
-        bad = _first_failing_step(part, graph, path, openings)
-        if bad is None and final == path[-1]:
-            return steps, openings
-        if bad is None:  # the steps alone end right, the whole plan does not
+        bad = None
+        good = final == path[-1] and seen == tuple(path)
+        if not good:
+            # the tilts may pass transient rests: each step must end in its path state
+            bad = _first_failing_step(part, graph, path, openings)
+            good = bad is None and final == path[-1]
+        if good:
+            wedge = _wedge_failure(part, graph, path, openings, controls)
+            if wedge is None:
+                return steps, openings
+            k, step_seen = wedge
+        elif bad is None:  # the steps alone end right, the whole plan does not
             k, step_seen = _first_deviation(path, seen), seen
         else:
             k, step_seen = bad
