@@ -419,12 +419,15 @@ def _wedge_failure(part: Part, graph: TransitionGraph, path: Sequence[Node],
     """The first tilt at a four-point contact (:data:`WEDGE_TOL`) when the plan, executed at
     the executor's default step, does not end in its goal (with what it visited); None if no
     opening is at one or the plan ends in its goal there too."""
-    from .energy import _Geometry
-    from .partition import four_point_contacts
-    from .simulate import STEP
+    import numpy as np
 
-    wedges = four_point_contacts(_Geometry(part).alpha)[0].tolist()
-    at = [k for k, phi in enumerate(openings) if any(abs(w - phi) <= WEDGE_TOL for w in wedges)]
+    from .simulate import STEP, _geometry
+
+    alpha = _geometry(part)[0].alpha  # the executor's (kept for the part)
+    # the four-point contacts alpha_i - alpha_j - pi (mod 2 pi) of partition.four_point_contacts
+    fpc = np.subtract.outer(alpha, alpha) - math.pi
+    at = [k for k, phi in enumerate(openings)
+          if np.any(np.abs(np.mod(fpc - phi + math.pi, 2.0 * math.pi) - math.pi) <= WEDGE_TOL)]
     if not at:
         return None
     final, visited = _execute(part, path[0], controls, graph.sliding_transfer, STEP)
