@@ -338,3 +338,35 @@ def test_the_far_contact_at_a_right_angle_does_not_slide_in_every_frame():
     for k in (1.0, 1.5, 3.0):
         r = squeeze(pent.transformed(scale=k), 1, "right", math.pi / 2 - 1e-11, 0.5)
         assert r.first_order_stable is True and r.mu_jam == pytest.approx(1.0, abs=1e-9)
+
+
+def test_squeezes_next_to_pi_are_at_the_hinge_in_every_frame():
+    """Just below pi the contact pose carries an error of ~eps * size / sin(phi) (a vertex of
+    the rectangle 2e-4 off the hinge at pi - 1e-12): the squeeze is the vertex-at-hinge
+    degenerate one in every frame, not an InputError or an analysed pose."""
+    rect = builtin_part("rectangle-3x2")
+    frames = [rect, rect.transformed(angle=1.0), rect.transformed(offset=(100.0, -37.0)),
+              rect.transformed(scale=1e-3), rect.transformed(scale=1e3)]
+    for eps in (1e-6, 1e-7, 3e-8, 1e-10, 1e-12):
+        for part in frames:
+            for palm in ("left", "right"):
+                r = squeeze(part, 0, palm, math.pi - eps, 0.5)
+                assert r.degenerate.startswith("vertex-vertex at the hinge")
+                assert r.first_order_stable is False and r.mu_jam is None
+
+
+def test_a_vertex_touching_q_just_behind_the_hinge_is_at_the_hinge():
+    """1e-9 below an opening where an edge lies flat on Q from the hinge, the pose can put the
+    touching vertex a few 1e-9 behind the hinge; it is at the hinge (edge-edge from the hinge),
+    in every frame, and no squeeze near there raises."""
+    tri = Part.create([[-0.5115774250257223, -1.319734434619327],
+                       [-0.11138947663500434, -1.208305876406968],
+                       [0.4631989166852292, -0.897423370534406]],
+                      cg=[-0.12951427385390069, -1.176259156921551])
+    critical = 2.917206896282462  # baseline_shape(tri, 0, "left").critical[0]
+    frames = [tri, tri.transformed(scale=0.01), tri.transformed(angle=1.3),
+              tri.transformed(scale=100.0, offset=(3.0, 1.0))]
+    for part in frames:
+        assert squeeze(part, 0, "left", critical - 1e-9, 0.5).degenerate.startswith("edge-edge")
+        for d in (0.0, 5e-10, 1.5e-9, 3e-9, 1e-7):
+            assert squeeze(part, 0, "left", critical - d, 0.5).first_order_stable is False

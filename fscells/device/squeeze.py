@@ -76,6 +76,19 @@ MU_JAM_MAX = 10.0
 #: The closing speed of Q (rad per unit time). Only its sign enters the analysis.
 CLOSING_SPEED = 1.0
 
+#: Round-off of the contact pose, relative to the part's size and divided by sin(phi): the pose
+#: comes from a 2 x 2 solve of determinant sin(phi), so near phi = pi its vertices carry an
+#: error of ~eps * size / sin(phi) (2e-4 of the size at pi - 1e-12). A vertex within that (or
+#: CONTACT_TOL * size, the larger) of the hinge is at the hinge. 16 ulps: above the
+#: ~0.3 ulp * size / sin(phi) observed.
+HINGE_ROUNDOFF = 16.0 * np.finfo(float).eps
+
+#: A vertex that touches a palm's line behind the hinge by at most this (times the part's size)
+#: is at the hinge: the palm is a ray from the hinge, so only round-off of the pose puts a
+#: touching vertex there (seen: 3e-9 of the size at an opening where an edge lies flat on Q
+#: from the hinge). Far below any vertex spacing of a valid part.
+HINGE_BEHIND_TOL = 1e-7
+
 
 def check_mu(mu: Any, field: str = "mu") -> float:
     """A friction coefficient: a finite number >= 0."""
@@ -168,7 +181,8 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
         v = v - shift
         cg = (cg[0] - float(shift[0]), cg[1] - float(shift[1]))
     q = other_palm(pm)
-    tol = CONTACT_TOL * part.size
+    tol = max(CONTACT_TOL, HINGE_ROUNDOFF / math.sin(phi)) * part.size if not flat_floor else (
+        CONTACT_TOL * part.size)
 
     def contact(k: int, on: str, tag: str) -> SqueezeContact:
         p = (float(v[k][0]) + 0.0, float(v[k][1]) + 0.0)
@@ -180,10 +194,25 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
         degenerate = ("opening pi: the palms form one floor, the other palm does not press the "
                       "part")
     else:
-        touch = pose.left_vertices if q == "left" else pose.right_vertices
+        touch = list(pose.left_vertices if q == "left" else pose.right_vertices)
+        # a vertex at the hinge, or one touching a palm at most HINGE_BEHIND_TOL behind it
+        # (round-off of the pose), is at the hinge: it is put there, where both palms' links
+        # start; a vertex on Q's line farther behind the hinge does not touch the palm (near
+        # pi the two palms' lines nearly coincide)
+        behind = max(tol, HINGE_BEHIND_TOL * part.size)
+        along = [(k, pm) for k in (near, far)] + [(k, q) for k in touch]
+        at_hinge = sorted({k for k in range(m) if float(np.hypot(*v[k])) <= tol}
+                          | {k for k, on in along
+                             if -behind <= _along_palm(v[k], on, pm, phi) <= tol})
+        touch = [k for k in touch if _along_palm(v[k], q, pm, phi) >= -behind]
+        if not touch and at_hinge:
+            touch = at_hinge[:1]
+        if at_hinge:
+            v = v.copy()
+            v[at_hinge] = 0.0
+            contacts = [contact(near, pm, "near"), contact(far, pm, "far")]
         for n, k in enumerate(touch):
             contacts.append(contact(k, q, "touch" if len(touch) == 1 else f"touch{n + 1}"))
-        at_hinge = [k for k in range(m) if float(np.hypot(*v[k])) <= tol]
         if len(touch) > 1:
             flat = pose.left_edge if q == "left" else pose.right_edge
             degenerate = (f"edge-edge: edge {flat} lies flat on the {q} palm (two vertices "
@@ -200,6 +229,13 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
                      float(np.hypot(*v[k])), sx * cg[0])
     return SqueezeConfiguration(part, e, pm, phi, beta, float(theta), v, cg, tuple(contacts),
                                 degenerate, canonical)
+
+
+def _along_palm(point: np.ndarray, palm: str, rest: str, phi: float) -> float:
+    """Coordinate of ``point`` along ``palm``'s ray from the hinge, in the baseline pose of
+    ``rest`` (negative: behind the hinge)."""
+    a = _palm_angle(palm, rest, phi)
+    return float(point[0]) * math.cos(a) + float(point[1]) * math.sin(a)
 
 
 def _palm_angle(palm: str, rest: str, phi: float) -> float:
