@@ -60,6 +60,8 @@ from ..system import ContactSystem, Joint
 __all__ = [
     "MU_JAM_MAX",
     "CLOSING_SPEED",
+    "HINGE_ROUNDOFF",
+    "HINGE_BEHIND_TOL",
     "SqueezeContact",
     "SqueezeConfiguration",
     "SqueezeResult",
@@ -78,7 +80,7 @@ CLOSING_SPEED = 1.0
 
 #: Round-off of the contact pose, relative to the part's size and divided by sin(phi): the pose
 #: comes from a 2 x 2 solve of determinant sin(phi), so near phi = pi its vertices carry an
-#: error of ~eps * size / sin(phi) (2e-4 of the size at pi - 1e-12). A vertex within that (or
+#: error of ~eps * size / sin(phi) (7e-5 of the size at pi - 1e-12). A vertex within that (or
 #: CONTACT_TOL * size, the larger) of the hinge is at the hinge. 16 ulps: above the
 #: ~0.3 ulp * size / sin(phi) observed.
 HINGE_ROUNDOFF = 16.0 * np.finfo(float).eps
@@ -181,19 +183,18 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
         v = v - shift
         cg = (cg[0] - float(shift[0]), cg[1] - float(shift[1]))
     q = other_palm(pm)
-    tol = max(CONTACT_TOL, HINGE_ROUNDOFF / math.sin(phi)) * part.size if not flat_floor else (
-        CONTACT_TOL * part.size)
 
     def contact(k: int, on: str, tag: str) -> SqueezeContact:
         p = (float(v[k][0]) + 0.0, float(v[k][1]) + 0.0)
         return SqueezeContact(f"{on}-{tag}", on, int(part.hull_indices[k]), k, p)
 
-    contacts = [contact(near, pm, "near"), contact(far, pm, "far")]
     degenerate = None
+    touch: list[int] = []
     if flat_floor:
         degenerate = ("opening pi: the palms form one floor, the other palm does not press the "
                       "part")
     else:
+        tol = max(CONTACT_TOL, HINGE_ROUNDOFF / math.sin(phi)) * part.size
         touch = list(pose.left_vertices if q == "left" else pose.right_vertices)
         # a vertex at the hinge, or one touching a palm at most HINGE_BEHIND_TOL behind it
         # (round-off of the pose), is at the hinge: it is put there, where both palms' links
@@ -210,9 +211,6 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
         if at_hinge:
             v = v.copy()
             v[at_hinge] = 0.0
-            contacts = [contact(near, pm, "near"), contact(far, pm, "far")]
-        for n, k in enumerate(touch):
-            contacts.append(contact(k, q, "touch" if len(touch) == 1 else f"touch{n + 1}"))
         if len(touch) > 1:
             flat = pose.left_edge if q == "left" else pose.right_edge
             degenerate = (f"edge-edge: edge {flat} lies flat on the {q} palm (two vertices "
@@ -221,6 +219,9 @@ def squeeze_configuration(part: Part, edge: Any, palm: Any, opening: Any) -> Squ
             k = at_hinge[0]
             degenerate = (f"vertex-vertex at the hinge: vertex {part.hull_indices[k]} touches "
                           "both palms at their common vertex (the part is at the hinge)")
+    contacts = [contact(near, pm, "near"), contact(far, pm, "far")]
+    contacts += [contact(k, q, "touch" if len(touch) == 1 else f"touch{n + 1}")
+                 for n, k in enumerate(touch)]
     canonical = None
     if degenerate is None:
         sx = 1.0 if pm == "right" else -1.0

@@ -58,6 +58,7 @@ from .manipulator import (
 __all__ = [
     "SLOPE_TOL",
     "ANGLE_TOL",
+    "SLIVER_TOL",
     "REST_TOL",
     "TRACK_TOL",
     "Equilibria",

@@ -70,6 +70,7 @@ __all__ = [
     "NARROW_MARGIN_FRACTION",
     "MAX_PATHS",
     "ANGLE_MATCH_TOL",
+    "WEDGE_TOL",
     "PlanStep",
     "Plan",
     "plan",
@@ -419,15 +420,11 @@ def _wedge_failure(part: Part, graph: TransitionGraph, path: Sequence[Node],
     """The first tilt at a four-point contact (:data:`WEDGE_TOL`) when the plan, executed at
     the executor's default step, does not end in its goal (with what it visited); None if no
     opening is at one or the plan ends in its goal there too."""
-    import numpy as np
-
+    from .partition import four_point_contacts
     from .simulate import STEP, _geometry
 
-    alpha = _geometry(part)[0].alpha  # the executor's (kept for the part)
-    # the four-point contacts alpha_i - alpha_j - pi (mod 2 pi) of partition.four_point_contacts
-    fpc = np.subtract.outer(alpha, alpha) - math.pi
-    at = [k for k, phi in enumerate(openings)
-          if np.any(np.abs(np.mod(fpc - phi + math.pi, 2.0 * math.pi) - math.pi) <= WEDGE_TOL)]
+    wedges = four_point_contacts(_geometry(part)[0].alpha)[0].tolist()  # the executor's geometry
+    at = [k for k, phi in enumerate(openings) if any(abs(w - phi) <= WEDGE_TOL for w in wedges)]
     if not at:
         return None
     final, visited = _execute(part, path[0], controls, graph.sliding_transfer, STEP)
