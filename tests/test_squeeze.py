@@ -342,7 +342,7 @@ def test_the_far_contact_at_a_right_angle_does_not_slide_in_every_frame():
 
 def test_squeezes_next_to_pi_are_at_the_hinge_in_every_frame():
     """Just below pi the contact pose carries an error of ~eps * size / sin(phi) (a vertex of
-    the rectangle 2e-4 off the hinge at pi - 1e-12): the squeeze is the vertex-at-hinge
+    the rectangle 2.2e-4 off the hinge at pi - 1e-12): the squeeze is the vertex-at-hinge
     degenerate one in every frame, not an InputError or an analysed pose."""
     rect = builtin_part("rectangle-3x2")
     frames = [rect, rect.transformed(angle=1.0), rect.transformed(offset=(100.0, -37.0)),
